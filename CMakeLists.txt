@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(shadecheck VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHADECHECK_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SHADECHECK_TESTS "Build the tests" ON)
+option(SHADECHECK_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenImageIO REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/warnings.cmake)
+
+add_subdirectory(scene)
+add_subdirectory(renderer)
+add_subdirectory(cli)
+
+if(SHADECHECK_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHADECHECK_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,55 @@
+# The front door. `make test` and `make validate` each do their own set-up:
+# missing Debian packages (installed with apt-get when run as root), configure, build.
+
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+
+# Everything shadecheck needs from Debian 12, in one list.
+PACKAGES := cmake ninja-build g++ pkg-config \
+  libopenimageio-dev libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
+  libtinyobjloader-dev libfmt-dev libtbb-dev
+
+.PHONY: all deps configure build test validate bench clean dev-test format
+
+all: build
+
+deps:
+	@missing=""; for p in $(PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "shadecheck: installing missing Debian packages:$$missing"; \
+	    export DEBIAN_FRONTEND=noninteractive; \
+	    apt-get update -q && apt-get install -y -q --no-install-recommends $$missing || exit 1; \
+	  else \
+	    echo "shadecheck: missing Debian packages. Run as root:"; \
+	    echo "  apt-get update && apt-get install -y --no-install-recommends$$missing"; \
+	    exit 1; \
+	  fi; \
+	fi
+
+configure: deps
+	@cmake --preset release >/dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+validate: build
+	./$(BUILD_DIR)/shadecheck validate --out report
+
+bench: build
+	./$(BUILD_DIR)/bench/raster_bench
+
+dev-test: deps
+	cmake --preset dev >/dev/null && cmake --build build-dev -j $(JOBS) && \
+	  cd build-dev && ctest --output-on-failure -j $(JOBS)
+
+format:
+	find scene renderer cli tests bench -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR) build-dev report

@@ -1,0 +1,35 @@
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace shadecheck {
+
+/// Any user-facing failure: bad input, I/O, a renderer that cannot run.
+/// The message is one line that says what, where and why.
+class Error : public std::runtime_error {
+public:
+    explicit Error(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// Where in a scene file something went wrong. line/column are 1-based, 0 when unknown.
+struct SourceLocation {
+    std::string file;
+    std::string json_path;  ///< e.g. "objects[2].radius"; empty for the whole file
+    int line = 0;
+    int column = 0;
+};
+
+/// A scene file that does not follow SCENE_FORMAT.md. what() is
+/// "file:line:column: json.path: detail".
+class ParseError : public Error {
+public:
+    ParseError(SourceLocation where, const std::string& detail);
+    const SourceLocation& where() const { return m_where; }
+    const std::string& detail() const { return m_detail; }
+
+private:
+    SourceLocation m_where;
+    std::string m_detail;
+};
+
+}  // namespace shadecheck

@@ -1,0 +1,20 @@
+include(Catch)
+
+add_library(shadecheck_catch_main STATIC catch_main.cpp)
+target_link_libraries(shadecheck_catch_main PUBLIC Catch2::Catch2)
+
+# Scene loading, validation and primitives.
+add_executable(scene_tests
+  scene/loader_test.cpp
+  scene/malformed_scenes_test.cpp
+  scene/tessellate_test.cpp
+  scene/teapot_test.cpp
+  scene/obj_import_test.cpp
+  scene/transform_test.cpp
+)
+target_link_libraries(scene_tests PRIVATE shadecheck::scene shadecheck_catch_main
+  shadecheck::warnings shadecheck::sanitizers)
+target_compile_definitions(scene_tests PRIVATE
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(scene_tests)
