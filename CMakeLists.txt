@@ -15,6 +15,15 @@ option(SHADECHECK_BENCH "Build the benchmarks" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO target lists /usr/include/opencv4 although shadecheck
+# uses none of OpenCV and libopencv-dev is not installed: drop that path.
+foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
+  if(_dirs)
+    list(FILTER _dirs EXCLUDE REGEX "opencv")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_dirs}")
+  endif()
+endforeach()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)

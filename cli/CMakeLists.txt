@@ -1,1 +1,12 @@
-
+add_executable(shadecheck
+  main.cpp
+  render_command.cpp
+  validate_command.cpp
+)
+target_link_libraries(shadecheck PRIVATE shadecheck::renderer shadecheck::scene CLI11::CLI11
+  fmt::fmt shadecheck::warnings shadecheck::sanitizers)
+target_compile_definitions(shadecheck PRIVATE
+  SHADECHECK_VERSION="${PROJECT_VERSION}"
+  SHADECHECK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# The front door builds build/shadecheck.
+set_target_properties(shadecheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

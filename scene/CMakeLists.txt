@@ -1,5 +1,6 @@
 add_library(shadecheck_scene STATIC
   error.cpp
+  atomic_write.cpp
   scene.cpp
   mesh.cpp
   transform.cpp

@@ -1,17 +1,16 @@
 #include "scene/error.h"
 
+#include <fmt/format.h>
+
 namespace shadecheck {
 
 namespace {
 std::string format_parse_error(const SourceLocation& w, const std::string& detail) {
-    std::string s = w.file.empty() ? std::string("<scene>") : w.file;
-    if (w.line > 0) {
-        s += ":" + std::to_string(w.line);
-        if (w.column > 0) s += ":" + std::to_string(w.column);
-    }
-    s += ": ";
-    if (!w.json_path.empty()) s += w.json_path + ": ";
-    return s + detail;
+    std::string where = w.file.empty() ? std::string("<scene>") : w.file;
+    if (w.line > 0) where += w.column > 0 ? fmt::format(":{}:{}", w.line, w.column)
+                                          : fmt::format(":{}", w.line);
+    if (w.json_path.empty()) return fmt::format("{}: {}", where, detail);
+    return fmt::format("{}: {}: {}", where, w.json_path, detail);
 }
 }  // namespace
 

@@ -18,3 +18,13 @@ target_compile_definitions(scene_tests PRIVATE
   SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(scene_tests)
+
+# The illumination equation, the rasterizer, shading modes and outputs.
+add_executable(renderer_tests
+  renderer/illumination_test.cpp
+  renderer/raster_test.cpp
+  renderer/convergence_test.cpp
+)
+target_link_libraries(renderer_tests PRIVATE shadecheck::renderer shadecheck_catch_main
+  shadecheck::warnings shadecheck::sanitizers)
+catch_discover_tests(renderer_tests)

@@ -1,0 +1,37 @@
+// shadecheck: validate illumination and shading against closed forms,
+// POV-Ray and Blender. Parse, dispatch, map errors to exit codes.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli/commands.h"
+#include "scene/error.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"shadecheck: is this illumination and shading right?"};
+    app.set_version_flag("--version", std::string("shadecheck ") + SHADECHECK_VERSION);
+    app.require_subcommand(1);
+    std::vector<std::pair<CLI::App*, shadecheck::cli::Run>> commands;
+    auto add = [&](auto adder) {
+        auto run = adder(app);
+        commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
+    };
+    add(shadecheck::cli::add_render_command);
+    add(shadecheck::cli::add_validate_command);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        for (auto& [sub, run] : commands)
+            if (sub->parsed()) return run();
+    } catch (const shadecheck::Error& e) {
+        std::cerr << "shadecheck: error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "shadecheck: internal error: " << e.what() << "\n";
+        return 70;
+    }
+    return 0;
+}

@@ -1,0 +1,72 @@
+// shadecheck render SCENE -o OUT.exr [--method] [--shading] [--display] [--png]
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli/commands.h"
+#include "renderer/image_io.h"
+#include "renderer/render.h"
+#include "scene/error.h"
+#include "scene/loader.h"
+
+namespace shadecheck::cli {
+
+namespace {
+
+struct RenderArgs {
+    std::string scene, output, png, method, shading, shadows, display = "clamp";
+    bool quiet = false;
+};
+
+renderer::RenderOptions to_options(const RenderArgs& a) {
+    renderer::RenderOptions o;
+    if (!a.method.empty()) o.method = scene::method_from_string(a.method);
+    if (!a.shading.empty()) o.shading = scene::shading_from_string(a.shading);
+    if (!a.shadows.empty()) o.shadows = scene::shadow_mode_from_string(a.shadows);
+    return o;
+}
+
+int run_render(const RenderArgs& a) {
+    const scene::Scene s = scene::load_scene(a.scene);
+    const renderer::Render r = renderer::render(s, to_options(a));
+    print_warnings(r.warnings);
+    renderer::write_exr(r, s.name, a.output);
+    if (!a.png.empty()) renderer::write_png(r, *renderer::display_from_string(a.display), a.png);
+    if (!a.quiet) {
+        for (const auto& c : r.choices)
+            if (c.requested == scene::Shading::automatic)
+                std::cout << fmt::format("objects[{}] ({}): auto -> {}: {}\n", c.object, c.shape,
+                                         scene::to_string(c.used), c.reason);
+        std::cout << fmt::format("{}: {} {}x{} {} in {:.3f} s -> {}\n", s.name,
+                                 scene::to_string(r.method), r.width, r.height,
+                                 scene::to_string(r.shading), r.seconds, a.output);
+    }
+    return 0;
+}
+
+}  // namespace
+
+void print_warnings(const std::vector<std::string>& warnings) {
+    for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+}
+
+Run add_render_command(CLI::App& app) {
+    auto args = std::make_shared<RenderArgs>();
+    CLI::App* cmd = app.add_subcommand("render", "Render a scene with the native renderer");
+    cmd->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    cmd->add_option("-o,--output", args->output, "Output OpenEXR (linear float, with AOVs)")
+        ->required();
+    cmd->add_option("--method", args->method, "Visible-surface method")
+        ->check(CLI::IsMember({"raster", "raytrace"}));
+    cmd->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
+    cmd->add_option("--shadows", args->shadows, "Shadow method")
+        ->check(CLI::IsMember({"ray", "map", "none"}));
+    cmd->add_option("--display", args->display, "Display transform for --png")
+        ->check(CLI::IsMember({"clamp", "normalize", "log"}));
+    cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG of the display transform");
+    cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
+    return [args] { return run_render(*args); };
+}
+
+}  // namespace shadecheck::cli

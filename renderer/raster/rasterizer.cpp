@@ -1,0 +1,258 @@
+#include "renderer/raster/rasterizer.h"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include "renderer/raster/clip.h"
+
+namespace shadecheck::renderer::raster {
+
+namespace {
+
+constexpr int kSubpixelBits = 8;  // vertices snap to 1/256 pixel
+constexpr std::int64_t kSubpixel = std::int64_t(1) << kSubpixelBits;
+constexpr int kBandRows = 16;
+constexpr std::uint32_t kChunk = 4096;  // triangles per set-up task
+
+/// A triangle ready for scan conversion. Coverage uses the snapped integer
+/// vertices; interpolation uses planes through the exact projected vertices.
+struct ScreenTriangle {
+    std::int64_t x[3], y[3];  ///< fixed point, positive orientation
+    double ref_x, ref_y;      ///< exact raster position of the plane reference point
+    /// Planes (value at ref, d/dx, d/dy) of b1·w, b2·w and w, where w = 1/z
+    /// for perspective (perspective-correct) and for orthographic b1, b2, z.
+    double plane[3][3];
+    std::uint32_t primitive;
+    int x0, x1, y0, y1;  ///< inclusive pixel bounds, clamped to the image
+};
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+/// First and last pixel whose center (i + ½) lies in [lo, hi] (fixed point).
+void pixel_span(std::int64_t lo, std::int64_t hi, int limit, int& first, int& last) {
+    first = int(std::max<std::int64_t>(0, floor_div(lo - kSubpixel / 2 + kSubpixel - 1, kSubpixel)));
+    last = int(std::min<std::int64_t>(limit - 1, floor_div(hi - kSubpixel / 2, kSubpixel)));
+}
+
+bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, int width,
+            int height, ScreenTriangle& t) {
+    const double den = (r[1].x() - r[0].x()) * (r[2].y() - r[0].y()) -
+                       (r[2].x() - r[0].x()) * (r[1].y() - r[0].y());
+    if (den == 0 || !std::isfinite(den)) return false;
+    for (int k = 0; k < 3; ++k) {
+        t.x[k] = std::llround(r[k].x() * kSubpixel);
+        t.y[k] = std::llround(r[k].y() * kSubpixel);
+    }
+    const std::int64_t area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
+    if (area == 0) return false;
+    if (area < 0) {
+        std::swap(t.x[1], t.x[2]);
+        std::swap(t.y[1], t.y[2]);
+    }
+    t.ref_x = r[0].x();
+    t.ref_y = r[0].y();
+    for (int a = 0; a < 3; ++a) {
+        const double q0 = attr[0][a], q1 = attr[1][a], q2 = attr[2][a];
+        t.plane[a][0] = q0;
+        t.plane[a][1] = ((q1 - q0) * (r[2].y() - r[0].y()) - (q2 - q0) * (r[1].y() - r[0].y())) / den;
+        t.plane[a][2] = ((q2 - q0) * (r[1].x() - r[0].x()) - (q1 - q0) * (r[2].x() - r[0].x())) / den;
+    }
+    t.primitive = primitive;
+    pixel_span(std::min({t.x[0], t.x[1], t.x[2]}), std::max({t.x[0], t.x[1], t.x[2]}), width, t.x0, t.x1);
+    pixel_span(std::min({t.y[0], t.y[1], t.y[2]}), std::max({t.y[0], t.y[1], t.y[2]}), height, t.y0, t.y1);
+    return t.x0 <= t.x1 && t.y0 <= t.y1;
+}
+
+/// Clips and projects one world triangle; appends 0 or more screen triangles.
+void set_up_triangle(const CameraModel& camera, const ClipVolume& volume, const Vec3 pc[3],
+                     std::uint32_t primitive, std::vector<ScreenTriangle>& out) {
+    const ClipPolygon poly = clip_triangle({pc[0], Vec3(1, 0, 0)}, {pc[1], Vec3(0, 1, 0)},
+                                           {pc[2], Vec3(0, 0, 1)}, volume);
+    for (int k = 1; k + 1 < poly.count; ++k) {
+        const ClipVertex* v[3] = {&poly.v[0], &poly.v[k], &poly.v[k + 1]};
+        Vec2 r[3];
+        double attr[3][3];
+        for (int i = 0; i < 3; ++i) {
+            r[i] = camera.raster_from_camera(v[i]->p);
+            const double w = camera.orthographic() ? 1.0 : 1.0 / v[i]->p.z();
+            attr[i][0] = v[i]->b.y() * w;
+            attr[i][1] = v[i]->b.z() * w;
+            attr[i][2] = camera.orthographic() ? v[i]->p.z() : w;
+        }
+        ScreenTriangle t;
+        if (set_up(r, attr, primitive, camera.width(), camera.height(), t)) out.push_back(t);
+    }
+}
+
+std::vector<ScreenTriangle> set_up_all(const World& world) {
+    const CameraModel& camera = world.camera();
+    const ClipVolume volume = clip_volume(camera);
+    struct Task {
+        const MeshInstance* mesh;
+        std::uint32_t begin, end;
+        const std::vector<Vec3>* pc;
+    };
+    std::vector<std::vector<Vec3>> camera_positions(world.meshes().size());
+    std::vector<Task> tasks;
+    for (std::size_t m = 0; m < world.meshes().size(); ++m) {
+        const auto& mesh = world.meshes()[m];
+        auto& pc = camera_positions[m];
+        pc.resize(mesh.mesh.positions.size());
+        tbb::parallel_for(std::size_t(0), pc.size(), [&](std::size_t i) {
+            pc[i] = camera.camera_from_world(mesh.mesh.positions[i]);
+        });
+        for (std::uint32_t b = 0; b < mesh.mesh.triangle_count(); b += kChunk)
+            tasks.push_back({&mesh, b, std::min<std::uint32_t>(b + kChunk, std::uint32_t(mesh.mesh.triangle_count())), &pc});
+    }
+    std::vector<std::vector<ScreenTriangle>> per_task(tasks.size());
+    tbb::parallel_for(std::size_t(0), tasks.size(), [&](std::size_t k) {
+        const Task& task = tasks[k];
+        per_task[k].reserve(task.end - task.begin);
+        for (std::uint32_t t = task.begin; t < task.end; ++t) {
+            const auto& tri = task.mesh->mesh.triangles[t];
+            const Vec3 pc[3] = {(*task.pc)[tri[0]], (*task.pc)[tri[1]], (*task.pc)[tri[2]]};
+            set_up_triangle(camera, volume, pc, task.mesh->first_primitive + t, per_task[k]);
+        }
+    });
+    std::vector<ScreenTriangle> all;
+    std::size_t total = 0;
+    for (const auto& v : per_task) total += v.size();
+    all.reserve(total);
+    for (const auto& v : per_task) all.insert(all.end(), v.begin(), v.end());
+    return all;
+}
+
+/// Scan-converts one triangle into rows [row0, row1) of the buffer.
+std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, int row1,
+                          VisibilityBuffer& vb) {
+    std::int64_t A[3], B[3], bias[3];
+    for (int k = 0; k < 3; ++k) {
+        const int n = (k + 1) % 3;
+        A[k] = -(t.y[n] - t.y[k]);
+        B[k] = t.x[n] - t.x[k];
+        // Top-left rule: a center exactly on an edge belongs to the triangle for
+        // which this edge is a "top" or "left" one; its neighbour sees −A, −B.
+        bias[k] = (A[k] > 0 || (A[k] == 0 && B[k] > 0)) ? 0 : 1;
+    }
+    std::size_t fragments = 0;
+    const int j0 = std::max(t.y0, row0), j1 = std::min(t.y1, row1 - 1);
+    for (int j = j0; j <= j1; ++j) {
+        const std::int64_t py = std::int64_t(j) * kSubpixel + kSubpixel / 2;
+        const std::int64_t px0 = std::int64_t(t.x0) * kSubpixel + kSubpixel / 2;
+        std::int64_t E[3];
+        for (int k = 0; k < 3; ++k) E[k] = B[k] * (py - t.y[k]) + A[k] * (px0 - t.x[k]);
+        for (int i = t.x0; i <= t.x1; ++i) {
+            if (E[0] >= bias[0] && E[1] >= bias[1] && E[2] >= bias[2]) {
+                ++fragments;
+                const double dx = i + 0.5 - t.ref_x, dy = j + 0.5 - t.ref_y;
+                double q[3];
+                for (int a = 0; a < 3; ++a) q[a] = t.plane[a][0] + t.plane[a][1] * dx + t.plane[a][2] * dy;
+                const double z = orthographic ? q[2] : 1.0 / q[2];
+                const std::size_t p = std::size_t(j) * std::size_t(vb.width) + std::size_t(i);
+                if (z < vb.depth[p] && z > 0) {
+                    vb.depth[p] = z;
+                    const double w = orthographic ? 1.0 : z;
+                    vb.hits[p] = {t.primitive, q[0] * w, q[1] * w, 0};
+                }
+            }
+            for (int k = 0; k < 3; ++k) E[k] += A[k] * kSubpixel;
+        }
+    }
+    return fragments;
+}
+
+/// Pixel bounds of a sphere on screen; the whole image when it reaches behind the eye.
+void sphere_bounds(const CameraModel& camera, const SphereGeometry& g, int& x0, int& x1, int& y0, int& y1) {
+    const Eigen::AlignedBox3d box = g.bounds();
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    for (int c = 0; c < 8; ++c) {
+        const Vec3 pc = camera.camera_from_world(box.corner(Eigen::AlignedBox3d::CornerType(c)));
+        if (!camera.orthographic() && pc.z() < camera.near()) {
+            x0 = y0 = 0;
+            x1 = camera.width() - 1;
+            y1 = camera.height() - 1;
+            return;
+        }
+        const Vec2 r = camera.raster_from_camera(pc);
+        lo_x = std::min(lo_x, r.x()), hi_x = std::max(hi_x, r.x());
+        lo_y = std::min(lo_y, r.y()), hi_y = std::max(hi_y, r.y());
+    }
+    x0 = int(std::max(0.0, std::floor(lo_x - 1)));
+    y0 = int(std::max(0.0, std::floor(lo_y - 1)));
+    x1 = int(std::min(double(camera.width() - 1), std::ceil(hi_x + 1)));
+    y1 = int(std::min(double(camera.height() - 1), std::ceil(hi_y + 1)));
+}
+
+/// Ray-casts a sphere impostor over its screen bounds within rows [row0, row1).
+void draw_sphere(const CameraModel& camera, const SphereInstance& s, const int bounds[4], int row0,
+                 int row1, VisibilityBuffer& vb) {
+    for (int j = std::max(bounds[2], row0); j <= std::min(bounds[3], row1 - 1); ++j) {
+        for (int i = bounds[0]; i <= bounds[1]; ++i) {
+            const Ray ray = camera.ray(i + 0.5, j + 0.5);
+            const double cos_axis = ray.d.dot(camera.forward());
+            const auto t = s.geometry.intersect(ray, camera.near() / cos_axis,
+                                                std::numeric_limits<double>::infinity());
+            if (!t) continue;
+            const double z = *t * cos_axis;
+            const std::size_t p = std::size_t(j) * std::size_t(vb.width) + std::size_t(i);
+            if (z < vb.depth[p]) {
+                vb.depth[p] = z;
+                vb.hits[p] = {s.primitive, 0, 0, *t};
+            }
+        }
+    }
+}
+
+}  // namespace
+
+VisibilityBuffer rasterize(const World& world, RasterStats* stats) {
+    const CameraModel& camera = world.camera();
+    const int W = camera.width(), H = camera.height();
+    VisibilityBuffer vb;
+    vb.width = W;
+    vb.height = H;
+    vb.hits.assign(std::size_t(W) * std::size_t(H), SurfaceHit{});
+    vb.depth.assign(vb.hits.size(), std::numeric_limits<double>::infinity());
+
+    const std::vector<ScreenTriangle> tris = set_up_all(world);
+    // Bin triangles by band of rows (counting sort keeps submission order).
+    const int bands = (H + kBandRows - 1) / kBandRows;
+    std::vector<std::uint32_t> offsets(std::size_t(bands) + 1, 0);
+    for (const auto& t : tris)
+        for (int b = t.y0 / kBandRows; b <= t.y1 / kBandRows; ++b) ++offsets[std::size_t(b) + 1];
+    for (int b = 0; b < bands; ++b) offsets[std::size_t(b) + 1] += offsets[std::size_t(b)];
+    std::vector<std::uint32_t> binned(offsets.back());
+    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::uint32_t k = 0; k < tris.size(); ++k)
+        for (int b = tris[k].y0 / kBandRows; b <= tris[k].y1 / kBandRows; ++b) binned[fill[std::size_t(b)]++] = k;
+
+    std::vector<std::array<int, 4>> sphere_px(world.spheres().size());
+    for (std::size_t s = 0; s < sphere_px.size(); ++s) {
+        auto& bnd = sphere_px[s];
+        sphere_bounds(camera, world.spheres()[s].geometry, bnd[0], bnd[1], bnd[2], bnd[3]);
+    }
+
+    std::atomic<std::size_t> fragments{0};
+    tbb::parallel_for(0, bands, [&](int b) {
+        const int row0 = b * kBandRows, row1 = std::min(H, row0 + kBandRows);
+        std::size_t local = 0;
+        for (std::uint32_t k = offsets[std::size_t(b)]; k < offsets[std::size_t(b) + 1]; ++k)
+            local += draw_triangle(tris[binned[k]], camera.orthographic(), row0, row1, vb);
+        for (std::size_t s = 0; s < sphere_px.size(); ++s)
+            draw_sphere(camera, world.spheres()[s], sphere_px[s].data(), row0, row1, vb);
+        fragments += local;
+    });
+    if (stats) {
+        stats->triangles_in = world.triangle_count();
+        stats->triangles_set_up = tris.size();
+        stats->fragments = fragments;
+    }
+    return vb;
+}
+
+}  // namespace shadecheck::renderer::raster

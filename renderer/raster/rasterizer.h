@@ -1,0 +1,31 @@
+#pragma once
+/// The Z-buffer rasterizer: visible-surface determination by scan conversion.
+/// Triangles are clipped in camera space (near plane and a guard band),
+/// projected, snapped to 1/256 pixel, and covered at pixel centers with a
+/// top-left fill rule (a pixel on an edge shared by two triangles belongs to
+/// exactly one). The weights of the original triangle are interpolated
+/// perspective-correctly (linearly in 1/z). Analytic spheres are ray-cast
+/// impostors over their screen bounds that write their true depth. Rows are
+/// processed in bands in parallel; no per-pixel allocation.
+#include <vector>
+
+#include "renderer/surface_shader.h"
+#include "renderer/world.h"
+
+namespace shadecheck::renderer::raster {
+
+struct VisibilityBuffer {
+    int width = 0, height = 0;
+    std::vector<SurfaceHit> hits;  ///< row-major, row 0 at the top
+    std::vector<double> depth;     ///< view depth of the nearest surface, +∞ where none
+};
+
+struct RasterStats {
+    std::size_t triangles_in = 0;     ///< triangles given
+    std::size_t triangles_set_up = 0; ///< screen triangles after clipping
+    std::size_t fragments = 0;        ///< pixel centers covered (before the depth test)
+};
+
+VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr);
+
+}  // namespace shadecheck::renderer::raster

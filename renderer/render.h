@@ -1,0 +1,45 @@
+#pragma once
+/// Rendering a scene with the native renderer: one call, any method.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "renderer/world.h"
+#include "scene/scene.h"
+
+namespace shadecheck::renderer {
+
+/// Overrides of the scene's `render` defaults (command-line options).
+struct RenderOptions {
+    std::optional<scene::Method> method;
+    std::optional<scene::Shading> shading;
+    std::optional<scene::ShadowMode> shadows;
+};
+
+/// A finished render: linear RGB and AOVs, row-major with row 0 at the top.
+struct Render {
+    int width = 0, height = 0;
+    std::vector<float> rgb;        ///< 3 per pixel, linear, scene-referred
+    std::vector<float> depth;      ///< view-axis depth; kBackgroundDepth where nothing was hit
+    std::vector<float> normal;     ///< 3 per pixel, world-space shading normal facing the viewer
+    std::vector<float> object_id;  ///< object index + 1; 0 for background
+    scene::Method method = scene::Method::raster;
+    scene::Shading shading = scene::Shading::phong;  ///< the mode requested
+    std::vector<ShadingChoice> choices;              ///< what each object used, and why
+    std::vector<std::string> warnings;
+    double seconds = 0;  ///< wall time of the render (set-up, visibility, shading)
+};
+
+/// Depth written for background pixels (as Cycles does).
+inline constexpr float kBackgroundDepth = 1e10f;
+
+/// Renders `scene`. Throws Error for a method or mode that is not available.
+Render render(const scene::Scene& scene, const RenderOptions& options = {});
+
+/// Linear RGB at pixel (i, j).
+inline Color pixel(const Render& r, int i, int j) {
+    const std::size_t p = 3 * (std::size_t(j) * std::size_t(r.width) + std::size_t(i));
+    return {r.rgb[p], r.rgb[p + 1], r.rgb[p + 2]};
+}
+
+}  // namespace shadecheck::renderer

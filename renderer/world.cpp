@@ -1,0 +1,78 @@
+#include "renderer/world.h"
+
+#include <algorithm>
+
+#include "renderer/shading_choice.h"
+#include "scene/error.h"
+
+namespace shadecheck::renderer {
+
+World::World(const scene::Scene& scene, scene::Shading shading)
+    : m_scene(scene), m_camera(scene.camera, scene.image.width, scene.image.height) {
+    std::uint64_t triangles = 0;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const scene::Object& object = scene.objects[i];
+        if (const auto* s = std::get_if<scene::Sphere>(&object.shape)) {
+            m_spheres.push_back({int(i), SphereGeometry(object.world_from_object, s->center,
+                                                        s->radius), 0});
+            m_choices.push_back({int(i), "sphere", object.shading.value_or(shading),
+                                 scene::Shading::phong,
+                                 "analytic sphere: evaluated exactly at every pixel"});
+            continue;
+        }
+        MeshInstance instance;
+        instance.object = int(i);
+        instance.mesh = scene::transformed(object.mesh, object.world_from_object);
+        instance.first_primitive = std::uint32_t(triangles);
+        instance.analytic = scene::is_analytic(object.shape);
+        triangles += instance.mesh.triangle_count();
+        m_meshes.push_back(std::move(instance));
+    }
+    if (triangles + m_spheres.size() >= kNoPrimitive)
+        throw Error("scene has too many primitives for one render (limit 4e9)");
+    m_triangle_count = std::uint32_t(triangles);
+    for (std::size_t k = 0; k < m_spheres.size(); ++k)
+        m_spheres[k].primitive = m_triangle_count + std::uint32_t(k);
+
+    for (MeshInstance& instance : m_meshes) {
+        const scene::Object& object = scene.objects[std::size_t(instance.object)];
+        const scene::Shading requested = object.shading.value_or(shading);
+        ShadingChoice choice{instance.object, scene::shape_name(object.shape), requested,
+                             requested, "requested"};
+        if (instance.analytic) {
+            choice.used = scene::Shading::phong;
+            choice.reason = "analytic shape: evaluated exactly at every pixel";
+        } else if (requested == scene::Shading::automatic) {
+            const AutoShading picked = choose_shading(*this, instance);
+            choice.used = picked.shading;
+            choice.reason = picked.reason;
+        }
+        instance.shading = choice.used;
+        m_choices.push_back(std::move(choice));
+    }
+    std::sort(m_choices.begin(), m_choices.end(),
+              [](const ShadingChoice& a, const ShadingChoice& b) { return a.object < b.object; });
+}
+
+PrimitiveRef World::resolve(std::uint32_t primitive) const {
+    if (primitive >= m_triangle_count) return {nullptr, 0, &m_spheres[primitive - m_triangle_count]};
+    // Meshes are numbered in order: find the last whose first primitive ≤ primitive.
+    auto it = std::upper_bound(m_meshes.begin(), m_meshes.end(), primitive,
+                               [](std::uint32_t p, const MeshInstance& m) {
+                                   return p < m.first_primitive;
+                               });
+    const MeshInstance& mesh = *(it - 1);
+    return {&mesh, primitive - mesh.first_primitive, nullptr};
+}
+
+const scene::Material& World::material(const MeshInstance& mesh, std::uint32_t triangle) const {
+    const auto& ids = mesh.mesh.material_ids;
+    if (!ids.empty() && ids[triangle] >= 0) return m_scene.materials[std::size_t(ids[triangle])];
+    return material_of_object(mesh.object);
+}
+
+const scene::Material& World::material_of_object(int object) const {
+    return m_scene.materials[std::size_t(m_scene.objects[std::size_t(object)].material)];
+}
+
+}  // namespace shadecheck::renderer

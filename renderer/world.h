@@ -1,0 +1,75 @@
+#pragma once
+/// A scene made ready to render: geometry in world space, shading modes
+/// resolved per object, one numbering of primitives shared by every method.
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "renderer/camera.h"
+#include "renderer/geometry.h"
+#include "scene/scene.h"
+
+namespace shadecheck::renderer {
+
+inline constexpr std::uint32_t kNoPrimitive = std::numeric_limits<std::uint32_t>::max();
+
+/// A mesh object's triangles in world space, with the shading mode it uses.
+struct MeshInstance {
+    int object = 0;  ///< index into Scene::objects
+    scene::TriangleMesh mesh;
+    scene::Shading shading = scene::Shading::phong;  ///< flat, gouraud or phong
+    std::uint32_t first_primitive = 0;               ///< global index of triangle 0
+    bool analytic = false;                           ///< a plane or box: evaluated per pixel
+};
+
+struct SphereInstance {
+    int object = 0;
+    SphereGeometry geometry;
+    std::uint32_t primitive = 0;
+};
+
+/// What shading an object got and why (the `auto` report).
+struct ShadingChoice {
+    int object = 0;
+    std::string shape;
+    scene::Shading requested = scene::Shading::phong;
+    scene::Shading used = scene::Shading::phong;
+    std::string reason;
+};
+
+/// Resolves a primitive index into its mesh and triangle or its sphere.
+struct PrimitiveRef {
+    const MeshInstance* mesh = nullptr;
+    std::uint32_t triangle = 0;
+    const SphereInstance* sphere = nullptr;
+};
+
+class World {
+public:
+    /// `shading` is the requested mode for meshes (objects' own `shading` wins).
+    World(const scene::Scene& scene, scene::Shading shading);
+
+    const scene::Scene& scene() const { return m_scene; }
+    const CameraModel& camera() const { return m_camera; }
+    const std::vector<MeshInstance>& meshes() const { return m_meshes; }
+    const std::vector<SphereInstance>& spheres() const { return m_spheres; }
+    const std::vector<ShadingChoice>& choices() const { return m_choices; }
+    std::uint32_t triangle_count() const { return m_triangle_count; }
+    std::uint32_t primitive_count() const { return m_triangle_count + std::uint32_t(m_spheres.size()); }
+
+    PrimitiveRef resolve(std::uint32_t primitive) const;
+    /// The material of a triangle (OBJ/MTL per-face materials) or of an object.
+    const scene::Material& material(const MeshInstance& mesh, std::uint32_t triangle) const;
+    const scene::Material& material_of_object(int object) const;
+
+private:
+    const scene::Scene& m_scene;
+    CameraModel m_camera;
+    std::vector<MeshInstance> m_meshes;
+    std::vector<SphereInstance> m_spheres;
+    std::vector<ShadingChoice> m_choices;
+    std::uint32_t m_triangle_count = 0;
+};
+
+}  // namespace shadecheck::renderer

@@ -1,0 +1,38 @@
+#include "scene/atomic_write.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <string>
+#include <system_error>
+
+#include "scene/error.h"
+
+namespace shadecheck {
+
+void write_atomically(const std::filesystem::path& target,
+                      const std::function<void(const std::filesystem::path& tmp)>& write) {
+    namespace fs = std::filesystem;
+    static std::atomic<unsigned> counter{0};
+    const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec))
+        throw Error(target.string() + ": cannot write: folder '" + folder.string() +
+                    "' does not exist");
+    const fs::path tmp = folder / ("." + target.stem().string() + ".tmp" +
+                                   std::to_string(::getpid()) + "-" +
+                                   std::to_string(counter++) + target.extension().string());
+    try {
+        write(tmp);
+    } catch (...) {
+        fs::remove(tmp, ec);
+        throw;
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        throw Error(target.string() + ": cannot write: " + ec.message());
+    }
+}
+
+}  // namespace shadecheck
