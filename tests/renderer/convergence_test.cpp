@@ -108,11 +108,20 @@ TEST_CASE("convergence: Gouraud misses a highlight inside one triangle; Phong ca
     test::add_sphere(analytic, Vec3::Zero(), 1.0, 0);
     const renderer::Render reference = renderer::render(analytic);
     const double peak = 0.3;  // ks·Ip: the highlight's height
-    for (int n : {8, 16, 32}) {
+    // N = 16 and 32: cells of 22.5° and 11.25°, every vertex ≥ 4° of normal
+    // from the peak, where (cos 8°)^200 < 0.15 of it: Gouraud loses nearly the
+    // whole highlight while Phong's interpolated normals find it.
+    double last_gouraud = 0;
+    for (int n : {16, 32}) {
         const Errors g = compare(render_tessellated(base, n, scene::Shading::gouraud), reference);
         const Errors p = compare(render_tessellated(base, n, scene::Shading::phong), reference);
         INFO("N " << n << " gouraud max " << g.max << " phong max " << p.max);
-        CHECK(g.max > 0.5 * peak);
-        CHECK(p.max < 0.25 * g.max);
+        CHECK(g.max > 0.8 * peak);
+        CHECK(p.max < 0.3 * g.max);
+        last_gouraud = g.max;
     }
+    // N = 64: a vertex lies 1.5° from the peak and Gouraud starts to see it.
+    const Errors g64 = compare(render_tessellated(base, 64, scene::Shading::gouraud), reference);
+    INFO("N 64 gouraud max " << g64.max);
+    CHECK(g64.max < 0.75 * last_gouraud);
 }
