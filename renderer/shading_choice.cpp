@@ -43,10 +43,11 @@ double gouraud_error(const World& world, const MeshInstance& inst, std::uint32_t
     const scene::TriangleMesh& mesh = inst.mesh;
     const scene::Material& material = world.material(inst, t);
     const auto& tri = mesh.triangles[t];
+    const double side = seen_side(world, mesh, t);
     Color corner[3];
     for (int c = 0; c < 3; ++c)
         corner[c] = evaluate_at(world, material, mesh.positions[tri[std::size_t(c)]],
-                                vertex_normal(mesh, t, c));
+                                side * vertex_normal(mesh, t, c));
     constexpr int n = 4;
     double worst = 0, peak = 1;
     for (int i = 0; i <= n; ++i) {
@@ -56,7 +57,7 @@ double gouraud_error(const World& world, const MeshInstance& inst, std::uint32_t
                            b2 * mesh.positions[tri[2]];
             const Vec3 N = b0 * vertex_normal(mesh, t, 0) + b1 * vertex_normal(mesh, t, 1) +
                            b2 * vertex_normal(mesh, t, 2);
-            const Color phong = evaluate_at(world, material, P, N);
+            const Color phong = evaluate_at(world, material, P, side * N);
             const Color gouraud = b0 * corner[0] + b1 * corner[1] + b2 * corner[2];
             worst = std::max(worst, (phong - gouraud).abs().maxCoeff());
             peak = std::max(peak, phong.maxCoeff());

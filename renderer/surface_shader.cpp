@@ -33,7 +33,13 @@ Color evaluate_at(const World& world, const scene::Material& material, const Vec
     const double len = N.norm();
     // A zero or non-finite normal cannot be lit; only the ambient term remains.
     if (!(len > 0) || !std::isfinite(len)) return ambient_term(world.scene().ambient, material);
-    return shade(world.scene(), material, {P, facing_viewer(N / len, V), V});
+    return shade(world.scene(), material, {P, N / len, V});
+}
+
+double seen_side(const World& world, const scene::TriangleMesh& mesh, std::uint32_t tri) {
+    // (eye − P)·Ng has one sign over the whole plane of the triangle.
+    const Vec3 P = centroid(mesh, tri);
+    return face_normal(mesh, tri).dot(world.camera().to_viewer(P)) < 0 ? -1.0 : 1.0;
 }
 
 SurfaceShader::SurfaceShader(const World& world) : m_world(world), m_colours(world.meshes().size()) {
@@ -46,31 +52,36 @@ SurfaceShader::SurfaceShader(const World& world) : m_world(world), m_colours(wor
             out.face.resize(n_tri);
             tbb::parallel_for(std::uint32_t(0), n_tri, [&](std::uint32_t t) {
                 out.face[t] = evaluate_at(world, world.material(inst, t), centroid(mesh, t),
-                                          face_normal(mesh, t));
+                                          seen_side(world, mesh, t) * face_normal(mesh, t));
             });
             m_evaluations += n_tri;
         } else if (inst.shading == scene::Shading::gouraud) {
             out.per_corner = !mesh.has_vertex_normals() || !mesh.material_ids.empty();
             if (out.per_corner) {
                 out.vertex.resize(3 * std::size_t(n_tri));
+                out.vertex_back.resize(out.vertex.size());
                 tbb::parallel_for(std::uint32_t(0), n_tri, [&](std::uint32_t t) {
                     const auto& tri = mesh.triangles[t];
-                    for (int c = 0; c < 3; ++c) {
+                    const scene::Material& material = world.material(inst, t);
+                    for (std::size_t c = 0; c < 3; ++c) {
                         const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]]
                                                                  : face_normal(mesh, t);
-                        out.vertex[3 * t + c] = evaluate_at(
-                            world, world.material(inst, t), mesh.positions[tri[c]], N);
+                        const Vec3& P = mesh.positions[tri[c]];
+                        out.vertex[3 * t + c] = evaluate_at(world, material, P, N);
+                        out.vertex_back[3 * t + c] = evaluate_at(world, material, P, -N);
                     }
                 });
-                m_evaluations += 3 * std::size_t(n_tri);
+                m_evaluations += 6 * std::size_t(n_tri);
             } else {
                 const std::size_t n_v = mesh.positions.size();
                 out.vertex.resize(n_v);
+                out.vertex_back.resize(n_v);
                 const scene::Material& material = world.material_of_object(inst.object);
                 tbb::parallel_for(std::size_t(0), n_v, [&](std::size_t v) {
                     out.vertex[v] = evaluate_at(world, material, mesh.positions[v], mesh.normals[v]);
+                    out.vertex_back[v] = evaluate_at(world, material, mesh.positions[v], -mesh.normals[v]);
                 });
-                m_evaluations += n_v;
+                m_evaluations += 2 * n_v;
             }
         }
     }
@@ -96,22 +107,24 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshCo
     const Vec3 P = interpolate(mesh.positions[tri[0]], mesh.positions[tri[1]],
                                mesh.positions[tri[2]], b1, b2);
     const Vec3 V = m_world.camera().to_viewer(P);
-    Vec3 N = face_normal(mesh, t);
+    const Vec3 Ng = face_normal(mesh, t);
+    const double side = Ng.dot(V) < 0 ? -1.0 : 1.0;
+    Vec3 N = Ng;
     if (inst.shading != scene::Shading::flat && mesh.has_vertex_normals()) {
         const Vec3 n = interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]],
                                    mesh.normals[tri[2]], b1, b2);
         if (n.norm() > 0 && std::isfinite(n.norm())) N = n.normalized();
     }
-    N = facing_viewer(N, V);
+    N *= side;
     Color I;
     switch (inst.shading) {
         case scene::Shading::flat: I = colours.face[t]; break;
         case scene::Shading::gouraud: {
-            const auto idx = [&](int c) {
-                return colours.per_corner ? 3 * std::size_t(t) + std::size_t(c) : std::size_t(tri[c]);
+            const auto& c = side > 0 ? colours.vertex : colours.vertex_back;
+            const auto idx = [&](std::size_t k) {
+                return colours.per_corner ? 3 * std::size_t(t) + k : std::size_t(tri[k]);
             };
-            I = (1.0 - b1 - b2) * colours.vertex[idx(0)] + b1 * colours.vertex[idx(1)] +
-                b2 * colours.vertex[idx(2)];
+            I = (1.0 - b1 - b2) * c[idx(0)] + b1 * c[idx(1)] + b2 * c[idx(2)];
             break;
         }
         default:

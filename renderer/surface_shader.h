@@ -4,6 +4,13 @@
 /// face (at its centroid, with the face normal), Gouraud at the vertices and
 /// interpolates the colours, Phong interpolates normals and positions and
 /// evaluates per pixel. Analytic shapes are always evaluated per pixel.
+///
+/// Two-sided lighting on meshes follows the side of the triangle that is seen
+/// (as OpenGL's two-sided lighting does): where the eye sees a triangle's back
+/// (Ng·V < 0) its shading normals are negated, whole. The interpolated normal
+/// is not flipped pixel by pixel, so a silhouette triangle whose vertex
+/// normals turn away from the eye keeps a continuous shading (POV-Ray flips
+/// per pixel instead; the difference is confined to silhouette pixels).
 #include <vector>
 
 #include "renderer/world.h"
@@ -38,7 +45,9 @@ public:
 private:
     struct MeshColours {
         std::vector<Color> face;    ///< flat: one per triangle
-        std::vector<Color> vertex;  ///< gouraud: one per vertex, or three per triangle
+        std::vector<Color> vertex;  ///< gouraud: one per vertex, or three per triangle,
+                                    ///< lit from the front (the vertex normal as given)
+        std::vector<Color> vertex_back;  ///< the same lit with the normals negated
         bool per_corner = false;
     };
     PixelSample shade_triangle(const MeshInstance& mesh, const MeshColours& colours,
@@ -51,10 +60,15 @@ private:
     std::size_t m_evaluations = 0;
 };
 
-/// Evaluates the equation at a point with a (not necessarily unit) normal,
-/// flipped to face the viewer. Shared by the shading modes and `auto`.
+/// Evaluates the equation at a point with a normal N (not necessarily unit)
+/// that the caller has oriented; a zero or non-finite N leaves only the
+/// ambient term. Shared by the shading modes and `auto`.
 Color evaluate_at(const World& world, const scene::Material& material, const Vec3& P,
                   const Vec3& N);
+
+/// +1 when the viewer sees the front of triangle `tri` (the side its
+/// counter-clockwise normal points to), −1 when it sees the back.
+double seen_side(const World& world, const scene::TriangleMesh& mesh, std::uint32_t tri);
 
 /// The geometric (face) normal of a triangle, unit; zero for a degenerate one.
 Vec3 face_normal(const scene::TriangleMesh& mesh, std::uint32_t tri);

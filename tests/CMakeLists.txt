@@ -24,7 +24,9 @@ add_executable(renderer_tests
   renderer/illumination_test.cpp
   renderer/raster_test.cpp
   renderer/convergence_test.cpp
+  renderer/output_test.cpp
+  renderer/auto_shading_test.cpp
 )
-target_link_libraries(renderer_tests PRIVATE shadecheck::renderer shadecheck_catch_main
+target_link_libraries(renderer_tests PRIVATE shadecheck::renderer OpenImageIO::OpenImageIO shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(renderer_tests)
