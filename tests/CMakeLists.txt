@@ -30,3 +30,13 @@ add_executable(renderer_tests
 target_link_libraries(renderer_tests PRIVATE shadecheck::renderer OpenImageIO::OpenImageIO shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(renderer_tests)
+
+# The command line, run as a user runs it.
+add_executable(cli_tests cli/cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+add_dependencies(cli_tests shadecheck)
+target_compile_definitions(cli_tests PRIVATE
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(cli_tests)

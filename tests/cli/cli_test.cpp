@@ -1,0 +1,137 @@
+// The shadecheck command from the outside: exit codes, one-line reasons, no
+// partial output files, --help and --version.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int exit_code;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+fs::path scratch() {
+    static const fs::path dir = [] {
+        const fs::path d = fs::temp_directory_path() / ("shadecheck-cli-test-" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        return d;
+    }();
+    return dir;
+}
+
+Result run(const std::string& args) {
+    const fs::path err = scratch() / "stderr.txt";
+    const std::string cmd = std::string("'") + SHADECHECK_BINARY + "' " + args + " 2>'" + err.string() + "'";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    REQUIRE(pipe);
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
+}
+
+std::string scene_path(const std::string& name) { return std::string(SHADECHECK_SCENES) + "/" + name; }
+
+}  // namespace
+
+TEST_CASE("cli: --version prints the version and exits 0") {
+    const Result r = run("--version");
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::StartsWith("shadecheck 0."));
+}
+
+TEST_CASE("cli: --help works for the command and every subcommand") {
+    for (const char* args : {"--help", "render --help", "validate --help"}) {
+        INFO(args);
+        const Result r = run(args);
+        CHECK(r.exit_code == 0);
+        CHECK_THAT(r.out, Catch::Contains("Usage"));
+    }
+    CHECK_THAT(run("render --help").out, Catch::Contains("--shading"));
+}
+
+TEST_CASE("cli: render writes a linear EXR and a PNG and reports method, shading and time") {
+    const fs::path exr = scratch() / "phong.exr", png = scratch() / "phong.png";
+    const Result r = run("render '" + scene_path("phong-m11.json") + "' -o '" + exr.string() + "' --png '" +
+                         png.string() + "' --display log");
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::file_size(exr) > 0);
+    CHECK(fs::file_size(png) > 0);
+    CHECK_THAT(r.out, Catch::Contains("raster") && Catch::Contains(" s -> "));
+}
+
+TEST_CASE("cli: render --shading auto says what it chose for each mesh, and why") {
+    const fs::path exr = scratch() / "teapot.exr";
+    const Result r = run("render '" + scene_path("teapot-phong.json") + "' -o '" + exr.string() + "' --shading auto");
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("objects[0] (teapot): auto -> "));
+}
+
+TEST_CASE("cli: every malformed scene exits non-zero with one line naming its JSON path, and writes nothing") {
+    const fs::path dir = fs::path(SHADECHECK_TEST_DATA) / "malformed";
+    std::ifstream list(dir / "expected.tsv");
+    REQUIRE(list);
+    std::string line;
+    int count = 0;
+    while (std::getline(list, line)) {
+        if (line.empty()) continue;
+        const auto tab = line.find('\t');
+        REQUIRE(tab != std::string::npos);
+        const std::string file = line.substr(0, tab), expected = line.substr(tab + 1);
+        const fs::path out = scratch() / ("malformed-" + file + ".exr");
+        const Result r = run("render '" + (dir / file).string() + "' -o '" + out.string() + "'");
+        INFO(file << ": " << r.err);
+        CHECK(r.exit_code != 0);
+        CHECK(r.exit_code < 64);  // an error, not a crash or an internal failure
+        CHECK_THAT(r.err, Catch::Contains(expected));
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+        CHECK(!fs::exists(out));
+        ++count;
+    }
+    CHECK(count >= 25);
+}
+
+TEST_CASE("cli: a missing scene file and an unwritable output folder are one-line errors with no file left") {
+    Result r = run("render /no/such/scene.json -o '" + (scratch() / "x.exr").string() + "'");
+    CHECK(r.exit_code != 0);
+    CHECK_THAT(r.err, Catch::Contains("/no/such/scene.json"));
+    const fs::path out = scratch() / "missing-folder" / "out.exr";
+    r = run("render '" + scene_path("ambient-only.json") + "' -o '" + out.string() + "'");
+    CHECK(r.exit_code != 0);
+    CHECK_THAT(r.err, Catch::Contains("missing-folder"));
+    CHECK(!fs::exists(out));
+}
+
+TEST_CASE("cli: an unknown option value is refused before any work") {
+    const Result r = run("render '" + scene_path("ambient-only.json") + "' -o x.exr --shading glossy");
+    CHECK(r.exit_code != 0);
+    CHECK_THAT(r.err, Catch::Contains("--shading"));
+}
+
+TEST_CASE("cli: validate renders the built-in suite into the output folder and prints the table") {
+    const fs::path out = scratch() / "report";
+    const Result r = run("validate --out '" + out.string() + "'");
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("classroom") && Catch::Contains("time [s]"));
+    CHECK(fs::exists(out / "native" / "classroom.exr"));
+    CHECK(fs::exists(out / "native" / "classroom.png"));
+    CHECK(fs::exists(out / "summary.txt"));
+}
