@@ -17,23 +17,36 @@ Vec3 centroid(const scene::TriangleMesh& mesh, std::uint32_t tri) {
     return (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
 }
 
+bool usable(const Vec3& n) {
+    const double len = n.norm();
+    return len > 0 && std::isfinite(len);
+}
+
 }  // namespace
 
 Vec3 face_normal(const scene::TriangleMesh& mesh, std::uint32_t tri) {
     const auto& t = mesh.triangles[tri];
     const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]])
                        .cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
-    const double len = n.norm();
-    return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3::Zero();
+    return usable(n) ? Vec3(n.normalized()) : Vec3::Zero();
+}
+
+void evaluate_terms(const World& world, const scene::Material& material, const Vec3& P,
+                    const Vec3& N, Color* out) {
+    const scene::Scene& s = world.scene();
+    out[0] = ambient_term(s.ambient, material);
+    const bool lit = usable(N);
+    const SurfacePoint sp{P, lit ? Vec3(N.normalized()) : N, world.camera().to_viewer(P)};
+    for (std::size_t l = 0; l < s.lights.size(); ++l)
+        out[1 + l] = lit ? direct_term(s.lights[l], material, sp) : Color::Zero();
 }
 
 Color evaluate_at(const World& world, const scene::Material& material, const Vec3& P,
                   const Vec3& N) {
     const Vec3 V = world.camera().to_viewer(P);
-    const double len = N.norm();
     // A zero or non-finite normal cannot be lit; only the ambient term remains.
-    if (!(len > 0) || !std::isfinite(len)) return ambient_term(world.scene().ambient, material);
-    return shade(world.scene(), material, {P, N / len, V});
+    if (!usable(N)) return ambient_term(world.scene().ambient, material);
+    return shade(world.scene(), material, {P, N.normalized(), V});
 }
 
 double seen_side(const World& world, const scene::TriangleMesh& mesh, std::uint32_t tri) {
@@ -42,49 +55,61 @@ double seen_side(const World& world, const scene::TriangleMesh& mesh, std::uint3
     return face_normal(mesh, tri).dot(world.camera().to_viewer(P)) < 0 ? -1.0 : 1.0;
 }
 
-SurfaceShader::SurfaceShader(const World& world) : m_world(world), m_colours(world.meshes().size()) {
-    for (std::size_t k = 0; k < world.meshes().size(); ++k) {
-        const MeshInstance& inst = world.meshes()[k];
-        const scene::TriangleMesh& mesh = inst.mesh;
-        MeshColours& out = m_colours[k];
-        const auto n_tri = std::uint32_t(mesh.triangle_count());
-        if (inst.shading == scene::Shading::flat) {
-            out.face.resize(n_tri);
+SurfaceShader::SurfaceShader(const World& world, const ShadowOracle* shadows)
+    : m_world(world), m_shadows(shadows), m_stride(1 + world.scene().lights.size()) {
+    m_terms.reserve(world.meshes().size());
+    for (const MeshInstance& inst : world.meshes()) m_terms.push_back(precompute(inst));
+}
+
+SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst) const {
+    const scene::TriangleMesh& mesh = inst.mesh;
+    const auto n_tri = std::uint32_t(mesh.triangle_count());
+    const std::size_t S = m_stride;
+    MeshTerms out;
+    if (inst.shading == scene::Shading::flat) {
+        out.front.resize(S * n_tri);
+        tbb::parallel_for(std::uint32_t(0), n_tri, [&](std::uint32_t t) {
+            evaluate_terms(m_world, m_world.material(inst, t), centroid(mesh, t),
+                           seen_side(m_world, mesh, t) * face_normal(mesh, t), &out.front[S * t]);
+        });
+    } else if (inst.shading == scene::Shading::gouraud) {
+        out.per_corner = !mesh.has_vertex_normals() || !mesh.material_ids.empty();
+        const std::size_t n = out.per_corner ? 3 * std::size_t(n_tri) : mesh.positions.size();
+        out.front.resize(S * n);
+        out.back.resize(S * n);
+        if (out.per_corner) {
             tbb::parallel_for(std::uint32_t(0), n_tri, [&](std::uint32_t t) {
-                out.face[t] = evaluate_at(world, world.material(inst, t), centroid(mesh, t),
-                                          seen_side(world, mesh, t) * face_normal(mesh, t));
+                const auto& tri = mesh.triangles[t];
+                const scene::Material& material = m_world.material(inst, t);
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]] : face_normal(mesh, t);
+                    const std::size_t k = S * (3 * std::size_t(t) + c);
+                    evaluate_terms(m_world, material, mesh.positions[tri[c]], N, &out.front[k]);
+                    evaluate_terms(m_world, material, mesh.positions[tri[c]], -N, &out.back[k]);
+                }
             });
-            m_evaluations += n_tri;
-        } else if (inst.shading == scene::Shading::gouraud) {
-            out.per_corner = !mesh.has_vertex_normals() || !mesh.material_ids.empty();
-            if (out.per_corner) {
-                out.vertex.resize(3 * std::size_t(n_tri));
-                out.vertex_back.resize(out.vertex.size());
-                tbb::parallel_for(std::uint32_t(0), n_tri, [&](std::uint32_t t) {
-                    const auto& tri = mesh.triangles[t];
-                    const scene::Material& material = world.material(inst, t);
-                    for (std::size_t c = 0; c < 3; ++c) {
-                        const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]]
-                                                                 : face_normal(mesh, t);
-                        const Vec3& P = mesh.positions[tri[c]];
-                        out.vertex[3 * t + c] = evaluate_at(world, material, P, N);
-                        out.vertex_back[3 * t + c] = evaluate_at(world, material, P, -N);
-                    }
-                });
-                m_evaluations += 6 * std::size_t(n_tri);
-            } else {
-                const std::size_t n_v = mesh.positions.size();
-                out.vertex.resize(n_v);
-                out.vertex_back.resize(n_v);
-                const scene::Material& material = world.material_of_object(inst.object);
-                tbb::parallel_for(std::size_t(0), n_v, [&](std::size_t v) {
-                    out.vertex[v] = evaluate_at(world, material, mesh.positions[v], mesh.normals[v]);
-                    out.vertex_back[v] = evaluate_at(world, material, mesh.positions[v], -mesh.normals[v]);
-                });
-                m_evaluations += 2 * n_v;
-            }
+        } else {
+            const scene::Material& material = m_world.material_of_object(inst.object);
+            tbb::parallel_for(std::size_t(0), n, [&](std::size_t v) {
+                evaluate_terms(m_world, material, mesh.positions[v], mesh.normals[v], &out.front[S * v]);
+                evaluate_terms(m_world, material, mesh.positions[v], -mesh.normals[v], &out.back[S * v]);
+            });
         }
     }
+    return out;
+}
+
+template <class Term>
+Color SurfaceShader::add_lights(Color I, const Vec3& P, const Vec3& Ng, std::uint32_t primitive,
+                                const Term& term) const {
+    const auto& lights = m_world.scene().lights;
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+        const Color direct = term(l);
+        if ((direct == 0).all()) continue;
+        const double S = m_shadows && lights[l].shadows ? m_shadows->visibility(l, P, Ng, primitive) : 1.0;
+        I += S * direct;
+    }
+    return I;
 }
 
 Color SurfaceShader::finish(const Color& I, double depth) const {
@@ -97,50 +122,60 @@ PixelSample SurfaceShader::shade(const SurfaceHit& hit, const Ray& primary) cons
     const PrimitiveRef ref = m_world.resolve(hit.primitive);
     if (ref.sphere) return shade_sphere(*ref.sphere, primary, hit.t);
     const auto k = std::size_t(ref.mesh - m_world.meshes().data());
-    return shade_triangle(*ref.mesh, m_colours[k], ref.triangle, hit.b1, hit.b2);
+    return shade_triangle(*ref.mesh, m_terms[k], ref.triangle, hit.b1, hit.b2);
 }
 
-PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshColours& colours,
+PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTerms& terms,
                                           std::uint32_t t, double b1, double b2) const {
     const scene::TriangleMesh& mesh = inst.mesh;
     const auto& tri = mesh.triangles[t];
-    const Vec3 P = interpolate(mesh.positions[tri[0]], mesh.positions[tri[1]],
-                               mesh.positions[tri[2]], b1, b2);
+    const Vec3 P = interpolate(mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]], b1, b2);
     const Vec3 V = m_world.camera().to_viewer(P);
-    const Vec3 Ng = face_normal(mesh, t);
-    const double side = Ng.dot(V) < 0 ? -1.0 : 1.0;
+    const Vec3 Ng_front = face_normal(mesh, t);
+    const double side = Ng_front.dot(V) < 0 ? -1.0 : 1.0;
+    const Vec3 Ng = side * Ng_front;
     Vec3 N = Ng;
     if (inst.shading != scene::Shading::flat && mesh.has_vertex_normals()) {
-        const Vec3 n = interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]],
-                                   mesh.normals[tri[2]], b1, b2);
-        if (n.norm() > 0 && std::isfinite(n.norm())) N = n.normalized();
+        const Vec3 n = interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]], mesh.normals[tri[2]], b1, b2);
+        if (usable(n)) N = side * n.normalized();
     }
-    N *= side;
+    const std::uint32_t prim = inst.first_primitive + t;
+    const scene::Material& material = m_world.material(inst, t);
+    const std::size_t S = m_stride;
     Color I;
-    switch (inst.shading) {
-        case scene::Shading::flat: I = colours.face[t]; break;
-        case scene::Shading::gouraud: {
-            const auto& c = side > 0 ? colours.vertex : colours.vertex_back;
-            const auto idx = [&](std::size_t k) {
-                return colours.per_corner ? 3 * std::size_t(t) + k : std::size_t(tri[k]);
-            };
-            I = (1.0 - b1 - b2) * c[idx(0)] + b1 * c[idx(1)] + b2 * c[idx(2)];
-            break;
-        }
-        default:
-            I = N.isZero() ? ambient_term(m_world.scene().ambient, m_world.material(inst, t))
-                           : renderer::shade(m_world.scene(), m_world.material(inst, t), {P, N, V});
+    if (inst.shading == scene::Shading::flat) {
+        const Color* f = &terms.front[S * t];
+        I = add_lights(f[0], P, Ng, prim, [&](std::size_t l) { return f[1 + l]; });
+    } else if (inst.shading == scene::Shading::gouraud) {
+        const auto& c = side > 0 ? terms.front : terms.back;
+        const auto at = [&](std::size_t k) {
+            return &c[S * (terms.per_corner ? 3 * std::size_t(t) + k : std::size_t(tri[k]))];
+        };
+        const Color *c0 = at(0), *c1 = at(1), *c2 = at(2);
+        const double b0 = 1.0 - b1 - b2;
+        const auto lerp = [&](std::size_t k) -> Color { return b0 * c0[k] + b1 * c1[k] + b2 * c2[k]; };
+        I = add_lights(lerp(0), P, Ng, prim, [&](std::size_t l) { return lerp(1 + l); });
+    } else {
+        const SurfacePoint sp{P, N, V};
+        const auto& lights = m_world.scene().lights;
+        I = add_lights(ambient_term(m_world.scene().ambient, material), P, Ng, prim,
+                       [&](std::size_t l) -> Color {
+                           return usable(N) ? direct_term(lights[l], material, sp) : Color::Zero();
+                       });
     }
     const double depth = m_world.camera().view_depth(P);
     return {finish(I, depth), depth, N, std::uint32_t(inst.object + 1)};
 }
 
-PixelSample SurfaceShader::shade_sphere(const SphereInstance& sphere, const Ray& primary,
-                                        double t) const {
+PixelSample SurfaceShader::shade_sphere(const SphereInstance& sphere, const Ray& primary, double t) const {
     const Vec3 P = primary.o + t * primary.d;
     const Vec3 V = m_world.camera().to_viewer(P);
     const Vec3 N = facing_viewer(sphere.geometry.normal_at(P), V);
-    const Color I = renderer::shade(m_world.scene(), m_world.material_of_object(sphere.object), {P, N, V});
+    const scene::Material& material = m_world.material_of_object(sphere.object);
+    const SurfacePoint sp{P, N, V};
+    const auto& lights = m_world.scene().lights;
+    const Color I = add_lights(ambient_term(m_world.scene().ambient, material), P, N, sphere.primitive,
+                               [&](std::size_t l) { return direct_term(lights[l], material, sp); });
     const double depth = m_world.camera().view_depth(P);
     return {finish(I, depth), depth, N, std::uint32_t(sphere.object + 1)};
 }

@@ -2,8 +2,13 @@
 /// Turns a visible-surface result into a pixel: the one shading path that the
 /// rasterizer and the ray tracer share. Flat evaluates the equation once per
 /// face (at its centroid, with the face normal), Gouraud at the vertices and
-/// interpolates the colours, Phong interpolates normals and positions and
-/// evaluates per pixel. Analytic shapes are always evaluated per pixel.
+/// interpolates, Phong interpolates normals and positions and evaluates per
+/// pixel. Analytic shapes are always evaluated per pixel.
+///
+/// Shadows: flat and Gouraud keep the ambient term and each light's direct
+/// term apart (per face, per vertex), interpolate each, and take the shadow
+/// term S per pixel: I = ambient + Σ S(P)·direct_l. Without shadows this is
+/// exactly the interpolated total colour.
 ///
 /// Two-sided lighting on meshes follows the side of the triangle that is seen
 /// (as OpenGL's two-sided lighting does): where the eye sees a triangle's back
@@ -13,12 +18,14 @@
 /// per pixel instead; the difference is confined to silhouette pixels).
 #include <vector>
 
+#include "renderer/shadows.h"
 #include "renderer/world.h"
 
 namespace shadecheck::renderer {
 
 /// The surface seen through one pixel center: a triangle with the weights
-/// (b1, b2) of its vertices 1 and 2, or a sphere at ray parameter t.
+/// (b1, b2) of its vertices 1 and 2, or a sphere; t is the ray parameter
+/// (required for spheres).
 struct SurfaceHit {
     std::uint32_t primitive = kNoPrimitive;
     double b1 = 0, b2 = 0;
@@ -26,43 +33,50 @@ struct SurfaceHit {
 };
 
 struct PixelSample {
-    Color rgb = Color::Zero();  ///< linear, depth cue applied
-    double depth = 0;           ///< view-axis depth
-    Vec3 normal = Vec3::Zero(); ///< shading normal, facing the viewer
+    Color rgb = Color::Zero();    ///< linear, depth cue applied
+    double depth = 0;             ///< view-axis depth
+    Vec3 normal = Vec3::Zero();   ///< shading normal, facing the viewer
     std::uint32_t object_id = 0;  ///< object index + 1; 0 is background
 };
 
 class SurfaceShader {
 public:
-    /// Precomputes flat face colours and Gouraud vertex colours (in parallel).
-    explicit SurfaceShader(const World& world);
+    /// Precomputes flat face terms and Gouraud vertex terms (in parallel).
+    /// `shadows` may be null (every light visible).
+    SurfaceShader(const World& world, const ShadowOracle* shadows = nullptr);
     /// `primary` is the pixel's camera ray (used for spheres).
     PixelSample shade(const SurfaceHit& hit, const Ray& primary) const;
 
-    /// Colour evaluations made while precomputing (a cost measure).
-    std::size_t precomputed_evaluations() const { return m_evaluations; }
-
 private:
-    struct MeshColours {
-        std::vector<Color> face;    ///< flat: one per triangle
-        std::vector<Color> vertex;  ///< gouraud: one per vertex, or three per triangle,
-                                    ///< lit from the front (the vertex normal as given)
-        std::vector<Color> vertex_back;  ///< the same lit with the normals negated
+    /// Ambient and per-light direct terms, stride 1 + lights, for faces
+    /// (flat) or vertices / triangle corners (Gouraud), front and back side.
+    struct MeshTerms {
+        std::vector<Color> front, back;
         bool per_corner = false;
     };
-    PixelSample shade_triangle(const MeshInstance& mesh, const MeshColours& colours,
+    MeshTerms precompute(const MeshInstance& inst) const;
+    PixelSample shade_triangle(const MeshInstance& mesh, const MeshTerms& terms,
                                std::uint32_t tri, double b1, double b2) const;
     PixelSample shade_sphere(const SphereInstance& sphere, const Ray& primary, double t) const;
+    /// Σ over lights of S·term(l), S from the oracle for shadowed lights.
+    template <class Term>
+    Color add_lights(Color I, const Vec3& P, const Vec3& Ng, std::uint32_t primitive,
+                     const Term& term) const;
     Color finish(const Color& I, double depth) const;
 
     const World& m_world;
-    std::vector<MeshColours> m_colours;  ///< per World::meshes() entry
-    std::size_t m_evaluations = 0;
+    const ShadowOracle* m_shadows;
+    std::size_t m_stride;
+    std::vector<MeshTerms> m_terms;  ///< per World::meshes() entry
 };
 
-/// Evaluates the equation at a point with a normal N (not necessarily unit)
-/// that the caller has oriented; a zero or non-finite N leaves only the
-/// ambient term. Shared by the shading modes and `auto`.
+/// Writes the ambient term and each light's unshadowed direct term (1 + L
+/// colours) at P with a normal N the caller has oriented; a zero or
+/// non-finite N gives zero direct terms.
+void evaluate_terms(const World& world, const scene::Material& material, const Vec3& P,
+                    const Vec3& N, Color* out);
+
+/// The whole unshadowed equation at P with an oriented normal N.
 Color evaluate_at(const World& world, const scene::Material& material, const Vec3& P,
                   const Vec3& N);
 
