@@ -33,10 +33,15 @@ int run_render(const RenderArgs& a) {
     renderer::write_exr(r, s.name, a.output);
     if (!a.png.empty()) renderer::write_png(r, *renderer::display_from_string(a.display), a.png);
     if (!a.quiet) {
-        for (const auto& c : r.choices)
+        for (const auto& c : r.choices) {
             if (c.requested == scene::Shading::automatic)
                 std::cout << fmt::format("objects[{}] ({}): auto -> {}: {}\n", c.object, c.shape,
                                          scene::to_string(c.used), c.reason);
+            else if (!a.shading.empty() && c.requested != r.shading && c.reason == "requested")
+                std::cout << fmt::format("objects[{}] ({}): keeps its own shading '{}' (--shading "
+                                         "applies to meshes without one)\n",
+                                         c.object, c.shape, scene::to_string(c.used));
+        }
         std::cout << fmt::format("{}: {} {}x{} {} in {:.3f} s -> {}\n", s.name,
                                  scene::to_string(r.method), r.width, r.height,
                                  scene::to_string(r.shading), r.seconds, a.output);

@@ -13,7 +13,7 @@ namespace shadecheck::scene {
 /// unit shading normal per position (used by Gouraud and Phong shading);
 /// empty means faceted (every shading mode uses face normals).
 /// `material_ids`, when not empty, gives a material index per triangle
-/// (OBJ/MTL); empty means the owning object's material.
+/// (OBJ/MTL); empty, or −1 for a triangle, means the owning object's material.
 struct TriangleMesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;

@@ -79,9 +79,13 @@ TEST_CASE("cli: render writes a linear EXR and a PNG and reports method, shading
 
 TEST_CASE("cli: render --shading auto says what it chose for each mesh, and why") {
     const fs::path exr = scratch() / "teapot.exr";
-    const Result r = run("render '" + scene_path("teapot-phong.json") + "' -o '" + exr.string() + "' --shading auto");
+    const std::string scene = std::string(SHADECHECK_TEST_DATA) + "/scenes/teapot_default_shading.json";
+    const Result r = run("render '" + scene + "' -o '" + exr.string() + "' --shading auto");
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::Contains("objects[0] (teapot): auto -> "));
+    // An object's own shading wins over --shading, and the output says so.
+    const Result own = run("render '" + scene_path("teapot-phong.json") + "' -o '" + exr.string() + "' --shading flat");
+    CHECK_THAT(own.out, Catch::Contains("keeps its own shading 'phong'"));
 }
 
 TEST_CASE("cli: every malformed scene exits non-zero with one line naming its JSON path, and writes nothing") {
