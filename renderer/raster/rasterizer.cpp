@@ -89,8 +89,7 @@ void set_up_triangle(const CameraModel& camera, const ClipVolume& volume, const 
     }
 }
 
-std::vector<ScreenTriangle> set_up_all(const World& world) {
-    const CameraModel& camera = world.camera();
+std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& camera) {
     const ClipVolume volume = clip_volume(camera);
     struct Task {
         const MeshInstance* mesh;
@@ -211,7 +210,10 @@ void draw_sphere(const CameraModel& camera, const SphereInstance& s, const int b
 }  // namespace
 
 VisibilityBuffer rasterize(const World& world, RasterStats* stats) {
-    const CameraModel& camera = world.camera();
+    return rasterize(world, world.camera(), stats);
+}
+
+VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats) {
     const int W = camera.width(), H = camera.height();
     VisibilityBuffer vb;
     vb.width = W;
@@ -219,7 +221,7 @@ VisibilityBuffer rasterize(const World& world, RasterStats* stats) {
     vb.hits.assign(std::size_t(W) * std::size_t(H), SurfaceHit{});
     vb.depth.assign(vb.hits.size(), std::numeric_limits<double>::infinity());
 
-    const std::vector<ScreenTriangle> tris = set_up_all(world);
+    const std::vector<ScreenTriangle> tris = set_up_all(world, camera);
     // Bin triangles by band of rows (counting sort keeps submission order).
     const int bands = (H + kBandRows - 1) / kBandRows;
     std::vector<std::uint32_t> offsets(std::size_t(bands) + 1, 0);

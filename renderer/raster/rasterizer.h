@@ -26,6 +26,12 @@ struct RasterStats {
     std::size_t fragments = 0;        ///< pixel centers covered (before the depth test)
 };
 
+/// Rasterizes the world as its scene camera sees it.
 VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr);
+
+/// Rasterizes the world as another camera sees it (for example a light's
+/// shadow-map face); the image size is the camera's.
+VisibilityBuffer rasterize(const World& world, const CameraModel& camera,
+                           RasterStats* stats = nullptr);
 
 }  // namespace shadecheck::renderer::raster
