@@ -7,6 +7,7 @@ add_library(shadecheck_renderer STATIC
   surface_shader.cpp
   raster/clip.cpp
   raster/rasterizer.cpp
+  raster/shadow_map.cpp
   render.cpp
   display.cpp
   image_io.cpp

@@ -26,9 +26,11 @@ add_executable(renderer_tests
   renderer/convergence_test.cpp
   renderer/output_test.cpp
   renderer/auto_shading_test.cpp
+  renderer/shadow_map_test.cpp
 )
 target_link_libraries(renderer_tests PRIVATE shadecheck::renderer OpenImageIO::OpenImageIO shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
+target_compile_definitions(renderer_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(renderer_tests)
 
 # The command line, run as a user runs it.
