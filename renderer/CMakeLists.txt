@@ -8,6 +8,9 @@ add_library(shadecheck_renderer STATIC
   raster/clip.cpp
   raster/rasterizer.cpp
   raster/shadow_map.cpp
+  raytrace/triangle.cpp
+  raytrace/bvh.cpp
+  raytrace/raytracer.cpp
   render.cpp
   display.cpp
   image_io.cpp

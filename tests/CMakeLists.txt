@@ -42,3 +42,14 @@ target_compile_definitions(cli_tests PRIVATE
   SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(cli_tests)
+
+# The ray tracer: its triangle test, the BVH against brute force, primary
+# visibility against the raster.
+add_executable(raytrace_tests
+  renderer/triangle_test.cpp
+  renderer/bvh_test.cpp
+  renderer/raytrace_visibility_test.cpp
+)
+target_link_libraries(raytrace_tests PRIVATE shadecheck::renderer shadecheck_catch_main
+  shadecheck::warnings shadecheck::sanitizers)
+catch_discover_tests(raytrace_tests)
