@@ -1,7 +1,7 @@
 
 # Raster speed: triangles/s and pixels/s on the teapot (issue 2's benchmark).
 add_executable(raster_bench raster_bench.cpp)
-target_link_libraries(raster_bench PRIVATE shadecheck::renderer fmt::fmt shadecheck::warnings)
+target_link_libraries(raster_bench PRIVATE shadecheck::renderer fmt::fmt shadecheck::warnings shadecheck::allocator)
 
 # Ray-tracing speed: BVH build, primary and shadow rays/s, time per ray against triangle count.
 add_executable(raytrace_bench raytrace_bench.cpp)

@@ -4,7 +4,7 @@ add_executable(shadecheck
   validate_command.cpp
 )
 target_link_libraries(shadecheck PRIVATE shadecheck::renderer shadecheck::scene CLI11::CLI11
-  fmt::fmt shadecheck::warnings shadecheck::sanitizers)
+  fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_VERSION="${PROJECT_VERSION}"
   SHADECHECK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -16,6 +16,7 @@ namespace {
 struct RenderArgs {
     std::string scene, output, png, method, shading, shadows, display = "clamp";
     bool quiet = false;
+    renderer::raster::ShadowMapSettings shadow_map;
 };
 
 renderer::RenderOptions to_options(const RenderArgs& a) {
@@ -23,6 +24,7 @@ renderer::RenderOptions to_options(const RenderArgs& a) {
     if (!a.method.empty()) o.method = scene::method_from_string(a.method);
     if (!a.shading.empty()) o.shading = scene::shading_from_string(a.shading);
     if (!a.shadows.empty()) o.shadows = scene::shadow_mode_from_string(a.shadows);
+    o.shadow_map = a.shadow_map;
     return o;
 }
 
@@ -67,6 +69,15 @@ Run add_render_command(CLI::App& app) {
         ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
     cmd->add_option("--shadows", args->shadows, "Shadow method")
         ->check(CLI::IsMember({"ray", "map", "none"}));
+    cmd->add_option("--shadow-map-resolution", args->shadow_map.resolution,
+                    "Texels per side of each shadow map (--shadows map)")
+        ->capture_default_str();
+    cmd->add_option("--shadow-bias", args->shadow_map.bias,
+                    "Slope-scaled shadow-map depth bias, in texels at the receiver")
+        ->capture_default_str();
+    cmd->add_option("--shadow-pcf", args->shadow_map.pcf,
+                    "Percentage-closer filter width in texels (1 = off)")
+        ->capture_default_str();
     cmd->add_option("--display", args->display, "Display transform for --png")
         ->check(CLI::IsMember({"clamp", "normalize", "log"}));
     cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG of the display transform");

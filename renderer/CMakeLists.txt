@@ -11,6 +11,7 @@ add_library(shadecheck_renderer STATIC
   raytrace/triangle.cpp
   raytrace/bvh.cpp
   raytrace/raytracer.cpp
+  raytrace/ray_shadows.cpp
   render.cpp
   display.cpp
   image_io.cpp

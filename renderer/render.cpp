@@ -4,8 +4,13 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <memory>
+#include <optional>
 
 #include "renderer/raster/rasterizer.h"
+#include "renderer/raytrace/bvh.h"
+#include "renderer/raytrace/ray_shadows.h"
+#include "renderer/raytrace/raytracer.h"
 #include "renderer/surface_shader.h"
 #include "scene/error.h"
 
@@ -13,20 +18,15 @@ namespace shadecheck::renderer {
 
 namespace {
 
-std::vector<std::string> shadow_warnings(const scene::Scene& scene, scene::ShadowMode mode) {
-    std::vector<std::string> out;
-    if (mode == scene::ShadowMode::none) return out;
-    for (std::size_t l = 0; l < scene.lights.size(); ++l)
-        if (scene.lights[l].shadows)
-            out.push_back(fmt::format(
-                "lights[{}]: shadows are requested but not implemented yet; rendered unshadowed "
-                "(S = 1)",
-                l));
-    return out;
+bool any_shadowed_light(const scene::Scene& scene) {
+    for (const auto& l : scene.lights)
+        if (l.shadows) return true;
+    return false;
 }
 
-void shade_pixels(const World& world, const raster::VisibilityBuffer& vb, Render& out) {
-    const SurfaceShader shader(world);
+void shade_pixels(const World& world, const raster::VisibilityBuffer& vb,
+                  const ShadowOracle* shadows, Render& out) {
+    const SurfaceShader shader(world, shadows);
     const CameraModel& camera = world.camera();
     tbb::parallel_for(0, out.height, [&](int j) {
         for (int i = 0; i < out.width; ++i) {
@@ -49,12 +49,11 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
     Render out;
     out.method = options.method.value_or(scene.render.method);
     out.shading = options.shading.value_or(scene.render.shading);
-    if (out.method != scene::Method::raster)
-        throw Error(fmt::format("--method {}: not available yet; this build renders with 'raster'",
-                                scene::to_string(out.method)));
+    out.shadows = options.shadows.value_or(scene.render.shadows);
+    if (out.method == scene::Method::raytrace && out.shadows == scene::ShadowMode::map)
+        throw Error("--shadows map: shadow maps are a rasterizer technique; with --method "
+                    "raytrace use --shadows ray or none");
     out.warnings = scene.warnings;
-    for (auto& w : shadow_warnings(scene, options.shadows.value_or(scene.render.shadows)))
-        out.warnings.push_back(std::move(w));
 
     out.width = scene.image.width;
     out.height = scene.image.height;
@@ -66,8 +65,21 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
 
     const World world(scene, out.shading);
     out.choices = world.choices();
-    const raster::VisibilityBuffer vb = raster::rasterize(world);
-    shade_pixels(world, vb, out);
+    out.warnings.insert(out.warnings.end(), world.warnings().begin(), world.warnings().end());
+    const bool shadowed = out.shadows != scene::ShadowMode::none && any_shadowed_light(scene);
+    // The BVH serves the ray tracer and shadow rays from either method.
+    std::optional<raytrace::Bvh> bvh;
+    if (out.method == scene::Method::raytrace || (shadowed && out.shadows == scene::ShadowMode::ray))
+        bvh.emplace(world);
+    std::unique_ptr<ShadowOracle> shadows;
+    if (shadowed && out.shadows == scene::ShadowMode::ray)
+        shadows = std::make_unique<raytrace::RayShadows>(world, *bvh);
+    if (shadowed && out.shadows == scene::ShadowMode::map)
+        shadows = std::make_unique<raster::ShadowMaps>(world, options.shadow_map);
+    const raster::VisibilityBuffer vb = out.method == scene::Method::raytrace
+                                            ? raytrace::trace_primary(world, *bvh)
+                                            : raster::rasterize(world);
+    shade_pixels(world, vb, shadows.get(), out);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
 }

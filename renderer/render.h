@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/raster/shadow_map.h"
 #include "renderer/world.h"
 #include "scene/scene.h"
 
@@ -14,6 +15,7 @@ struct RenderOptions {
     std::optional<scene::Method> method;
     std::optional<scene::Shading> shading;
     std::optional<scene::ShadowMode> shadows;
+    raster::ShadowMapSettings shadow_map;  ///< for --shadows map
 };
 
 /// A finished render: linear RGB and AOVs, row-major with row 0 at the top.
@@ -25,6 +27,7 @@ struct Render {
     std::vector<float> object_id;  ///< object index + 1; 0 for background
     scene::Method method = scene::Method::raster;
     scene::Shading shading = scene::Shading::phong;  ///< the mode requested
+    scene::ShadowMode shadows = scene::ShadowMode::ray;
     std::vector<ShadingChoice> choices;              ///< what each object used, and why
     std::vector<std::string> warnings;
     double seconds = 0;  ///< wall time of the render (set-up, visibility, shading)

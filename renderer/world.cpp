@@ -1,11 +1,56 @@
 #include "renderer/world.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 
 #include "renderer/shading_choice.h"
 #include "scene/error.h"
 
 namespace shadecheck::renderer {
+
+namespace {
+
+bool usable(const Vec3& n) {
+    const double len = n.norm();
+    return len > 0 && std::isfinite(len);
+}
+
+/// Replaces zero or non-finite vertex normals by the area-weighted mean of the
+/// adjacent face normals; counts what it repaired and what cannot be drawn.
+void repair(scene::TriangleMesh& mesh, const std::string& label, std::vector<std::string>& warnings) {
+    std::size_t non_finite = 0, zero_area = 0, normals = 0;
+    std::vector<Vec3> face_sum;
+    const bool check_normals = mesh.has_vertex_normals();
+    if (check_normals) face_sum.assign(mesh.positions.size(), Vec3::Zero());
+    for (const auto& t : mesh.triangles) {
+        const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+        if (!a.allFinite() || !b.allFinite() || !c.allFinite()) {
+            ++non_finite;
+            continue;
+        }
+        const Vec3 n = (b - a).cross(c - a);  // length = twice the area
+        if (!usable(n)) ++zero_area;
+        if (check_normals && usable(n))
+            for (auto v : t) face_sum[v] += n;
+    }
+    for (std::size_t v = 0; check_normals && v < mesh.normals.size(); ++v) {
+        if (usable(mesh.normals[v])) continue;
+        ++normals;
+        mesh.normals[v] = usable(face_sum[v]) ? Vec3(face_sum[v].normalized()) : Vec3::UnitY();
+    }
+    if (non_finite)
+        warnings.push_back(fmt::format("{}: {} triangles with non-finite vertices are not drawn", label, non_finite));
+    if (zero_area)
+        warnings.push_back(fmt::format("{}: {} zero-area triangles cover no pixel and cast no shadow", label, zero_area));
+    if (normals)
+        warnings.push_back(fmt::format("{}: {} zero or non-finite vertex normals replaced by the "
+                                       "area-weighted mean of the adjacent face normals",
+                                       label, normals));
+}
+
+}  // namespace
 
 World::World(const scene::Scene& scene, scene::Shading shading)
     : m_scene(scene), m_camera(scene.camera, scene.image.width, scene.image.height) {
@@ -25,6 +70,7 @@ World::World(const scene::Scene& scene, scene::Shading shading)
         instance.mesh = scene::transformed(object.mesh, object.world_from_object);
         instance.first_primitive = std::uint32_t(triangles);
         instance.analytic = scene::is_analytic(object.shape);
+        repair(instance.mesh, fmt::format("objects[{}] ({})", i, scene::shape_name(object.shape)), m_warnings);
         triangles += instance.mesh.triangle_count();
         m_meshes.push_back(std::move(instance));
     }

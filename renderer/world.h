@@ -55,6 +55,9 @@ public:
     const std::vector<MeshInstance>& meshes() const { return m_meshes; }
     const std::vector<SphereInstance>& spheres() const { return m_spheres; }
     const std::vector<ShadingChoice>& choices() const { return m_choices; }
+    /// Input that was repaired or left out, one line each (zero or non-finite
+    /// vertex normals, non-finite vertices, zero-area triangles).
+    const std::vector<std::string>& warnings() const { return m_warnings; }
     std::uint32_t triangle_count() const { return m_triangle_count; }
     std::uint32_t primitive_count() const { return m_triangle_count + std::uint32_t(m_spheres.size()); }
 
@@ -69,6 +72,7 @@ private:
     std::vector<MeshInstance> m_meshes;
     std::vector<SphereInstance> m_spheres;
     std::vector<ShadingChoice> m_choices;
+    std::vector<std::string> m_warnings;
     std::uint32_t m_triangle_count = 0;
 };
 

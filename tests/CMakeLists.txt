@@ -27,9 +27,12 @@ add_executable(renderer_tests
   renderer/output_test.cpp
   renderer/auto_shading_test.cpp
   renderer/shadow_map_test.cpp
+  renderer/shadow_test.cpp
+  renderer/methods_agree_test.cpp
+  renderer/robustness_test.cpp
 )
 target_link_libraries(renderer_tests PRIVATE shadecheck::renderer OpenImageIO::OpenImageIO shadecheck_catch_main
-  shadecheck::warnings shadecheck::sanitizers)
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(renderer_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(renderer_tests)
 

@@ -156,7 +156,7 @@ std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, 
                 if (z < vb.depth[p] && z > 0) {
                     vb.depth[p] = z;
                     const double w = orthographic ? 1.0 : z;
-                    vb.hits[p] = {t.primitive, q[0] * w, q[1] * w, 0};
+                    if (!vb.hits.empty()) vb.hits[p] = {t.primitive, q[0] * w, q[1] * w, 0};
                 }
             }
             for (int k = 0; k < 3; ++k) E[k] += A[k] * kSubpixel;
@@ -201,7 +201,7 @@ void draw_sphere(const CameraModel& camera, const SphereInstance& s, const int b
             const std::size_t p = std::size_t(j) * std::size_t(vb.width) + std::size_t(i);
             if (z < vb.depth[p]) {
                 vb.depth[p] = z;
-                vb.hits[p] = {s.primitive, 0, 0, *t};
+                if (!vb.hits.empty()) vb.hits[p] = {s.primitive, 0, 0, *t};
             }
         }
     }
@@ -213,13 +213,15 @@ VisibilityBuffer rasterize(const World& world, RasterStats* stats) {
     return rasterize(world, world.camera(), stats);
 }
 
-VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats) {
+VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats,
+                           bool depth_only) {
     const int W = camera.width(), H = camera.height();
     VisibilityBuffer vb;
     vb.width = W;
     vb.height = H;
-    vb.hits.assign(std::size_t(W) * std::size_t(H), SurfaceHit{});
-    vb.depth.assign(vb.hits.size(), std::numeric_limits<double>::infinity());
+    const std::size_t pixels = std::size_t(W) * std::size_t(H);
+    if (!depth_only) vb.hits.assign(pixels, SurfaceHit{});
+    vb.depth.assign(pixels, std::numeric_limits<double>::infinity());
 
     const std::vector<ScreenTriangle> tris = set_up_all(world, camera);
     // Bin triangles by band of rows (counting sort keeps submission order).

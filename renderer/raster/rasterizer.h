@@ -16,7 +16,7 @@ namespace shadecheck::renderer::raster {
 
 struct VisibilityBuffer {
     int width = 0, height = 0;
-    std::vector<SurfaceHit> hits;  ///< row-major, row 0 at the top
+    std::vector<SurfaceHit> hits;  ///< row-major, row 0 at the top (empty when depth only)
     std::vector<double> depth;     ///< view depth of the nearest surface, +∞ where none
 };
 
@@ -30,8 +30,10 @@ struct RasterStats {
 VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr);
 
 /// Rasterizes the world as another camera sees it (for example a light's
-/// shadow-map face); the image size is the camera's.
+/// shadow-map face); the image size is the camera's. With `depth_only` the
+/// buffer's `hits` stay empty and only `depth` is kept (8 bytes per pixel
+/// instead of 40: what a shadow map needs).
 VisibilityBuffer rasterize(const World& world, const CameraModel& camera,
-                           RasterStats* stats = nullptr);
+                           RasterStats* stats = nullptr, bool depth_only = false);
 
 }  // namespace shadecheck::renderer::raster

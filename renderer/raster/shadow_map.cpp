@@ -155,16 +155,16 @@ void ShadowMaps::render_faces(const World& world, int resolution, std::vector<Li
     std::vector<Face*> faces;
     for (LightMaps& maps : lights)
         for (Face& face : maps.faces) faces.push_back(&face);
-    // rasterize() holds a SurfaceHit and a double per texel until it returns;
+    // A depth-only rasterize() holds a double per texel until it returns;
     // build as many faces at once as fit the budget (each is parallel inside).
     const std::size_t texels = std::size_t(resolution) * std::size_t(resolution);
-    const std::size_t per_face = texels * (sizeof(SurfaceHit) + sizeof(double) + sizeof(float));
+    const std::size_t per_face = texels * (sizeof(double) + sizeof(float));
     const std::size_t batch = std::max<std::size_t>(1, kBufferBudget / per_face);
     for (std::size_t begin = 0; begin < faces.size(); begin += batch) {
         const std::size_t end = std::min(faces.size(), begin + batch);
         tbb::parallel_for(begin, end, [&](std::size_t k) {
             Face& face = *faces[k];
-            const VisibilityBuffer vb = rasterize(world, face.camera);
+            const VisibilityBuffer vb = rasterize(world, face.camera, nullptr, /*depth_only=*/true);
             face.depth.resize(vb.depth.size());
             std::transform(vb.depth.begin(), vb.depth.end(), face.depth.begin(),
                            [](double z) { return float(z); });  // +∞ stays +∞
