@@ -35,7 +35,6 @@ include(cmake/warnings.cmake)
 
 add_subdirectory(scene)
 add_subdirectory(renderer)
-add_subdirectory(compare)
 add_subdirectory(cli)
 
 if(SHADECHECK_TESTS)

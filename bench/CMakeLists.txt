@@ -6,7 +6,3 @@ target_link_libraries(raster_bench PRIVATE shadecheck::renderer fmt::fmt shadech
 # Ray-tracing speed: BVH build, primary and shadow rays/s, time per ray against triangle count.
 add_executable(raytrace_bench raytrace_bench.cpp)
 target_link_libraries(raytrace_bench PRIVATE shadecheck::renderer fmt::fmt shadecheck::warnings)
-
-# Comparison speed: a 2048x2048 EXR pair through every metric (issue 6's benchmark).
-add_executable(compare_bench compare_bench.cpp)
-target_link_libraries(compare_bench PRIVATE shadecheck::compare OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings)

@@ -2,9 +2,8 @@ add_executable(shadecheck
   main.cpp
   render_command.cpp
   validate_command.cpp
-  compare_command.cpp
 )
-target_link_libraries(shadecheck PRIVATE shadecheck::renderer shadecheck::scene shadecheck::compare CLI11::CLI11
+target_link_libraries(shadecheck PRIVATE shadecheck::renderer shadecheck::scene CLI11::CLI11
   fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_VERSION="${PROJECT_VERSION}"

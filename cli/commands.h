@@ -11,7 +11,6 @@ using Run = std::function<int()>;
 
 Run add_render_command(CLI::App& app);
 Run add_validate_command(CLI::App& app);
-Run add_compare_command(CLI::App& app);
 
 /// Prints one line to stderr for each warning, prefixed "warning: ".
 void print_warnings(const std::vector<std::string>& warnings);

@@ -18,7 +18,6 @@ int main(int argc, char** argv) {
     };
     add(shadecheck::cli::add_render_command);
     add(shadecheck::cli::add_validate_command);
-    add(shadecheck::cli::add_compare_command);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
