@@ -35,6 +35,8 @@ include(cmake/warnings.cmake)
 
 add_subdirectory(scene)
 add_subdirectory(renderer)
+add_subdirectory(exporters)
+add_subdirectory(reference)
 add_subdirectory(cli)
 
 if(SHADECHECK_TESTS)

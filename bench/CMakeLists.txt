@@ -6,3 +6,9 @@ target_link_libraries(raster_bench PRIVATE shadecheck::renderer fmt::fmt shadech
 # Ray-tracing speed: BVH build, primary and shadow rays/s, time per ray against triangle count.
 add_executable(raytrace_bench raytrace_bench.cpp)
 target_link_libraries(raytrace_bench PRIVATE shadecheck::renderer fmt::fmt shadecheck::warnings)
+
+# POV-Ray against native raster and raytrace: render-only and whole-process times, ratios (issue 4).
+add_executable(povray_bench povray_bench.cpp)
+target_link_libraries(povray_bench PRIVATE shadecheck::reference shadecheck::renderer TBB::tbb
+  fmt::fmt shadecheck::warnings)
+target_compile_definitions(povray_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")

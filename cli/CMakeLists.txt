@@ -2,8 +2,11 @@ add_executable(shadecheck
   main.cpp
   render_command.cpp
   validate_command.cpp
+  export_command.cpp
+  reference_command.cpp
 )
-target_link_libraries(shadecheck PRIVATE shadecheck::renderer shadecheck::scene CLI11::CLI11
+target_link_libraries(shadecheck PRIVATE shadecheck::reference shadecheck::exporters
+  shadecheck::renderer shadecheck::scene CLI11::CLI11
   fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_VERSION="${PROJECT_VERSION}"

@@ -11,6 +11,8 @@ using Run = std::function<int()>;
 
 Run add_render_command(CLI::App& app);
 Run add_validate_command(CLI::App& app);
+Run add_export_command(CLI::App&);
+Run add_reference_command(CLI::App&);
 
 /// Prints one line to stderr for each warning, prefixed "warning: ".
 void print_warnings(const std::vector<std::string>& warnings);

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
     };
     add(shadecheck::cli::add_render_command);
     add(shadecheck::cli::add_validate_command);
+    add(shadecheck::cli::add_export_command);
+    add(shadecheck::cli::add_reference_command);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

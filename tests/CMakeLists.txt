@@ -56,3 +56,38 @@ add_executable(raytrace_tests
 target_link_libraries(raytrace_tests PRIVATE shadecheck::renderer shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(raytrace_tests)
+
+# The POV-Ray exporter: SDL text, the fade mapping, fidelity tables (no POV-Ray needed).
+add_executable(exporters_tests
+  exporters/sdl_test.cpp
+  exporters/fade_test.cpp
+  exporters/exporter_test.cpp
+)
+target_link_libraries(exporters_tests PRIVATE shadecheck::exporters shadecheck::scene
+  shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+target_compile_definitions(exporters_tests PRIVATE
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(exporters_tests)
+
+# POV-Ray as a reference: real renders, so POV-Ray must be installed. A test
+# that cannot find it fails, unless SHADECHECK_ALLOW_SKIP=1: then it exits 77
+# and ctest reports it as skipped.
+add_executable(reference_tests
+  reference/povray_support.cpp
+  reference/builtin_scenes_test.cpp
+  reference/facts_test.cpp
+  reference/precision_test.cpp
+  reference/shadows_test.cpp
+  reference/hostile_test.cpp
+  reference/runner_test.cpp
+  reference/cli_povray_test.cpp
+)
+target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
+  shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+add_dependencies(reference_tests shadecheck)
+target_compile_definitions(reference_tests PRIVATE
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(reference_tests PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,0 +1,75 @@
+// shadecheck export povray SCENE -o DIR [--shading] [--shadows] [-q]
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli/commands.h"
+#include "exporters/povray/exporter.h"
+#include "scene/error.h"
+#include "scene/loader.h"
+
+namespace shadecheck::cli {
+
+namespace {
+
+struct ExportArgs {
+    std::string scene, out, shading, shadows;
+    bool quiet = false;
+};
+
+exporters::povray::ExportOptions export_options(const std::string& shading,
+                                                const std::string& shadows) {
+    exporters::povray::ExportOptions o;
+    if (!shading.empty()) o.shading = scene::shading_from_string(shading);
+    if (!shadows.empty()) o.shadows = scene::shadow_mode_from_string(shadows);
+    return o;
+}
+
+/// Every row that is not exact, one line each.
+void print_fidelity(const exporters::FidelityTable& t) {
+    for (const exporters::FidelityEntry& e : t.entries) {
+        if (e.status == exporters::Fidelity::exact) continue;
+        std::cout << fmt::format("  {} {}{}: {}{}\n", exporters::to_string(e.status), e.feature,
+                                 e.subject.empty() ? "" : " (" + e.subject + ")", e.why,
+                                 e.bound ? fmt::format(" [bound {:.3g} {}]", e.bound->value,
+                                                       exporters::to_string(e.bound->kind))
+                                         : "");
+    }
+}
+
+int run_export_povray(const ExportArgs& a) {
+    const scene::Scene s = scene::load_scene(a.scene);
+    print_warnings(s.warnings);
+    const auto e = exporters::povray::export_scene(s, export_options(a.shading, a.shadows));
+    const auto files = exporters::povray::write_export(e, a.out);
+    if (!a.quiet) {
+        std::cout << fmt::format("{}: POV-Ray fidelity {}; {} pass(es) -> {}, {}, {}\n", s.name,
+                                 exporters::to_string(e.fidelity.overall()), e.passes.size(),
+                                 files.pov.string(), files.ini.string(), files.fidelity.string());
+        print_fidelity(e.fidelity);
+    }
+    return 0;
+}
+
+}  // namespace
+
+Run add_export_command(CLI::App& app) {
+    auto args = std::make_shared<ExportArgs>();
+    CLI::App* cmd = app.add_subcommand("export", "Export a scene to another renderer's input");
+    cmd->require_subcommand(1);
+    CLI::App* pov = cmd->add_subcommand(
+        "povray", "Write NAME.pov, NAME.ini and NAME.fidelity.json for POV-Ray 3.7");
+    pov->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    pov->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
+    pov->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
+    pov->add_option("--shadows", args->shadows, "Shadows (none: no object casts any)")
+        ->check(CLI::IsMember({"ray", "map", "none"}));
+    pov->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
+    return [args, pov] {
+        if (pov->parsed()) return run_export_povray(*args);
+        return 0;
+    };
+}
+
+}  // namespace shadecheck::cli

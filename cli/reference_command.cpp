@@ -1,0 +1,96 @@
+// shadecheck reference povray SCENE -o OUT.exr [--povray PATH] [--timeout S]
+//   [--threads N] [--precision png16|half] [--exposure K] [--shading] [--shadows]
+//   [--keep-scratch] [-q]
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli/commands.h"
+#include "exporters/povray/exporter.h"
+#include "reference/povray.h"
+#include "scene/error.h"
+#include "scene/loader.h"
+
+namespace shadecheck::cli {
+
+namespace {
+
+exporters::povray::ExportOptions export_options(const std::string& shading,
+                                                const std::string& shadows) {
+    exporters::povray::ExportOptions o;
+    if (!shading.empty()) o.shading = scene::shading_from_string(shading);
+    if (!shadows.empty()) o.shadows = scene::shadow_mode_from_string(shadows);
+    return o;
+}
+
+struct ReferenceArgs {
+    std::string scene, output, povray, shading, shadows, precision = "png16";
+    double timeout = 600;
+    int threads = 0;
+    double exposure = 0;
+    bool keep = false, quiet = false;
+};
+
+reference::PovrayOptions povray_options(const ReferenceArgs& a) {
+    reference::PovrayOptions o;
+    o.povray = a.povray;
+    o.timeout_seconds = a.timeout;
+    o.threads = a.threads;
+    o.precision = a.precision == "half" ? reference::Precision::half : reference::Precision::png16;
+    if (a.exposure > 0) o.exposure = a.exposure;
+    o.keep_scratch = a.keep;
+    return o;
+}
+
+int run_reference_povray(const ReferenceArgs& a) {
+    const scene::Scene s = scene::load_scene(a.scene);
+    print_warnings(s.warnings);
+    const auto e = exporters::povray::export_scene(s, export_options(a.shading, a.shadows));
+    const reference::PovrayResult r = reference::render_povray(e, povray_options(a));
+    reference::write_povray_result(r, s.name, a.output);
+    if (!a.quiet)
+        std::cout << fmt::format(
+            "{}: POV-Ray {} {}x{}, {} pass(es), fidelity {}, precision {:.3g} {}; {:.3f} s "
+            "({} process(es), POV-Ray trace time {:.3f} s) -> {}\n",
+            s.name, r.version, e.width, e.height, e.passes.size(),
+            exporters::to_string(r.fidelity.overall()), r.precision_bound,
+            r.precision_relative ? "relative" : "absolute", r.seconds(), r.runs.size(),
+            r.trace_seconds(), a.output);
+    return 0;
+}
+
+}  // namespace
+
+Run add_reference_command(CLI::App& app) {
+    auto args = std::make_shared<ReferenceArgs>();
+    CLI::App* cmd = app.add_subcommand("reference", "Render a scene with a reference renderer");
+    cmd->require_subcommand(1);
+    CLI::App* pov = cmd->add_subcommand(
+        "povray", "Export to POV-Ray 3.7, render it in a sandbox, write linear float OpenEXR");
+    pov->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    pov->add_option("-o,--output", args->output, "Output OpenEXR (32-bit float, linear RGB)")
+        ->required();
+    pov->add_option("--povray", args->povray, "POV-Ray executable (default: povray on PATH)");
+    pov->add_option("--timeout", args->timeout, "Seconds allowed per POV-Ray process")
+        ->check(CLI::PositiveNumber);
+    pov->add_option("--threads", args->threads, "POV-Ray render threads (0: all)")
+        ->check(CLI::NonNegativeNumber);
+    pov->add_option("--precision", args->precision,
+                    "png16: exposure-scaled 16-bit PNG (default); half: half-float OpenEXR")
+        ->check(CLI::IsMember({"png16", "half"}));
+    pov->add_option("--exposure", args->exposure,
+                    "png16: a known upper bound of the image (skips the exposure probe)")
+        ->check(CLI::PositiveNumber);
+    pov->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
+    pov->add_option("--shadows", args->shadows, "Shadows (none: no object casts any)")
+        ->check(CLI::IsMember({"ray", "map", "none"}));
+    pov->add_flag("--keep-scratch", args->keep, "Keep POV-Ray's scratch folder (for debugging)");
+    pov->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
+    return [args, pov] {
+        if (pov->parsed()) return run_reference_povray(*args);
+        return 0;
+    };
+}
+
+}  // namespace shadecheck::cli

@@ -1,0 +1,11 @@
+# References: running other renderers safely and reading their images back.
+add_library(shadecheck_reference STATIC
+  process.cpp
+  sandbox.cpp
+  linear_image.cpp
+  povray.cpp
+)
+add_library(shadecheck::reference ALIAS shadecheck_reference)
+target_link_libraries(shadecheck_reference
+  PUBLIC shadecheck::exporters shadecheck::scene
+  PRIVATE OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings shadecheck::sanitizers)

@@ -1,0 +1,287 @@
+#include "reference/povray.h"
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "exporters/povray/vocabulary.h"
+#include "reference/process.h"
+#include "reference/sandbox.h"
+#include "scene/atomic_write.h"
+#include "scene/error.h"
+
+namespace shadecheck::reference {
+
+namespace fs = std::filesystem;
+using exporters::povray::Export;
+
+namespace {
+
+constexpr const char* kMissing =
+    "install POV-Ray 3.7 (Debian/Ubuntu: apt-get install povray) or pass --povray PATH";
+
+fs::path search_path(const std::string& program) {
+    const char* path = std::getenv("PATH");
+    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+    std::size_t start = 0;
+    while (start <= dirs.size()) {
+        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / program;
+        if (end > start && access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate))
+            return fs::absolute(candidate);
+        start = end + 1;
+    }
+    return {};
+}
+
+/// The seconds in POV-Ray's "  Trace Time:  0 hours  0 minutes  1 seconds (1.234 seconds)".
+double stat_seconds(const std::string& log, const std::string& label) {
+    const std::regex re(label + R"(:[^(\n]*\(([0-9.]+) seconds\))");
+    double total = 0;
+    for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator();
+         ++it)
+        total += std::stod((*it)[1].str());
+    return total;
+}
+
+std::string version_of(const fs::path& exe, const PovrayOptions& options) {
+    Sandbox sb(options.scratch_parent);
+    const ProcessResult r = run_process({{exe.string(), "--version"},
+                                         sb.environment(),
+                                         sb.work(),
+                                         sb.out() / "version.out",
+                                         sb.out() / "version.err",
+                                         30});
+    const std::string text = r.out + "\n" + r.err;
+    std::smatch m;
+    if (r.exit_code != 0 ||
+        !std::regex_search(text, m, std::regex(R"(POV-Ray ([0-9]+\.[0-9]+)([0-9.]*[A-Za-z.]*))")))
+        throw Error(
+            fmt::format("{}: expected POV-Ray to report its version with --version, got "
+                        "exit code {}: {}",
+                        exe.string(), r.exit_code, last_lines(text, 3)));
+    if (m[1].str() != "3.7")
+        throw Error(
+            fmt::format("{}: expected POV-Ray 3.7 (the version whose behaviour the exporter "
+                        "matches), found {}{}; {}",
+                        exe.string(), m[1].str(), m[2].str(), kMissing));
+    return m[1].str() + m[2].str();
+}
+
+/// POV-Ray 3.7.0.10 does not enforce povray.conf's file I/O restrictions
+/// (docs/povray.md, "Security"), so only SDL in the exporter's closed
+/// vocabulary is run: no strings, no file directives, no photons.
+void check_sdl(const std::string& pov, const std::string& name) {
+    if (const auto bad = exporters::povray::foreign_token(pov))
+        throw Error(
+            fmt::format("POV-Ray scene '{}': {}: expected only the SDL vocabulary the "
+                        "exporter writes; refusing to run it (POV-Ray 3.7.0.10 does not "
+                        "enforce its file I/O restrictions)",
+                        name, *bad));
+}
+
+/// k rounded up to 6 significant digits and read back, so that POV-Ray and
+/// this code use the very same double.
+double exposure_for(double image_max) {
+    if (!(image_max > 0)) return 1.0;
+    const double k = image_max * (1.0 + std::ldexp(1.0, -9));  // ≥ the true max (half: 2^-11)
+    const double unit = std::pow(10.0, std::floor(std::log10(k)) - 5);
+    return std::stod(fmt::format("{:.6e}", std::ceil(k / unit) * unit));
+}
+
+struct RunSpec {
+    int pass = 0;
+    double exposure = 1;
+    bool probe = false;  ///< half-float OpenEXR (also the `half` precision)
+};
+
+}  // namespace
+
+double PovrayResult::seconds() const {
+    double s = 0;
+    for (const PovrayRun& r : runs) s += r.seconds;
+    return s;
+}
+
+double PovrayResult::trace_seconds() const {
+    double s = 0;
+    for (const PovrayRun& r : runs) s += r.trace_seconds;
+    return s;
+}
+
+PovrayInstall find_povray(const PovrayOptions& options) {
+    PovrayInstall install;
+    if (!options.povray.empty()) {
+        install.executable = fs::absolute(options.povray);
+        if (access(install.executable.c_str(), X_OK) != 0 ||
+            !fs::is_regular_file(install.executable))
+            throw Error(fmt::format("--povray {}: expected an executable file, found none; {}",
+                                    options.povray.string(), kMissing));
+    } else {
+        install.executable = search_path("povray");
+        if (install.executable.empty())
+            throw Error(fmt::format("povray: not found on PATH; {}", kMissing));
+    }
+    install.version = version_of(install.executable, options);
+    return install;
+}
+
+namespace {
+
+LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Export& e,
+                     const PovrayOptions& options, const RunSpec& spec, PovrayRun& record) {
+    const std::string stem = fmt::format("pass{}{}", spec.pass, spec.probe ? "-probe" : "");
+    const fs::path image = sb.out() / (stem + (spec.probe ? ".exr" : ".png"));
+    const int threads = options.threads > 0
+                            ? options.threads
+                            : int(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::string> argv = {install.executable.string(),
+                                     "+I" + (sb.in() / "scene.pov").string(),
+                                     "+O" + image.string(),
+                                     fmt::format("+WT{}", threads),
+                                     fmt::format("Declare=SC_Pass={}", spec.pass),
+                                     fmt::format("Declare=SC_Exposure={:.6e}", spec.exposure)};
+    for (const std::string& s : exporters::povray::render_settings(e, spec.probe ? "E" : "N"))
+        argv.push_back(s);
+    const ProcessResult r =
+        run_process({argv, sb.environment(), sb.work(), sb.out() / (stem + ".out"),
+                     sb.out() / (stem + ".log"), options.timeout_seconds});
+    const std::string log = r.err + "\n" + r.out;
+    const std::string what =
+        fmt::format("POV-Ray {} rendering scene '{}' (pass {}{})", install.version, e.name,
+                    spec.pass, spec.probe ? ", exposure probe" : "");
+    if (r.timed_out)
+        throw Error(fmt::format("{}: timed out after {} s and was stopped; last output: {}", what,
+                                options.timeout_seconds, last_lines(log, 6)));
+    if (r.exit_code != 0 || !fs::exists(image))
+        throw Error(fmt::format("{}: failed ({}); last output: {}", what,
+                                r.signal ? fmt::format("signal {}", r.signal)
+                                         : fmt::format("exit code {}", r.exit_code),
+                                last_lines(log, 6)));
+    record = {spec.pass,
+              spec.probe,
+              spec.exposure,
+              r.seconds,
+              stat_seconds(log, "Parse Time"),
+              stat_seconds(log, "Trace Time")};
+    LinearImage img = read_linear_rgb(image);
+    if (img.width != e.width || img.height != e.height)
+        throw Error(fmt::format("{}: expected a {}x{} image, got {}x{}", what, e.width, e.height,
+                                img.width, img.height));
+    return img;
+}
+
+/// One pass at the chosen precision; returns it in scene units and the
+/// precision bound it contributes (absolute for png16, relative for half).
+LinearImage render_pass(const PovrayInstall& install, const Sandbox& sb, const Export& e,
+                        const PovrayOptions& options, int pass, PovrayResult& result,
+                        double& bound) {
+    PovrayRun rec;
+    if (options.precision == Precision::half) {
+        LinearImage img = run_once(install, sb, e, options, {pass, 1.0, true}, rec);
+        rec.probe = false;  // the half-float render is the result itself
+        result.runs.push_back(rec);
+        bound = std::ldexp(1.0, -11);
+        return img;
+    }
+    double k = options.exposure.value_or(0);
+    if (!options.exposure) {
+        const LinearImage probe = run_once(install, sb, e, options, {pass, 1.0, true}, rec);
+        result.runs.push_back(rec);
+        k = exposure_for(probe.max_value());
+    }
+    for (int attempt = 0;; ++attempt) {
+        LinearImage img = run_once(install, sb, e, options, {pass, k, false}, rec);
+        result.runs.push_back(rec);
+        // A channel at 65535 may have been clipped: retry brighter-safe.
+        if (img.max_value() >= 1.0f && attempt < 3) {
+            k = exposure_for(2 * k);
+            continue;
+        }
+        for (float& v : img.rgb) v = float(double(v) * k);
+        bound = k * 0.5 / 65535.0;
+        return img;
+    }
+}
+
+exporters::FidelityEntry precision_entry(const PovrayOptions& options, const PovrayResult& r) {
+    if (options.precision == Precision::half)
+        return {"output.precision", "", exporters::Fidelity::exact,
+                "POV-Ray's OpenEXR output is half float: relative error <= 2^-11",
+                exporters::Bound{r.precision_bound, exporters::BoundKind::relative}};
+    std::string ks;
+    for (const PovrayRun& run : r.runs)
+        if (!run.probe) ks += (ks.empty() ? "" : ", ") + fmt::format("{:.6g}", run.exposure);
+    return {
+        "output.precision", "", exporters::Fidelity::exact,
+        fmt::format("16-bit linear PNG with every light, Ia, background and I_dc divided by "
+                    "k = {} (a half-float probe's maximum x (1+2^-9), or given), multiplied back "
+                    "on reading: absolute error <= sum of k/131070",
+                    ks),
+        exporters::Bound{r.precision_bound, exporters::BoundKind::absolute}};
+}
+
+}  // namespace
+
+PovrayResult render_povray(const Export& e, const PovrayOptions& options) {
+    check_sdl(e.pov, e.name);
+    const PovrayInstall install = find_povray(options);
+    Sandbox sb(options.scratch_parent, options.keep_scratch);
+    {
+        std::ofstream f(sb.in() / "scene.pov", std::ios::binary);
+        f << e.pov;
+        if (!f)
+            throw Error(
+                fmt::format("{}: cannot write the scene", (sb.in() / "scene.pov").string()));
+    }
+    PovrayResult result;
+    result.version = install.version;
+    result.image = {e.width, e.height,
+                    std::vector<float>(3 * std::size_t(e.width) * std::size_t(e.height))};
+    for (const exporters::povray::Pass& pass : e.passes) {
+        double bound = 0;
+        const LinearImage img = render_pass(install, sb, e, options, pass.index, result, bound);
+        for (std::size_t k = 0; k < img.rgb.size(); ++k) result.image.rgb[k] += img.rgb[k];
+        result.precision_bound =
+            options.precision == Precision::half ? bound : result.precision_bound + bound;
+    }
+    result.precision_relative = options.precision == Precision::half;
+    result.fidelity = e.fidelity;
+    result.fidelity.add(precision_entry(options, result));
+    return result;
+}
+
+void write_povray_result(const PovrayResult& result, const std::string& scene_name,
+                         const fs::path& exr) {
+    std::string exposures;
+    for (const PovrayRun& r : result.runs)
+        if (!r.probe)
+            exposures += (exposures.empty() ? "" : " ") + fmt::format("{:.6g}", r.exposure);
+    const Metadata meta = {
+        {"shadecheck:scene", scene_name},
+        {"shadecheck:renderer", "POV-Ray " + result.version},
+        {"shadecheck:precision",
+         fmt::format("{} {:.3g}", result.precision_relative ? "relative" : "absolute",
+                     result.precision_bound)},
+        {"shadecheck:exposure", exposures},
+        {"shadecheck:seconds", fmt::format("{:.6f}", result.seconds())},
+        {"shadecheck:trace_seconds", fmt::format("{:.6f}", result.trace_seconds())}};
+    fs::path json = exr;
+    json.replace_extension(".fidelity.json");
+    const std::string text = exporters::to_json(result.fidelity, scene_name);
+    write_atomically(json, [&](const fs::path& tmp) {
+        std::ofstream f(tmp, std::ios::binary);
+        f << text;
+        f.close();
+        if (!f) throw Error(fmt::format("{}: cannot write", json.string()));
+    });
+    write_linear_exr(result.image, exr, meta);
+}
+
+}  // namespace shadecheck::reference

@@ -1,0 +1,83 @@
+#pragma once
+/// POV-Ray 3.7 as a reference renderer: find it, check its version, render an
+/// export in a sandbox (reference/sandbox.h) with every option on the command
+/// line and a timeout, and read the result back as linear float RGB.
+///
+/// Precision. POV-Ray keeps a float image but writes either 16-bit PNG
+/// (clipped to [0, 1], error ≤ 0.5/65535) or half-float OpenEXR (relative
+/// error ≤ 2^-11). The default, `png16`, renders each pass twice: a
+/// half-float probe gives the pass's maximum M, then the 16-bit render runs
+/// with every light and the ambient light divided by k = M·(1 + 2^-9) ≥ the
+/// true maximum (SC_Exposure), and the image is multiplied back by k. Every
+/// term of the equation is linear in Ia and Ip, so this is exact up to
+/// quantisation: |error| ≤ Σ_passes k/131070 ≈ 7.6e-6 × the image maximum.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "exporters/fidelity.h"
+#include "exporters/povray/exporter.h"
+#include "reference/linear_image.h"
+#include "scene/scene.h"
+
+namespace shadecheck::reference {
+
+enum class Precision {
+    png16,  ///< exposure-scaled 16-bit PNG: absolute error ≤ k/131070 per pass
+    half,   ///< POV-Ray's half-float OpenEXR: relative error ≤ 2^-11
+};
+
+struct PovrayOptions {
+    std::filesystem::path povray;  ///< the executable; empty: `povray` on PATH
+    double timeout_seconds = 600;  ///< per POV-Ray process
+    int threads = 0;               ///< +WT; 0: every hardware thread
+    Precision precision = Precision::png16;
+    /// png16 only: a known upper bound of every pass's image, skipping the probe.
+    std::optional<double> exposure;
+    std::filesystem::path scratch_parent;  ///< empty: the system temporary folder
+    bool keep_scratch = false;
+};
+
+struct PovrayInstall {
+    std::filesystem::path executable;
+    std::string version;  ///< "3.7.0.10.unofficial"
+};
+
+/// Finds the executable and checks that it is POV-Ray 3.7. Throws Error
+/// naming the Debian package when it is missing.
+PovrayInstall find_povray(const PovrayOptions& options);
+
+/// One POV-Ray process.
+struct PovrayRun {
+    int pass = 0;
+    bool probe = false;                           ///< the half-float exposure probe
+    double exposure = 1;                          ///< SC_Exposure
+    double seconds = 0;                           ///< the whole process, wall
+    double parse_seconds = 0, trace_seconds = 0;  ///< from POV-Ray's statistics
+};
+
+struct PovrayResult {
+    LinearImage image;  ///< scene units, the passes summed
+    std::string version;
+    std::vector<PovrayRun> runs;
+    /// The export's table plus the `output.precision` row.
+    exporters::FidelityTable fidelity;
+    double precision_bound = 0;  ///< the value in that row
+    bool precision_relative = false;
+    double seconds() const;        ///< all processes
+    double trace_seconds() const;  ///< POV-Ray's own render time, all processes
+};
+
+/// Renders every pass of `e` and sums them. Throws Error on a missing or
+/// wrong POV-Ray, a failed or timed-out run (with POV-Ray's last lines), or
+/// an unreadable image.
+PovrayResult render_povray(const exporters::povray::Export& e, const PovrayOptions& options);
+
+/// Writes the image as 32-bit float OpenEXR (metadata: renderer version,
+/// precision, times) and, beside it, NAME.fidelity.json for OUT.exr →
+/// OUT.fidelity.json; both atomically.
+void write_povray_result(const PovrayResult& result, const std::string& scene_name,
+                         const std::filesystem::path& exr);
+
+}  // namespace shadecheck::reference

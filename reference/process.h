@@ -1,0 +1,37 @@
+#pragma once
+/// Running an external renderer: its own process group, a chosen working
+/// folder and environment, output captured to files, and a timeout that
+/// ends the whole group.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace shadecheck::reference {
+
+struct ProcessSpec {
+    std::vector<std::string> argv;  ///< argv[0] is an absolute path (no PATH search)
+    std::vector<std::string> env;   ///< the child's whole environment, "KEY=VALUE"
+    std::filesystem::path cwd;
+    std::filesystem::path stdout_file, stderr_file;  ///< created or truncated
+    double timeout_seconds = 600;
+    /// RLIMIT_AS for the child in bytes; 0 leaves it unlimited.
+    unsigned long long memory_limit_bytes = 0;
+};
+
+struct ProcessResult {
+    int exit_code = -1;  ///< when it exited normally, else −1
+    int signal = 0;      ///< the signal that ended it, else 0
+    bool timed_out = false;
+    double seconds = 0;  ///< wall time from start to reaping
+    std::string out, err;
+};
+
+/// Runs the process to completion or until the timeout, then SIGTERM and,
+/// one second later, SIGKILL to its whole process group. Throws Error when
+/// it cannot be started (naming argv[0] and the reason).
+ProcessResult run_process(const ProcessSpec& spec);
+
+/// The last `n` non-empty lines of `text`, trimmed, joined with " | ".
+std::string last_lines(const std::string& text, std::size_t n);
+
+}  // namespace shadecheck::reference
