@@ -35,6 +35,7 @@ include(cmake/warnings.cmake)
 
 add_subdirectory(scene)
 add_subdirectory(renderer)
+add_subdirectory(compare)
 add_subdirectory(exporters)
 add_subdirectory(reference)
 add_subdirectory(cli)

@@ -4,9 +4,10 @@ add_executable(shadecheck
   validate_command.cpp
   export_command.cpp
   reference_command.cpp
+  compare_command.cpp
 )
 target_link_libraries(shadecheck PRIVATE shadecheck::reference shadecheck::exporters
-  shadecheck::renderer shadecheck::scene CLI11::CLI11
+  shadecheck::renderer shadecheck::scene shadecheck::compare CLI11::CLI11
   fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_VERSION="${PROJECT_VERSION}"

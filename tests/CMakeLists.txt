@@ -57,6 +57,29 @@ target_link_libraries(raytrace_tests PRIVATE shadecheck::renderer shadecheck_cat
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(raytrace_tests)
 
+# The comparison: metrics against hand computation, masks, gates, reports,
+# and `shadecheck compare` from the command line.
+add_executable(compare_tests
+  compare/metrics_test.cpp
+  compare/perceptual_test.cpp
+  compare/diagnostics_test.cpp
+  compare/masks_gates_test.cpp
+  compare/reports_test.cpp
+  compare/compare_cli_test.cpp
+)
+target_link_libraries(compare_tests PRIVATE shadecheck::compare OpenImageIO::OpenImageIO
+  nlohmann_json::nlohmann_json fmt::fmt shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+add_dependencies(compare_tests shadecheck)
+target_compile_definitions(compare_tests PRIVATE SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
+catch_discover_tests(compare_tests)
+
+# The HTML report in headless Chromium (exit 77 = skipped, only with SHADECHECK_ALLOW_SKIP=1).
+add_executable(compare_html_browser_test compare/html_browser_test.cpp)
+target_link_libraries(compare_html_browser_test PRIVATE shadecheck::compare OpenImageIO::OpenImageIO
+  shadecheck::warnings shadecheck::sanitizers)
+add_test(NAME compare.html_in_headless_chromium COMMAND compare_html_browser_test)
+set_tests_properties(compare.html_in_headless_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The POV-Ray exporter: SDL text, the fade mapping, fidelity tables (no POV-Ray needed).
 add_executable(exporters_tests
   exporters/sdl_test.cpp

@@ -1,0 +1,64 @@
+#pragma once
+/// Pass/warn/fail gates, idiff-like, evaluated per mask. Unlike idiff, every
+/// test is always evaluated: warnings are reported even when nothing fails,
+/// and a failure never hides a warning.
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "compare/metrics.h"
+
+namespace shadecheck::compare {
+
+struct CompareResult;
+
+enum class Verdict { pass = 0, warn = 1, fail = 2 };  ///< also the exit codes
+std::string to_string(Verdict v);                       ///< "PASS", "WARNING", "FAILURE"
+
+/// One mask's thresholds. A value "exceeds" T when |b − a| > T and, if the
+/// relative limit R > 0, also |b − a| / max(|a|, floor) > R. The mask fails
+/// when more than fail_percent % of its pixels have an exceeding value, when
+/// the maximum absolute error exceeds hard_fail, or when the mean FLIP
+/// exceeds fail_flip (if set); likewise for warn. Defaults are idiff's.
+struct Gate {
+    static constexpr double off = std::numeric_limits<double>::infinity();
+    double fail = 1e-6, warn = 1e-6;
+    double fail_percent = 0.0, warn_percent = 0.0;
+    double hard_fail = off, hard_warn = off;
+    double fail_relative = 0.0, warn_relative = 0.0;
+    double fail_flip = off, warn_flip = off;
+};
+
+/// Gates by mask name. "all" (the whole compared region) is set by the
+/// command-line flags; other masks by --mask-gate.
+struct GateSet {
+    std::map<std::string, Gate> masks{{"all", Gate{}}};
+    bool allow_nonfinite = false;  ///< otherwise any NaN/Inf pixel in the region fails
+};
+
+/// Applies "MASK:KEY=VALUE[,KEY=VALUE...]", e.g. "interior:fail=1e-5,fail-percent=0".
+/// Keys: fail warn fail-percent warn-percent hard-fail hard-warn fail-relative
+/// warn-relative fail-flip warn-flip. A mask's gate starts as a copy of the
+/// "all" gate, so apply the global flags first. Throws std::invalid_argument
+/// with a message naming the bad part.
+void apply_gate_spec(GateSet& gates, const std::string& spec);
+
+/// The percentage-over requests a gate needs (fail and warn thresholds).
+std::vector<OverRequest> over_requests(const Gate& gate);
+
+struct Check {
+    std::string mask, test;  ///< test: "fail", "warn", "hard-fail", "fail-flip", "nonfinite", "mask"
+    Verdict outcome = Verdict::pass;
+    double value = 0.0, limit = 0.0;
+    std::string message;
+};
+
+struct Evaluation {
+    Verdict verdict = Verdict::pass;
+    std::vector<Check> checks;  ///< every test that was evaluated, passed or not
+};
+
+Evaluation evaluate(const CompareResult& result, const GateSet& gates);
+
+}  // namespace shadecheck::compare

@@ -1,0 +1,214 @@
+#include "compare/image.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "compare/colour.h"
+#include "compare/error.h"
+#include "compare/sha256.h"
+
+namespace shadecheck::compare {
+
+namespace {
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+bool is_colour_channel(const std::string& n) {
+    return n == "R" || n == "G" || n == "B" || n == "A" || n == "Y";
+}
+
+int channel_index(const OIIO::ImageSpec& spec, const std::string& name) {
+    for (int c = 0; c < spec.nchannels; ++c)
+        if (spec.channelnames[std::size_t(c)] == name) return c;
+    return -1;
+}
+
+struct Decode {
+    Transfer transfer = Transfer::linear;
+    float gamma = 1.0f;
+    std::string name = "linear";
+};
+
+/// The decode to linear light named by the file's colour space. Float files
+/// are scene-linear unless tagged otherwise; untagged integer files are sRGB.
+Decode decode_for(const OIIO::ImageSpec& spec, std::vector<std::string>& warnings,
+                  const std::string& path) {
+    const std::string cs = lower(spec.get_string_attribute("oiio:ColorSpace"));
+    const bool integer = !spec.format.is_floating_point();
+    const float gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
+    if (cs.empty()) {
+        if (!integer) return {};
+        warnings.push_back(fmt::format("{}: no colour space tag; decoded as sRGB", path));
+        return {Transfer::srgb, 1.0f, "sRGB"};
+    }
+    if (cs == "linear" || cs == "scene_linear" || cs == "lin_srgb" || cs == "lin_rec709" ||
+        cs == "raw" || cs == "acescg")
+        return {};
+    if (cs == "srgb" || cs == "srgb_texture" || cs == "srgb_rec709_scene") return {Transfer::srgb, 1.0f, "sRGB"};
+    if (cs == "rec709") return {Transfer::rec709, 1.0f, "Rec709"};
+    if (cs.rfind("gamma", 0) == 0) {
+        float g = gamma;
+        if (g <= 0.0f) {
+            try {
+                g = std::stof(cs.substr(5));
+            } catch (...) {
+                g = 2.2f;
+            }
+        }
+        if (std::abs(g - 1.0f) < 1e-6f) return {};
+        return {Transfer::gamma, g, fmt::format("gamma {:g}", g)};
+    }
+    warnings.push_back(fmt::format("{}: unknown colour space '{}'; values taken as {}", path, cs,
+                                   integer ? "sRGB" : "linear"));
+    if (integer) return {Transfer::srgb, 1.0f, "sRGB"};
+    return {};
+}
+
+float apply(const Decode& d, float v) {
+    switch (d.transfer) {
+        case Transfer::srgb: return srgb_to_linear(v);
+        case Transfer::rec709: return rec709_to_linear(v);
+        case Transfer::gamma: return v < 0.0f ? v : std::pow(v, d.gamma);
+        case Transfer::linear: break;
+    }
+    return v;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_input(const std::filesystem::path& file) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) {
+        std::string why = OIIO::geterror();
+        if (why.empty()) why = "not an image OpenImageIO can read";
+        throw Error(ErrorKind::io, fmt::format("{}: cannot read: {}", file.string(), why));
+    }
+    return in;
+}
+
+std::vector<float> read_all(OIIO::ImageInput& in, const std::filesystem::path& file) {
+    const OIIO::ImageSpec& spec = in.spec();
+    std::vector<float> all(std::size_t(spec.width) * std::size_t(spec.height) *
+                           std::size_t(spec.nchannels));
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
+        throw Error(ErrorKind::io, fmt::format("{}: cannot read pixels: {}", file.string(),
+                                               in.geterror()));
+    return all;
+}
+
+std::vector<float> extract(const std::vector<float>& all, int nch, int c, std::size_t n) {
+    std::vector<float> out(n);
+    for (std::size_t p = 0; p < n; ++p) out[p] = all[p * std::size_t(nch) + std::size_t(c)];
+    return out;
+}
+
+std::vector<std::string> pick_channels(const OIIO::ImageSpec& spec, const LoadOptions& options,
+                                       const std::string& path) {
+    std::vector<std::string> chosen;
+    for (const auto& name : options.channels) {
+        if (channel_index(spec, name) < 0)
+            throw Error(ErrorKind::mismatch,
+                        fmt::format("{}: channel '{}' requested but the file has [{}]", path, name,
+                                    fmt::join(spec.channelnames, ", ")));
+        chosen.push_back(name);
+    }
+    if (chosen.empty())
+        for (const auto& name : spec.channelnames)
+            if (is_colour_channel(name)) chosen.push_back(name);
+    if (chosen.empty())
+        throw Error(ErrorKind::mismatch,
+                    fmt::format("{}: no colour channel (R, G, B, A or Y) among [{}]; use --channels",
+                                path, fmt::join(spec.channelnames, ", ")));
+    return chosen;
+}
+
+}  // namespace
+
+Image load_image(const std::filesystem::path& file, const LoadOptions& options) {
+    auto in = open_input(file);
+    const OIIO::ImageSpec spec = in->spec();
+    Image img;
+    img.width = spec.width;
+    img.height = spec.height;
+    img.info.path = file.string();
+    img.info.format = in->format_name();
+    img.info.colorspace = spec.get_string_attribute("oiio:ColorSpace");
+    img.info.pixel_type = spec.format.c_str();
+    img.info.display_referred = !spec.format.is_floating_point();
+    img.info.file_channels = spec.channelnames;
+    if (spec.x != 0 || spec.y != 0 || spec.full_width != spec.width ||
+        spec.full_height != spec.height)
+        img.warnings.push_back(fmt::format(
+            "{}: data window {}x{}+{}+{} differs from display window {}x{}; comparing the data "
+            "window",
+            img.info.path, spec.width, spec.height, spec.x, spec.y, spec.full_width,
+            spec.full_height));
+    const Decode decode = decode_for(spec, img.warnings, img.info.path);
+    img.info.transfer = decode.name;
+    img.channels = pick_channels(spec, options, img.info.path);
+    const std::vector<float> all = read_all(*in, file);
+    const std::size_t n = img.pixel_count(), nc = img.channels.size();
+    img.pixels.resize(n * nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+        const int src = channel_index(spec, img.channels[k]);
+        const bool alpha = img.channels[k] == "A";  // alpha is never colour-decoded
+        for (std::size_t p = 0; p < n; ++p) {
+            const float v = all[p * std::size_t(spec.nchannels) + std::size_t(src)];
+            img.pixels[p * nc + k] = alpha ? v : apply(decode, v);
+        }
+    }
+    if (int c = channel_index(spec, "objectId"); c >= 0) img.object_id = extract(all, spec.nchannels, c, n);
+    if (int c = channel_index(spec, "shadow"); c >= 0) img.shadow = extract(all, spec.nchannels, c, n);
+    in->close();
+    img.info.sha256 = sha256_file(file);
+    return img;
+}
+
+std::vector<float> load_plane(const std::filesystem::path& file, const std::string& channel,
+                              int& width, int& height) {
+    auto in = open_input(file);
+    const OIIO::ImageSpec spec = in->spec();
+    width = spec.width;
+    height = spec.height;
+    const std::vector<float> all = read_all(*in, file);
+    const int c = std::max(0, channel_index(spec, channel));
+    return extract(all, spec.nchannels, c, std::size_t(width) * std::size_t(height));
+}
+
+Image make_image(int width, int height, std::vector<std::string> channels,
+                 std::vector<float> pixels) {
+    Image img;
+    img.width = width;
+    img.height = height;
+    img.channels = std::move(channels);
+    img.pixels = std::move(pixels);
+    img.info.transfer = "linear";
+    img.info.pixel_type = "float";
+    if (img.pixels.size() != img.pixel_count() * img.channels.size())
+        throw Error(ErrorKind::mismatch, fmt::format("make_image: {} values for {}x{}x{}",
+                                                     img.pixels.size(), width, height,
+                                                     img.channels.size()));
+    return img;
+}
+
+void require_comparable(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height)
+        throw Error(ErrorKind::mismatch,
+                    fmt::format("size mismatch: A {} is {}x{}, B {} is {}x{} (never padded)",
+                                a.info.path, a.width, a.height, b.info.path, b.width, b.height));
+    if (a.channels != b.channels)
+        throw Error(ErrorKind::mismatch,
+                    fmt::format("channel mismatch: A {} has [{}], B {} has [{}]; choose common "
+                                "channels with --channels",
+                                a.info.path, fmt::join(a.channels, ","), b.info.path,
+                                fmt::join(b.channels, ",")));
+}
+
+}  // namespace shadecheck::compare

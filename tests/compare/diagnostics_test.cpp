@@ -1,0 +1,63 @@
+// Global gain and sub-pixel shift: recovered and reported as findings.
+#include <catch2/catch.hpp>
+
+#include "compare/compare.h"
+#include "compare_test_images.h"
+
+using namespace compare_test;
+using Catch::Detail::Approx;
+
+namespace {
+
+bool has_finding(const cmp::CompareResult& r, const std::string& text) {
+    for (const auto& f : r.findings)
+        if (f.find(text) != std::string::npos) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("gain: B = 1.5 A is recovered within 1e-6 and reported as 'B is 1.5x A'") {
+    const cmp::Image a = noise(64, 64, 21, 0.05f, 0.6f);
+    cmp::Image b = a;
+    for (auto& v : b.pixels) v *= 1.5f;
+    const cmp::CompareResult r = cmp::compare_images(a, b);
+    REQUIRE(r.gain.valid);
+    CHECK(std::abs(r.gain.gain - 1.5) < 1e-6);
+    CHECK(r.gain.rmse_after < 1e-6);
+    CHECK(has_finding(r, "B is 1.5x A"));
+}
+
+TEST_CASE("gain: no gain finding when a gain does not explain the difference") {
+    const cmp::Image a = noise(32, 32, 1), b = noise(32, 32, 2);
+    const cmp::CompareResult r = cmp::compare_images(a, b);
+    CHECK_FALSE(has_finding(r, "x A"));
+}
+
+TEST_CASE("shift: a 1-pixel shift to the right is estimated as 1.0 +- 0.05 px") {
+    const cmp::CompareResult r = cmp::compare_images(textured(128, 96), textured(128, 96, 1.0, 0.0));
+    REQUIRE(r.shift.valid);
+    CHECK(r.shift.dx == Approx(1.0).margin(0.05));
+    CHECK(r.shift.dy == Approx(0.0).margin(0.05));
+    CHECK(has_finding(r, "B is 1.00 px right of A"));
+}
+
+TEST_CASE("shift: a 1-pixel shift upwards is estimated as dy = -1.0 +- 0.05 px") {
+    const cmp::CompareResult r = cmp::compare_images(textured(96, 128), textured(96, 128, 0.0, -1.0));
+    CHECK(r.shift.dx == Approx(0.0).margin(0.05));
+    CHECK(r.shift.dy == Approx(-1.0).margin(0.05));
+    CHECK(has_finding(r, "px up"));
+}
+
+TEST_CASE("shift: a half-pixel shift of a band-limited image is estimated within 0.1 px") {
+    const cmp::CompareResult r = cmp::compare_images(textured(128, 128), textured(128, 128, 0.5, 0.0));
+    CHECK(r.shift.dx == Approx(0.5).margin(0.1));
+    CHECK(r.shift.dy == Approx(0.0).margin(0.05));
+}
+
+TEST_CASE("shift: identical images show no shift and no finding") {
+    const cmp::CompareResult r = cmp::compare_images(textured(64, 64), textured(64, 64));
+    CHECK(r.shift.dx == Approx(0.0).margin(0.01));
+    CHECK(r.shift.dy == Approx(0.0).margin(0.01));
+    CHECK(r.findings.empty());
+}
