@@ -9,7 +9,7 @@ target_link_libraries(raytrace_bench PRIVATE shadecheck::renderer fmt::fmt shade
 
 # Comparison speed: a 2048x2048 EXR pair through every metric (issue 6's benchmark).
 add_executable(compare_bench compare_bench.cpp)
-target_link_libraries(compare_bench PRIVATE shadecheck::compare OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings)
+target_link_libraries(compare_bench PRIVATE shadecheck::compare OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings shadecheck::allocator)
 
 # POV-Ray against native raster and raytrace: render-only and whole-process times, ratios (issue 4).
 add_executable(povray_bench povray_bench.cpp)

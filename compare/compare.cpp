@@ -70,37 +70,53 @@ std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptio
     return masks;
 }
 
-/// Linear display light in [0,1] for FLIP/SSIM: LDR files as decoded, HDR through the tone map.
-RgbPlanes display_planes(const Image& img, bool ldr, float ev) {
-    auto index = [&](const char* name) {
-        auto it = std::find(img.channels.begin(), img.channels.end(), name);
-        return it == img.channels.end() ? -1 : int(it - img.channels.begin());
-    };
-    int ch[3] = {index("R"), index("G"), index("B")};
-    const int grey = index("Y") >= 0 ? index("Y") : 0;
-    for (int& c : ch)
-        if (c < 0) c = grey;
-    RgbPlanes out{Plane(img.width, img.height), Plane(img.width, img.height), Plane(img.width, img.height)};
-    const std::size_t nc = img.channels.size();
-    const float scale = std::exp2(ev);
-    tbb::parallel_for(std::size_t(0), img.pixel_count(), [&](std::size_t p) {
-        for (int k = 0; k < 3; ++k) {
-            float v = img.pixels[p * nc + std::size_t(ch[k])];
-            if (!std::isfinite(v)) v = 0.0f;
-            out[std::size_t(k)].v[p] = ldr ? std::clamp(v, 0.0f, 1.0f) : aces_curve(v * scale);
-        }
-    });
-    return out;
-}
+/// How an input becomes linear display light in [0,1] for FLIP and SSIM: LDR
+/// files as decoded, HDR through the fixed tone map (colour.h).
+struct DisplayTransform {
+    const Image& img;
+    bool ldr;
+    float scale;  ///< 2^ev
+    int ch[3];    ///< the R, G, B channels (a grey image repeats its first)
 
-/// sRGB-encoded luminance of display light: the plane SSIM and the shift estimate use.
-Plane display_luma(const RgbPlanes& rgb) {
-    Plane y(rgb[0].width, rgb[0].height);
-    tbb::parallel_for(std::size_t(0), y.v.size(), [&](std::size_t i) {
-        y.v[i] = linear_to_srgb(luminance(rgb[0].v[i], rgb[1].v[i], rgb[2].v[i]));
-    });
-    return y;
-}
+    DisplayTransform(const Image& image, bool ldr_input, float ev)
+        : img(image), ldr(ldr_input), scale(std::exp2(ev)) {
+        auto index = [&](const char* name) {
+            auto it = std::find(img.channels.begin(), img.channels.end(), name);
+            return it == img.channels.end() ? -1 : int(it - img.channels.begin());
+        };
+        const int grey = index("Y") >= 0 ? index("Y") : 0;
+        ch[0] = index("R"), ch[1] = index("G"), ch[2] = index("B");
+        for (int& c : ch)
+            if (c < 0) c = grey;
+    }
+    float value(std::size_t p, int k) const {
+        float v = img.pixels[p * img.channels.size() + std::size_t(ch[k])];
+        if (!std::isfinite(v)) v = 0.0f;
+        return ldr ? std::clamp(v, 0.0f, 1.0f) : aces_curve(v * scale);
+    }
+    /// Rows [y0 − halo, y1 + halo), edge rows repeated: FLIP's strips, made
+    /// on demand so that no whole display image is ever held.
+    RgbPlanes rows(int y0, int y1, int halo) const {
+        const int w = img.width, h = y1 - y0 + 2 * halo;
+        RgbPlanes out{Plane(w, h), Plane(w, h), Plane(w, h)};
+        for (int y = 0; y < h; ++y) {
+            const std::size_t src = std::size_t(std::clamp(y0 - halo + y, 0, img.height - 1)) * std::size_t(w);
+            const std::size_t dst = std::size_t(y) * std::size_t(w);
+            for (int x = 0; x < w; ++x)
+                for (int k = 0; k < 3; ++k) out[std::size_t(k)].v[dst + std::size_t(x)] = value(src + std::size_t(x), k);
+        }
+        return out;
+    }
+    /// sRGB-encoded luminance of the display light: the plane SSIM and the
+    /// shift estimate use.
+    Plane luma() const {
+        Plane y(img.width, img.height);
+        tbb::parallel_for(std::size_t(0), y.v.size(), [&](std::size_t i) {
+            y.v[i] = linear_to_srgb(luminance(value(i, 0), value(i, 1), value(i, 2)));
+        });
+        return y;
+    }
+};
 
 void error_maps(const Image& a, const Image& b, CompareResult& r) {
     r.abs_error = Plane(a.width, a.height);
@@ -201,21 +217,30 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
                        : fmt::format("HDR: linear values x 2^{:g} (EV {:g}), ACES filmic (Narkowicz "
                                      "fit, FLIP's 0.6 pre-exposure), clamped to [0,1]",
                                      o.flip_exposure, o.flip_exposure);
-    const RgbPlanes da = display_planes(a, ldr, float(o.flip_exposure));
-    const RgbPlanes db = display_planes(b, ldr, float(o.flip_exposure));
-    const Plane la = display_luma(da), lb = display_luma(db);
+    const DisplayTransform da(a, ldr, float(o.flip_exposure)), db(b, ldr, float(o.flip_exposure));
+    const Plane la = da.luma(), lb = db.luma();
     Plane ssim;
     if (o.ssim) ssim = ssim_map(la, lb, 1.0);
-    if (o.flip) r.flip = flip_map(da, db, o.ppd);
+    if (o.flip)
+        r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo); },
+                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo); }, a.width, a.height, o.ppd);
     if (o.shift) r.shift = phase_correlation_shift(la, lb);
     error_maps(a, b, r);
     r.gain = least_squares_gain(a, b, r.region);
 
+    std::vector<const std::vector<std::uint8_t>*> in;
+    std::vector<MetricOptions> metric_options;
     for (const Mask& mask : r.mask_images) {
         const Gate& gate = gates.masks.count(mask.name) ? gates.masks.at(mask.name) : gates.masks.at("all");
         MetricOptions mo{o.relative_floor, o.psnr_peak, over_requests(gate)};
         for (double t : o.ladder) mo.over.push_back({t, 0.0});
-        MaskResult m{mask.name, mask.description, pixel_metrics(a, b, mask.in, mo), {}, {}, {}, {}};
+        in.push_back(&mask.in);
+        metric_options.push_back(std::move(mo));
+    }
+    std::vector<PixelMetrics> metrics = pixel_metrics(a, b, in, metric_options);
+    for (std::size_t i = 0; i < r.mask_images.size(); ++i) {
+        const Mask& mask = r.mask_images[i];
+        MaskResult m{mask.name, mask.description, std::move(metrics[i]), {}, {}, {}, {}};
         if (o.ssim) map_stats(ssim, mask, m.ssim);
         if (o.flip) map_stats(r.flip, mask, m.flip_mean, &m.flip_max, &m.flip_p95);
         r.masks.push_back(std::move(m));

@@ -87,17 +87,20 @@ bool windowed_crop(const Plane& p, int w, int h, Grid& out) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) mean += p(x0 + x, y0 + y);
     mean /= double(w) * double(h);
-    out.assign(std::size_t(w) * std::size_t(h), 0.0f);
+    auto hann = [](int n) {
+        std::vector<double> v(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) v[std::size_t(i)] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (i + 0.5) / n);
+        return v;
+    };
+    const std::vector<double> wx = hann(w), wy = hann(h);
+    out.resize(std::size_t(w) * std::size_t(h));
     double energy = 0;
-    for (int y = 0; y < h; ++y) {
-        const double wy = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (y + 0.5) / h);
+    for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const double wx = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (x + 0.5) / w);
-            const double v = (double(p(x0 + x, y0 + y)) - mean) * wx * wy;
+            const double v = (double(p(x0 + x, y0 + y)) - mean) * wx[std::size_t(x)] * wy[std::size_t(y)];
             out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = float(v);
             energy += v * v;
         }
-    }
     return energy > 1e-20;
 }
 

@@ -57,7 +57,8 @@ Vec3 xyz_to_hunt_lab(Vec3 c) {
 
 /// HyAB (Abasi et al. 2020): city-block in L, Euclidean in (a, b).
 float hyab(Vec3 p, Vec3 q) {
-    return std::abs(p.x - q.x) + std::hypot(p.y - q.y, p.z - q.z);
+    const float da = p.y - q.y, db = p.z - q.z;  // bounded values: no hypot needed
+    return std::abs(p.x - q.x) + std::sqrt(da * da + db * db);
 }
 
 /// One Gaussian of a CSF, exp(-π²x²/b) at x = i/ppd degrees, normalised to sum 1;
@@ -151,10 +152,8 @@ Planes3 csf_filter(const Planes3& ycxcz, const Kernels& k) {
     return out;
 }
 
-/// YCxCz of rows [y0 − halo, y1 + halo) of a linear RGB image (edge rows repeated).
-Planes3 ycxcz_strip(const RgbPlanes& rgb, int y0, int y1, int halo) {
-    Planes3 in{rows_with_halo(rgb[0], y0, y1, halo), rows_with_halo(rgb[1], y0, y1, halo),
-               rows_with_halo(rgb[2], y0, y1, halo)};
+/// A strip of linear RGB converted in place to YCxCz.
+Planes3 ycxcz_strip(Planes3 in) {
     for (std::size_t i = 0; i < in[0].v.size(); ++i) {
         const Vec3 c = xyz_to_ycxcz(rgb_to_xyz({in[0].v[i], in[1].v[i], in[2].v[i]}));
         in[0].v[i] = c.x, in[1].v[i] = c.y, in[2].v[i] = c.z;
@@ -194,8 +193,8 @@ Features features(const Plane& y, const Kernels& k) {
     const Plane ey = filter_columns_central(rg, f.dg, k.halo), py = filter_columns_central(rg, f.ddg, k.halo);
     Features out{Plane(ex.width, ex.height), Plane(ex.width, ex.height)};
     for (std::size_t i = 0; i < ex.v.size(); ++i) {
-        out.edge.v[i] = std::hypot(ex.v[i], ey.v[i]);
-        out.point.v[i] = std::hypot(px.v[i], py.v[i]);
+        out.edge.v[i] = std::sqrt(ex.v[i] * ex.v[i] + ey.v[i] * ey.v[i]);
+        out.point.v[i] = std::sqrt(px.v[i] * px.v[i] + py.v[i] * py.v[i]);
     }
     return out;
 }
@@ -209,19 +208,30 @@ double flip_cmax() {
 }
 
 Plane flip_map(const RgbPlanes& reference, const RgbPlanes& test, double ppd) {
+    auto rows = [](const RgbPlanes& rgb) {
+        return [&rgb](int y0, int y1, int halo) {
+            return RgbPlanes{rows_with_halo(rgb[0], y0, y1, halo), rows_with_halo(rgb[1], y0, y1, halo),
+                             rows_with_halo(rgb[2], y0, y1, halo)};
+        };
+    };
+    return flip_map(rows(reference), rows(test), reference[0].width, reference[0].height, ppd);
+}
+
+Plane flip_map(const RgbRows& reference, const RgbRows& test, int width, int height, double ppd) {
     const Kernels k = kernels(ppd);
     const float cmax = float(flip_cmax()), inv_sqrt2 = float(1.0 / std::sqrt(2.0));
-    Plane error(reference[0].width, reference[0].height);
+    Plane error(width, height);
     // Strips of 64 rows: each is filtered on its own with a halo, in parallel.
     for_each_strip(error.height, 64, [&](int y0, int y1) {
-        const Planes3 yr = ycxcz_strip(reference, y0, y1, k.halo), yt = ycxcz_strip(test, y0, y1, k.halo);
+        const Planes3 yr = ycxcz_strip(reference(y0, y1, k.halo)), yt = ycxcz_strip(test(y0, y1, k.halo));
         const Plane colour = colour_difference(csf_filter(yr, k), csf_filter(yt, k), cmax);
         const Features fr = features(yr[0], k), ft = features(yt[0], k);
         float* out = &error.v[std::size_t(y0) * std::size_t(error.width)];
         for (std::size_t i = 0; i < colour.v.size(); ++i) {
             const float df = std::max(std::abs(fr.edge.v[i] - ft.edge.v[i]),
                                       std::abs(fr.point.v[i] - ft.point.v[i]));
-            out[i] = std::pow(colour.v[i], 1.0f - std::pow(inv_sqrt2 * df, float(F::qf)));
+            static_assert(F::qf == 0.5, "the feature exponent is taken as a square root");
+            out[i] = std::pow(colour.v[i], 1.0f - std::sqrt(inv_sqrt2 * df));
         }
     });
     return error;

@@ -5,6 +5,7 @@
 /// in [0,1] (an sRGB PNG decoded, or an HDR image after the fixed tone map of
 /// colour.h). The per-pixel error lies in [0,1].
 #include <array>
+#include <functional>
 
 #include "compare/plane.h"
 
@@ -30,6 +31,15 @@ using RgbPlanes = std::array<Plane, 3>;
 
 /// The FLIP error map of `test` against `reference` at `ppd` pixels per degree.
 Plane flip_map(const RgbPlanes& reference, const RgbPlanes& test,
+               double ppd = FlipConstants::default_ppd);
+
+/// Rows [y0 − halo, y1 + halo) of a width x height image as linear display
+/// RGB, rows outside the image repeating the edge row (rows_with_halo).
+using RgbRows = std::function<RgbPlanes(int y0, int y1, int halo)>;
+
+/// The same map with the images supplied strip by strip, so that a caller
+/// deriving display RGB from another image never holds it whole.
+Plane flip_map(const RgbRows& reference, const RgbRows& test, int width, int height,
                double ppd = FlipConstants::default_ppd);
 
 /// The largest colour difference (after ^qc): green vs blue, Hunt-adjusted HyAB.

@@ -93,48 +93,66 @@ WorstValue worst(const Position& pos, const Image& a) {
 
 PixelMetrics pixel_metrics(const Image& a, const Image& b, const std::vector<std::uint8_t>& mask,
                            const MetricOptions& o) {
+    return pixel_metrics(a, b, std::vector<const std::vector<std::uint8_t>*>{&mask}, {o}).front();
+}
+
+std::vector<PixelMetrics> pixel_metrics(const Image& a, const Image& b,
+                                        const std::vector<const std::vector<std::uint8_t>*>& masks,
+                                        const std::vector<MetricOptions>& options) {
     const int nc = a.channel_count();
-    if (o.over.size() > 64) throw std::invalid_argument("pixel_metrics: more than 64 thresholds");
-    Acc zero;
-    zero.over.assign(o.over.size(), 0);
-    const Acc acc = tbb::parallel_reduce(
+    const std::size_t nm = masks.size();
+    if (options.size() != nm) throw std::invalid_argument("pixel_metrics: one MetricOptions per mask");
+    std::vector<Acc> zero(nm);
+    for (std::size_t m = 0; m < nm; ++m) {
+        if (options[m].over.size() > 64) throw std::invalid_argument("pixel_metrics: more than 64 thresholds");
+        zero[m].over.assign(options[m].over.size(), 0);
+    }
+    const std::vector<Acc> accs = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, a.pixel_count(), 4096), zero,
-        [&](const tbb::blocked_range<std::size_t>& r, Acc part) {
+        [&](const tbb::blocked_range<std::size_t>& r, std::vector<Acc> part) {
             for (std::size_t p = r.begin(); p < r.end(); ++p) {
-                if (!mask[p]) continue;
-                ++part.mask_pixels;
                 const float* pa = &a.pixels[p * std::size_t(nc)];
                 const float* pb = &b.pixels[p * std::size_t(nc)];
-                if (!count_nonfinite(part, pa, pb, nc)) accumulate_pixel(part, pa, pb, nc, p, o);
+                for (std::size_t m = 0; m < nm; ++m) {
+                    if (!(*masks[m])[p]) continue;
+                    ++part[m].mask_pixels;
+                    if (!count_nonfinite(part[m], pa, pb, nc)) accumulate_pixel(part[m], pa, pb, nc, p, options[m]);
+                }
             }
             return part;
         },
-        [](Acc x, const Acc& y) {
-            x.merge(y);
+        [](std::vector<Acc> x, const std::vector<Acc>& y) {
+            for (std::size_t m = 0; m < x.size(); ++m) x[m].merge(y[m]);
             return x;
         });
-    PixelMetrics m;
-    m.mask_pixels = acc.mask_pixels;
-    m.pixels = acc.pixels;
-    m.nonfinite_a = acc.nonfinite_a;
-    m.nonfinite_b = acc.nonfinite_b;
-    m.nan_a = acc.nan_a;
-    m.nan_b = acc.nan_b;
-    const double values = double(acc.pixels) * nc;
-    if (acc.pixels > 0) {
-        m.mean_abs = acc.sum_abs / values;
-        m.mean_signed = acc.sum_signed / values;
-        m.rmse = std::sqrt(acc.sum_sq / values);
-        m.mean_rel = acc.sum_rel / values;
+    std::vector<PixelMetrics> out;
+    for (std::size_t k = 0; k < nm; ++k) {
+        const Acc& acc = accs[k];
+        const MetricOptions& o = options[k];
+        PixelMetrics m;
+        m.mask_pixels = acc.mask_pixels;
+        m.pixels = acc.pixels;
+        m.nonfinite_a = acc.nonfinite_a;
+        m.nonfinite_b = acc.nonfinite_b;
+        m.nan_a = acc.nan_a;
+        m.nan_b = acc.nan_b;
+        const double values = double(acc.pixels) * nc;
+        if (acc.pixels > 0) {
+            m.mean_abs = acc.sum_abs / values;
+            m.mean_signed = acc.sum_signed / values;
+            m.rmse = std::sqrt(acc.sum_sq / values);
+            m.mean_rel = acc.sum_rel / values;
+        }
+        m.psnr = m.rmse > 0.0 ? 20.0 * std::log10(o.psnr_peak / m.rmse)
+                              : std::numeric_limits<double>::infinity();
+        m.max_abs = worst(acc.max_abs, a);
+        m.max_rel = worst(acc.max_rel, a);
+        for (std::size_t i = 0; i < o.over.size(); ++i)
+            m.over.push_back({o.over[i].threshold, o.over[i].relative, acc.over[i],
+                              acc.pixels ? 100.0 * double(acc.over[i]) / double(acc.pixels) : 0.0});
+        out.push_back(std::move(m));
     }
-    m.psnr = m.rmse > 0.0 ? 20.0 * std::log10(o.psnr_peak / m.rmse)
-                          : std::numeric_limits<double>::infinity();
-    m.max_abs = worst(acc.max_abs, a);
-    m.max_rel = worst(acc.max_rel, a);
-    for (std::size_t i = 0; i < o.over.size(); ++i)
-        m.over.push_back({o.over[i].threshold, o.over[i].relative, acc.over[i],
-                          acc.pixels ? 100.0 * double(acc.over[i]) / double(acc.pixels) : 0.0});
-    return m;
+    return out;
 }
 
 }  // namespace shadecheck::compare

@@ -58,4 +58,10 @@ struct PixelMetrics {
 PixelMetrics pixel_metrics(const Image& a, const Image& b, const std::vector<std::uint8_t>& mask,
                            const MetricOptions& options);
 
+/// The metrics of several masks (each with its own options) in one pass over
+/// the images; element i is pixel_metrics(a, b, *masks[i], options[i]).
+std::vector<PixelMetrics> pixel_metrics(const Image& a, const Image& b,
+                                        const std::vector<const std::vector<std::uint8_t>*>& masks,
+                                        const std::vector<MetricOptions>& options);
+
 }  // namespace shadecheck::compare

@@ -6,13 +6,41 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
+#include <new>
+#include <sys/mman.h>
 
 namespace shadecheck::compare {
+
+void* allocate_plane_storage(std::size_t bytes) {
+    constexpr std::size_t kHuge = std::size_t(2) << 20;
+    void* p = nullptr;
+    if (bytes >= kHuge) {
+        const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+        p = std::aligned_alloc(kHuge, rounded);
+        if (p) ::madvise(p, rounded, MADV_HUGEPAGE);  // advice only: a refusal changes nothing
+    } else {
+        p = std::malloc(bytes ? bytes : 1);
+    }
+    if (!p) throw std::bad_alloc();
+    return p;
+}
+
+void free_plane_storage(void* p) noexcept { std::free(p); }
+
+// The filters are most of FLIP's and SSIM's time: build them for AVX2/FMA as
+// well, picked at load time (GCC function multiversioning), without requiring
+// AVX2 of the machine.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SHADECHECK_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define SHADECHECK_VECTOR_CLONES
+#endif
 
 namespace {
 
 /// One row correlated with the kernel; `padded` is scratch of width + 2r.
-void filter_row(const float* src, float* dst, int w, const std::vector<float>& kernel,
+SHADECHECK_VECTOR_CLONES void filter_row(const float* src, float* dst, int w, const std::vector<float>& kernel,
                 std::vector<float>& padded) {
     const int r = int(kernel.size() / 2);
     padded.resize(std::size_t(w + 2 * r));
@@ -48,7 +76,7 @@ Plane filter_rows_serial(const Plane& in, const std::vector<float>& kernel) {
     return out;
 }
 
-Plane filter_columns_central(const Plane& in, const std::vector<float>& kernel, int halo) {
+SHADECHECK_VECTOR_CLONES Plane filter_columns_central(const Plane& in, const std::vector<float>& kernel, int halo) {
     const int r = int(kernel.size() / 2), w = in.width;
     assert(r <= halo);
     Plane out(in.width, in.height - 2 * halo);

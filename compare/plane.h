@@ -9,17 +9,22 @@
 
 namespace shadecheck::compare {
 
-/// An allocator that leaves new floats uninitialised (no memset of planes that
-/// are about to be overwritten: at 2048² that pass is a tenth of a comparison).
+/// The allocator of planes: new floats are left uninitialised (no memset of
+/// planes that are about to be overwritten), and blocks of 2 MiB or more are
+/// 2 MiB-aligned and advised as transparent huge pages, so that first touch
+/// costs one fault per 2 MiB instead of one per 4 KiB (page faults dominated
+/// a 2048² comparison on a VM).
+void* allocate_plane_storage(std::size_t bytes);
+void free_plane_storage(void* p) noexcept;
+
 template <class T>
-struct UninitialisedAllocator : std::allocator<T> {
-    template <class U>
-    struct rebind {
-        using other = UninitialisedAllocator<U>;
-    };
+struct UninitialisedAllocator {
+    using value_type = T;
     UninitialisedAllocator() = default;
     template <class U>
     UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) { return static_cast<T*>(allocate_plane_storage(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) noexcept { free_plane_storage(p); }
     template <class U, class... Args>
     void construct(U* p, Args&&... args) {
         if constexpr (sizeof...(Args) == 0)
@@ -27,6 +32,8 @@ struct UninitialisedAllocator : std::allocator<T> {
         else
             ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     }
+    template <class U>
+    bool operator==(const UninitialisedAllocator<U>&) const noexcept { return true; }
 };
 
 struct Plane {
