@@ -39,6 +39,7 @@ catch_discover_tests(renderer_tests)
 # The command line, run as a user runs it.
 add_executable(cli_tests cli/cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_tests shadecheck)
 target_compile_definitions(cli_tests PRIVATE
   SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"

@@ -1,49 +1,27 @@
 // The shadecheck command from the outside: exit codes, one-line reasons, no
 // partial output files, --help and --version.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "tests/support/command.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int exit_code;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+using Result = shadecheck::test::CommandResult;
+using shadecheck::test::slurp;
 
 fs::path scratch() {
-    static const fs::path dir = [] {
-        const fs::path d = fs::temp_directory_path() / ("shadecheck-cli-test-" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
+    static const fs::path dir = shadecheck::test::scratch_dir("cli-test");
     return dir;
 }
 
 Result run(const std::string& args) {
-    const fs::path err = scratch() / "stderr.txt";
-    const std::string cmd = std::string("'") + SHADECHECK_BINARY + "' " + args + " 2>'" + err.string() + "'";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    REQUIRE(pipe);
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
+    return shadecheck::test::run_program(SHADECHECK_BINARY, args, scratch());
 }
 
 std::string scene_path(const std::string& name) { return std::string(SHADECHECK_SCENES) + "/" + name; }

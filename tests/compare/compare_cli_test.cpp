@@ -1,8 +1,5 @@
 // `shadecheck compare` from the outside: every exit code, the reports, the
 // strict input contract.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 #include <cstdio>
@@ -15,42 +12,23 @@
 #include "compare/sha256.h"
 #include "compare_test_images.h"
 
+#include "tests/support/command.h"
+
 namespace fs = std::filesystem;
 using namespace compare_test;
 
 namespace {
 
-struct Result {
-    int exit_code;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+using Result = shadecheck::test::CommandResult;
+using shadecheck::test::slurp;
 
 fs::path scratch() {
-    static const fs::path dir = [] {
-        const fs::path d = fs::temp_directory_path() / ("shadecheck-compare-cli-" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
+    static const fs::path dir = shadecheck::test::scratch_dir("compare-cli");
     return dir;
 }
 
 Result run(const std::string& args) {
-    const fs::path err = scratch() / "stderr.txt";
-    const std::string cmd = fmt::format("'{}' compare {} 2>'{}'", SHADECHECK_BINARY, args, err.string());
-    FILE* pipe = popen(cmd.c_str(), "r");
-    REQUIRE(pipe);
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
+    return shadecheck::test::run_program(SHADECHECK_BINARY, "compare " + args, scratch());
 }
 
 /// Writes a textured RGB EXR, every value plus `offset`; returns its quoted path.

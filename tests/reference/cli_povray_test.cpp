@@ -1,48 +1,27 @@
 // `shadecheck export povray` and `shadecheck reference povray`, run as a
 // user runs them: files written, one-line errors, no partial outputs.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "tests/reference/povray_support.h"
+#include "tests/support/command.h"
 
 namespace fs = std::filesystem;
 using namespace shadecheck;
 
 namespace {
 
-struct Result {
-    int exit_code;
-    std::string out, err;
-};
+using Result = shadecheck::test::CommandResult;
+using shadecheck::test::slurp;
 
 fs::path scratch() {
-    static const fs::path dir = [] {
-        const fs::path d =
-            fs::temp_directory_path() / ("shadecheck-povray-cli-" + std::to_string(getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
+    static const fs::path dir = shadecheck::test::scratch_dir("povray-cli");
     return dir;
 }
 
 Result run(const std::string& args) {
-    const fs::path err = scratch() / "stderr.txt";
-    const std::string cmd =
-        std::string("'") + SHADECHECK_BINARY + "' " + args + " 2>'" + err.string() + "'";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    REQUIRE(pipe);
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-    const int status = pclose(pipe);
-    std::ifstream f(err);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ss.str()};
+    return shadecheck::test::run_program(SHADECHECK_BINARY, args, scratch());
 }
 
 std::string scene_file(const std::string& name) {
