@@ -12,7 +12,9 @@ add_executable(compare_bench compare_bench.cpp)
 target_link_libraries(compare_bench PRIVATE shadecheck::compare OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings)
 
 # POV-Ray against native raster and raytrace: render-only and whole-process times, ratios (issue 4).
-add_executable(povray_bench povray_bench.cpp)
+# Links the allocator the shadecheck command ships with, so that native times
+# are the command's (glibc's malloc would fault every large buffer in again).
+add_executable(povray_bench povray_bench.cpp closed_form.cpp)
 target_link_libraries(povray_bench PRIVATE shadecheck::reference shadecheck::renderer TBB::tbb
-  fmt::fmt shadecheck::warnings)
+  fmt::fmt shadecheck::warnings shadecheck::allocator)
 target_compile_definitions(povray_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")

@@ -50,6 +50,17 @@ double stat_seconds(const std::string& log, const std::string& label) {
     return total;
 }
 
+/// The CPU-seconds POV-Ray reports under its Trace Time ("using 2 thread(s)
+/// with 0.180 CPU-seconds total").
+double trace_cpu_seconds(const std::string& log) {
+    const std::regex re(R"(Trace Time:[^\n]*\n[^\n]*with ([0-9.]+) CPU-seconds total)");
+    double total = 0;
+    for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator();
+         ++it)
+        total += std::stod((*it)[1].str());
+    return total;
+}
+
 std::string version_of(const fs::path& exe, const PovrayOptions& options) {
     Sandbox sb(options.scratch_parent);
     const ProcessResult r = run_process({{exe.string(), "--version"},
@@ -115,6 +126,12 @@ double PovrayResult::trace_seconds() const {
     return s;
 }
 
+double PovrayResult::trace_cpu_seconds() const {
+    double s = 0;
+    for (const PovrayRun& r : runs) s += r.trace_cpu_seconds;
+    return s;
+}
+
 PovrayInstall find_povray(const PovrayOptions& options) {
     PovrayInstall install;
     if (!options.povray.empty()) {
@@ -169,7 +186,8 @@ LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Expo
               spec.exposure,
               r.seconds,
               stat_seconds(log, "Parse Time"),
-              stat_seconds(log, "Trace Time")};
+              stat_seconds(log, "Trace Time"),
+              trace_cpu_seconds(log)};
     LinearImage img = read_linear_rgb(image);
     if (img.width != e.width || img.height != e.height)
         throw Error(fmt::format("{}: expected a {}x{} image, got {}x{}", what, e.width, e.height,
