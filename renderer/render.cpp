@@ -1,12 +1,13 @@
 #include "renderer/render.h"
 
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
 
+#include "renderer/parallel.h"
 #include "renderer/raster/rasterizer.h"
 #include "renderer/raytrace/bvh.h"
 #include "renderer/raytrace/ray_shadows.h"
@@ -26,12 +27,11 @@ bool any_shadowed_light(const scene::Scene& scene) {
 
 void shade_pixels(const World& world, const raster::VisibilityBuffer& vb,
                   const ShadowOracle* shadows, Render& out) {
-    const SurfaceShader shader(world, shadows);
-    const CameraModel& camera = world.camera();
-    tbb::parallel_for(0, out.height, [&](int j) {
+    const SurfaceShader shader(world, shadows, vb.hits);
+    parallel_chunks(0, out.height, std::max(1, kPixelGrain / std::max(1, out.width)), [&](int j) {
         for (int i = 0; i < out.width; ++i) {
             const std::size_t p = std::size_t(j) * std::size_t(out.width) + std::size_t(i);
-            const PixelSample s = shader.shade(vb.hits[p], camera.ray(i + 0.5, j + 0.5));
+            const PixelSample s = shader.shade(vb.hits[p], i, j);
             for (int c = 0; c < 3; ++c) {
                 out.rgb[3 * p + std::size_t(c)] = float(s.rgb[c]);
                 out.normal[3 * p + std::size_t(c)] = float(s.normal[c]);

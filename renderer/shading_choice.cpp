@@ -75,7 +75,7 @@ AutoShading choose_shading(const World& world, const MeshInstance& inst) {
                 "flat is exact: faceted mesh, orthographic viewer and directional lights"};
     const auto n_tri = std::uint32_t(mesh.triangle_count());
     const WorstError worst = tbb::parallel_reduce(
-        tbb::blocked_range<std::uint32_t>(0, n_tri), WorstError{},
+        tbb::blocked_range<std::uint32_t>(0, n_tri, 256), WorstError{},
         [&](const tbb::blocked_range<std::uint32_t>& r, WorstError w) {
             for (std::uint32_t t = r.begin(); t != r.end(); ++t) {
                 const double e = gouraud_error(world, inst, t);

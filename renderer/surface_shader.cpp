@@ -1,12 +1,18 @@
 #include "renderer/surface_shader.h"
 
-#include <tbb/parallel_for.h>
+#include <algorithm>
+#include <atomic>
 
 #include "renderer/illumination.h"
+#include "renderer/parallel.h"
 
 namespace shadecheck::renderer {
 
 namespace {
+
+/// Faces or vertices per chunk when precomputing terms (each an evaluation of
+/// the equation per light).
+constexpr std::uint32_t kTermGrain = 512;
 
 Vec3 interpolate(const Vec3& a, const Vec3& b, const Vec3& c, double b1, double b2) {
     return (1.0 - b1 - b2) * a + b1 * b + b2 * c;
@@ -22,13 +28,20 @@ bool usable(const Vec3& n) {
     return len > 0 && std::isfinite(len);
 }
 
+/// n / |n| where |n| is positive and finite (the bits of usable(n) ?
+/// n.normalized() : 0, with one square root), else zero.
+Vec3 unit_or_zero(const Vec3& n) {
+    const double len = n.norm();
+    return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3::Zero();
+}
+
 }  // namespace
 
 Vec3 face_normal(const scene::TriangleMesh& mesh, std::uint32_t tri) {
     const auto& t = mesh.triangles[tri];
     const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]])
                        .cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
-    return usable(n) ? Vec3(n.normalized()) : Vec3::Zero();
+    return unit_or_zero(n);
 }
 
 void evaluate_terms(const World& world, const scene::Material& material, const Vec3& P,
@@ -55,20 +68,78 @@ double seen_side(const World& world, const scene::TriangleMesh& mesh, std::uint3
     return face_normal(mesh, tri).dot(world.camera().to_viewer(P)) < 0 ? -1.0 : 1.0;
 }
 
-SurfaceShader::SurfaceShader(const World& world, const ShadowOracle* shadows)
-    : m_world(world), m_shadows(shadows), m_stride(1 + world.scene().lights.size()) {
-    m_terms.reserve(world.meshes().size());
-    for (const MeshInstance& inst : world.meshes()) m_terms.push_back(precompute(inst));
+namespace {
+
+/// P, V and the seen side of triangle `t` at weights (b1, b2): one function
+/// (not inlined, so compiled once) for the shader and for the pass that
+/// marks which side's terms it will read.
+struct TrianglePoint {
+    Vec3 P, V, Ng_front;
+    double side;
+};
+[[gnu::noinline]] TrianglePoint triangle_point(const World& world, const scene::TriangleMesh& mesh,
+                                               std::uint32_t t, double b1, double b2) {
+    const auto& tri = mesh.triangles[t];
+    const Vec3 P =
+        interpolate(mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]], b1, b2);
+    const Vec3 V = world.camera().to_viewer(P);
+    const Vec3 Ng_front = face_normal(mesh, t);
+    return {P, V, Ng_front, Ng_front.dot(V) < 0 ? -1.0 : 1.0};
 }
 
-SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst) const {
+}  // namespace
+
+SurfaceShader::SurfaceShader(const World& world, const ShadowOracle* shadows,
+                             std::span<const SurfaceHit> visible)
+    : m_world(world), m_shadows(shadows), m_stride(1 + world.scene().lights.size()) {
+    const auto& meshes = world.meshes();
+    // Which triangles of flat and Gouraud meshes are seen, and from which side.
+    std::vector<std::vector<std::uint8_t>> needed(meshes.size());
+    bool any = false;
+    for (std::size_t k = 0; k < meshes.size(); ++k)
+        if (!visible.empty() && (meshes[k].shading == scene::Shading::flat ||
+                                 meshes[k].shading == scene::Shading::gouraud)) {
+            needed[k].assign(meshes[k].mesh.triangle_count(), 0);
+            any = true;
+        }
+    if (any) {
+        // Rows of pixels in parallel; a flag is only ever set, so relaxed
+        // atomic ORs suffice.
+        const std::size_t n = visible.size(), chunk = 4096;
+        parallel_chunks(
+            std::size_t(0), (n + chunk - 1) / chunk, std::size_t(1), [&](std::size_t c) {
+                for (std::size_t p = c * chunk; p < std::min(n, (c + 1) * chunk); ++p) {
+                    const SurfaceHit& hit = visible[p];
+                    if (hit.primitive >= world.triangle_count()) continue;
+                    const PrimitiveRef ref = world.resolve(hit.primitive);
+                    auto& flags = needed[std::size_t(ref.mesh - meshes.data())];
+                    if (flags.empty()) continue;
+                    const double side =
+                        triangle_point(world, ref.mesh->mesh, ref.triangle, hit.b1, hit.b2).side;
+                    std::atomic_ref<std::uint8_t>(flags[ref.triangle])
+                        .fetch_or(side > 0 ? kFront : kBack, std::memory_order_relaxed);
+                }
+            });
+    }
+    m_terms.reserve(meshes.size());
+    for (std::size_t k = 0; k < meshes.size(); ++k)
+        m_terms.push_back(precompute(meshes[k], needed[k]));
+}
+
+SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst,
+                                                   const std::vector<std::uint8_t>& needed) const {
     const scene::TriangleMesh& mesh = inst.mesh;
     const auto n_tri = std::uint32_t(mesh.triangle_count());
     const std::size_t S = m_stride;
+    const bool all = needed.empty();
+    const auto sides = [&](std::uint32_t t) -> std::uint8_t {
+        return all ? kFront | kBack : needed[t];
+    };
     MeshTerms out;
     if (inst.shading == scene::Shading::flat) {
         out.front.resize(S * n_tri);
-        tbb::parallel_for(std::uint32_t(0), n_tri, [&](std::uint32_t t) {
+        parallel_chunks(std::uint32_t(0), n_tri, kTermGrain, [&](std::uint32_t t) {
+            if (!sides(t)) return;
             evaluate_terms(m_world, m_world.material(inst, t), centroid(mesh, t),
                            seen_side(m_world, mesh, t) * face_normal(mesh, t), &out.front[S * t]);
         });
@@ -78,21 +149,34 @@ SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst) con
         out.front.resize(S * n);
         out.back.resize(S * n);
         if (out.per_corner) {
-            tbb::parallel_for(std::uint32_t(0), n_tri, [&](std::uint32_t t) {
+            parallel_chunks(std::uint32_t(0), n_tri, kTermGrain, [&](std::uint32_t t) {
+                const std::uint8_t side = sides(t);
+                if (!side) return;
                 const auto& tri = mesh.triangles[t];
                 const scene::Material& material = m_world.material(inst, t);
                 for (std::size_t c = 0; c < 3; ++c) {
                     const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]] : face_normal(mesh, t);
                     const std::size_t k = S * (3 * std::size_t(t) + c);
-                    evaluate_terms(m_world, material, mesh.positions[tri[c]], N, &out.front[k]);
-                    evaluate_terms(m_world, material, mesh.positions[tri[c]], -N, &out.back[k]);
+                    if (side & kFront)
+                        evaluate_terms(m_world, material, mesh.positions[tri[c]], N, &out.front[k]);
+                    if (side & kBack)
+                        evaluate_terms(m_world, material, mesh.positions[tri[c]], -N, &out.back[k]);
                 }
             });
         } else {
+            // A vertex needs the sides of the seen triangles that use it.
+            std::vector<std::uint8_t> vertex_sides(n, all ? kFront | kBack : 0);
+            if (!all)
+                for (std::uint32_t t = 0; t < n_tri; ++t)
+                    for (auto v : mesh.triangles[t]) vertex_sides[v] |= needed[t];
             const scene::Material& material = m_world.material_of_object(inst.object);
-            tbb::parallel_for(std::size_t(0), n, [&](std::size_t v) {
-                evaluate_terms(m_world, material, mesh.positions[v], mesh.normals[v], &out.front[S * v]);
-                evaluate_terms(m_world, material, mesh.positions[v], -mesh.normals[v], &out.back[S * v]);
+            parallel_chunks(std::size_t(0), n, std::size_t(kTermGrain), [&](std::size_t v) {
+                if (vertex_sides[v] & kFront)
+                    evaluate_terms(m_world, material, mesh.positions[v], mesh.normals[v],
+                                   &out.front[S * v]);
+                if (vertex_sides[v] & kBack)
+                    evaluate_terms(m_world, material, mesh.positions[v], -mesh.normals[v],
+                                   &out.back[S * v]);
             });
         }
     }
@@ -117,10 +201,10 @@ Color SurfaceShader::finish(const Color& I, double depth) const {
     return cue ? apply_depth_cue(*cue, I, depth) : I;
 }
 
-PixelSample SurfaceShader::shade(const SurfaceHit& hit, const Ray& primary) const {
+PixelSample SurfaceShader::shade(const SurfaceHit& hit, int i, int j) const {
     if (hit.primitive == kNoPrimitive) return {m_world.scene().background, 0, Vec3::Zero(), 0};
     const PrimitiveRef ref = m_world.resolve(hit.primitive);
-    if (ref.sphere) return shade_sphere(*ref.sphere, primary, hit.t);
+    if (ref.sphere) return shade_sphere(*ref.sphere, m_world.camera().ray(i + 0.5, j + 0.5), hit.t);
     const auto k = std::size_t(ref.mesh - m_world.meshes().data());
     return shade_triangle(*ref.mesh, m_terms[k], ref.triangle, hit.b1, hit.b2);
 }
@@ -129,15 +213,15 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTe
                                           std::uint32_t t, double b1, double b2) const {
     const scene::TriangleMesh& mesh = inst.mesh;
     const auto& tri = mesh.triangles[t];
-    const Vec3 P = interpolate(mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]], b1, b2);
-    const Vec3 V = m_world.camera().to_viewer(P);
-    const Vec3 Ng_front = face_normal(mesh, t);
-    const double side = Ng_front.dot(V) < 0 ? -1.0 : 1.0;
-    const Vec3 Ng = side * Ng_front;
+    const TrianglePoint tp = triangle_point(m_world, mesh, t, b1, b2);
+    const Vec3 &P = tp.P, &V = tp.V;
+    const double side = tp.side;
+    const Vec3 Ng = side * tp.Ng_front;
     Vec3 N = Ng;
     if (inst.shading != scene::Shading::flat && mesh.has_vertex_normals()) {
-        const Vec3 n = interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]], mesh.normals[tri[2]], b1, b2);
-        if (usable(n)) N = side * n.normalized();
+        const Vec3 n = unit_or_zero(
+            interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]], mesh.normals[tri[2]], b1, b2));
+        if (n != Vec3::Zero()) N = side * n;
     }
     const std::uint32_t prim = inst.first_primitive + t;
     const scene::Material& material = m_world.material(inst, t);
@@ -158,9 +242,10 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTe
     } else {
         const SurfacePoint sp{P, N, V};
         const auto& lights = m_world.scene().lights;
+        const bool lit = usable(N);
         I = add_lights(ambient_term(m_world.scene().ambient, material), P, Ng, prim,
                        [&](std::size_t l) -> Color {
-                           return usable(N) ? direct_term(lights[l], material, sp) : Color::Zero();
+                           return lit ? direct_term(lights[l], material, sp) : Color::Zero();
                        });
     }
     const double depth = m_world.camera().view_depth(P);

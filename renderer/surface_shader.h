@@ -16,6 +16,7 @@
 /// is not flipped pixel by pixel, so a silhouette triangle whose vertex
 /// normals turn away from the eye keeps a continuous shading (POV-Ray flips
 /// per pixel instead; the difference is confined to silhouette pixels).
+#include <span>
 #include <vector>
 
 #include "renderer/shadows.h"
@@ -41,11 +42,16 @@ struct PixelSample {
 
 class SurfaceShader {
 public:
-    /// Precomputes flat face terms and Gouraud vertex terms (in parallel).
-    /// `shadows` may be null (every light visible).
-    SurfaceShader(const World& world, const ShadowOracle* shadows = nullptr);
-    /// `primary` is the pixel's camera ray (used for spheres).
-    PixelSample shade(const SurfaceHit& hit, const Ray& primary) const;
+  /// Precomputes flat face terms and Gouraud vertex terms (in parallel),
+  /// for the faces, and the vertices on the seen side, that `visible` hits
+  /// (the visibility buffer the shader will be asked about); for every face
+  /// and vertex, both sides, when `visible` is empty. `shadows` may be null
+  /// (every light visible).
+  SurfaceShader(const World& world, const ShadowOracle* shadows = nullptr,
+                std::span<const SurfaceHit> visible = {});
+  /// The sample at pixel (i, j) (column, row from the top); its camera ray
+  /// is formed only where a sphere needs it.
+  PixelSample shade(const SurfaceHit& hit, int i, int j) const;
 
 private:
     /// Ambient and per-light direct terms, stride 1 + lights, for faces
@@ -54,7 +60,10 @@ private:
         std::vector<Color> front, back;
         bool per_corner = false;
     };
-    MeshTerms precompute(const MeshInstance& inst) const;
+    /// `needed` per triangle: kFront and/or kBack for the side the eye sees
+    /// (flat uses any bit), or empty for every triangle and both sides.
+    MeshTerms precompute(const MeshInstance& inst, const std::vector<std::uint8_t>& needed) const;
+    static constexpr std::uint8_t kFront = 1, kBack = 2;
     PixelSample shade_triangle(const MeshInstance& mesh, const MeshTerms& terms,
                                std::uint32_t tri, double b1, double b2) const;
     PixelSample shade_sphere(const SphereInstance& sphere, const Ray& primary, double t) const;

@@ -96,6 +96,14 @@ World::World(const scene::Scene& scene, scene::Shading shading)
         instance.shading = choice.used;
         m_choices.push_back(std::move(choice));
     }
+    m_bounds.setEmpty();
+    for (const MeshInstance& m : m_meshes)
+        for (const Vec3& p : m.mesh.positions)
+            if (p.allFinite()) m_bounds.extend(p);
+    for (const SphereInstance& s : m_spheres) {
+        const Eigen::AlignedBox3d b = s.geometry.bounds();
+        if (b.min().allFinite() && b.max().allFinite()) m_bounds.extend(b);
+    }
     std::sort(m_choices.begin(), m_choices.end(),
               [](const ShadingChoice& a, const ShadingChoice& b) { return a.object < b.object; });
 }

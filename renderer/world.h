@@ -60,6 +60,10 @@ public:
     const std::vector<std::string>& warnings() const { return m_warnings; }
     std::uint32_t triangle_count() const { return m_triangle_count; }
     std::uint32_t primitive_count() const { return m_triangle_count + std::uint32_t(m_spheres.size()); }
+    /// World-space axis-aligned bounds of everything drawn: the union of the
+    /// finite mesh positions and of the finite SphereGeometry::bounds().
+    /// Empty (isEmpty()) for a world with no finite geometry.
+    const Eigen::AlignedBox3d& bounds() const { return m_bounds; }
 
     PrimitiveRef resolve(std::uint32_t primitive) const;
     /// The material of a triangle (OBJ/MTL per-face materials) or of an object.
@@ -74,6 +78,7 @@ private:
     std::vector<ShadingChoice> m_choices;
     std::vector<std::string> m_warnings;
     std::uint32_t m_triangle_count = 0;
+    Eigen::AlignedBox3d m_bounds;
 };
 
 }  // namespace shadecheck::renderer

@@ -1,11 +1,11 @@
 #include "renderer/raster/rasterizer.h"
 
-#include <tbb/parallel_for.h>
-
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
 
+#include "renderer/parallel.h"
 #include "renderer/raster/clip.h"
 
 namespace shadecheck::renderer::raster {
@@ -102,14 +102,14 @@ std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& ca
         const auto& mesh = world.meshes()[m];
         auto& pc = camera_positions[m];
         pc.resize(mesh.mesh.positions.size());
-        tbb::parallel_for(std::size_t(0), pc.size(), [&](std::size_t i) {
+        parallel_chunks(std::size_t(0), pc.size(), kItemGrain, [&](std::size_t i) {
             pc[i] = camera.camera_from_world(mesh.mesh.positions[i]);
         });
         for (std::uint32_t b = 0; b < mesh.mesh.triangle_count(); b += kChunk)
             tasks.push_back({&mesh, b, std::min<std::uint32_t>(b + kChunk, std::uint32_t(mesh.mesh.triangle_count())), &pc});
     }
     std::vector<std::vector<ScreenTriangle>> per_task(tasks.size());
-    tbb::parallel_for(std::size_t(0), tasks.size(), [&](std::size_t k) {
+    parallel_chunks(std::size_t(0), tasks.size(), std::size_t(1), [&](std::size_t k) {
         const Task& task = tasks[k];
         per_task[k].reserve(task.end - task.begin);
         for (std::uint32_t t = task.begin; t < task.end; ++t) {
@@ -165,26 +165,56 @@ std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, 
     return fragments;
 }
 
-/// Pixel bounds of a sphere on screen; the whole image when it reaches behind the eye.
+/// Pixel bounds of a sphere on screen: of its world box, clipped to the near
+/// plane for perspective (the impostor keeps only hits beyond it), so a
+/// sphere that reaches behind the eye costs only the pixels it can cover.
+/// Empty (x0 > x1) when the box lies wholly before the near plane; the whole
+/// image for non-finite bounds.
 void sphere_bounds(const CameraModel& camera, const SphereGeometry& g, int& x0, int& x1, int& y0, int& y1) {
     const Eigen::AlignedBox3d box = g.bounds();
+    Vec3 pc[8];
+    for (int c = 0; c < 8; ++c)
+        pc[c] = camera.camera_from_world(box.corner(Eigen::AlignedBox3d::CornerType(c)));
     double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
-    for (int c = 0; c < 8; ++c) {
-        const Vec3 pc = camera.camera_from_world(box.corner(Eigen::AlignedBox3d::CornerType(c)));
-        if (!camera.orthographic() && pc.z() < camera.near()) {
-            x0 = y0 = 0;
-            x1 = camera.width() - 1;
-            y1 = camera.height() - 1;
-            return;
-        }
-        const Vec2 r = camera.raster_from_camera(pc);
+    const auto add = [&](const Vec3& p) {
+        const Vec2 r = camera.raster_from_camera(p);
         lo_x = std::min(lo_x, r.x()), hi_x = std::max(hi_x, r.x());
         lo_y = std::min(lo_y, r.y()), hi_y = std::max(hi_y, r.y());
+    };
+    bool finite = true;
+    for (int c = 0; c < 8; ++c) finite &= pc[c].allFinite();
+    const double near = camera.near();
+    for (int c = 0; c < 8 && finite; ++c) {
+        if (camera.orthographic() || pc[c].z() >= near) {
+            add(pc[c]);
+            continue;
+        }
+        // A corner before the near plane: the box edges from it (corners
+        // differing in one bit) that cross the plane add their crossing.
+        for (int bit = 1; bit < 8; bit <<= 1) {
+            const Vec3& q = pc[c ^ bit];
+            if (q.z() < near) continue;
+            const double s = (near - pc[c].z()) / (q.z() - pc[c].z());
+            Vec3 x = pc[c] + s * (q - pc[c]);
+            x.z() = near;
+            add(x);
+        }
     }
-    x0 = int(std::max(0.0, std::floor(lo_x - 1)));
-    y0 = int(std::max(0.0, std::floor(lo_y - 1)));
-    x1 = int(std::min(double(camera.width() - 1), std::ceil(hi_x + 1)));
-    y1 = int(std::min(double(camera.height() - 1), std::ceil(hi_y + 1)));
+    if (finite && lo_x > hi_x) {  // no part of the box beyond the near plane
+        x0 = y0 = 0, x1 = y1 = -1;
+        return;
+    }
+    if (!finite || !std::isfinite(lo_x + hi_x + lo_y + hi_y)) {
+        x0 = y0 = 0;
+        x1 = camera.width() - 1;
+        y1 = camera.height() - 1;
+        return;
+    }
+    // One pixel of margin; clamped so that a box off screen gives an empty span.
+    x0 = int(std::clamp(std::floor(lo_x - 1), 0.0, double(camera.width())));
+    y0 = int(std::clamp(std::floor(lo_y - 1), 0.0, double(camera.height())));
+    x1 = int(std::clamp(std::ceil(hi_x + 1), -1.0, double(camera.width() - 1)));
+    y1 = int(std::clamp(std::ceil(hi_y + 1), -1.0, double(camera.height() - 1)));
 }
 
 /// Ray-casts a sphere impostor over its screen bounds within rows [row0, row1).
@@ -242,7 +272,7 @@ VisibilityBuffer rasterize(const World& world, const CameraModel& camera, Raster
     }
 
     std::atomic<std::size_t> fragments{0};
-    tbb::parallel_for(0, bands, [&](int b) {
+    parallel_chunks(0, bands, 1, [&](int b) {
         const int row0 = b * kBandRows, row1 = std::min(H, row0 + kBandRows);
         std::size_t local = 0;
         for (std::uint32_t k = offsets[std::size_t(b)]; k < offsets[std::size_t(b) + 1]; ++k)

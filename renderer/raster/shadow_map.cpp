@@ -90,23 +90,10 @@ void validate(const ShadowMapSettings& s) {
                                 kMaxPcf, s.pcf));
 }
 
-Eigen::AlignedBox3d world_bounds(const World& world) {
-    Eigen::AlignedBox3d box;
-    box.setEmpty();
-    for (const MeshInstance& m : world.meshes())
-        for (const Vec3& p : m.mesh.positions)
-            if (p.allFinite()) box.extend(p);
-    for (const SphereInstance& s : world.spheres()) {
-        const Eigen::AlignedBox3d b = s.geometry.bounds();
-        if (b.min().allFinite() && b.max().allFinite()) box.extend(b);
-    }
-    return box;
-}
-
 ShadowMaps::ShadowMaps(const World& world, const ShadowMapSettings& settings)
     : m_settings(settings) {
     validate(settings);
-    const Eigen::AlignedBox3d box = world_bounds(world);
+    const Eigen::AlignedBox3d& box = world.bounds();
     if (!box.isEmpty()) {
         m_center = box.center();
         m_radius = 0.5 * box.diagonal().norm();

@@ -57,11 +57,6 @@ struct ShadowMapSettings {
 /// what was expected and what was found).
 void validate(const ShadowMapSettings& settings);
 
-/// World-space axis-aligned bounds of everything in `world`: the union of mesh
-/// positions and SphereGeometry::bounds(); non-finite positions are left out.
-/// Empty (isEmpty()) for a world with no finite geometry.
-Eigen::AlignedBox3d world_bounds(const World& world);
-
 class ShadowMaps : public ShadowOracle {
 public:
     /// Renders a map for every light whose `shadows` flag is on (none for the

@@ -1,6 +1,5 @@
 #include "renderer/raytrace/bvh.h"
 
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <limits>
 #include <memory>
 
+#include "renderer/parallel.h"
 #include "renderer/raytrace/triangle.h"
 
 namespace shadecheck::renderer::raytrace {
@@ -102,7 +102,7 @@ std::vector<PrimRef> gather(const World& world, std::size_t& skipped) {
     std::vector<PrimRef> refs(world.primitive_count());
     for (const MeshInstance& m : world.meshes()) {
         const auto& pos = m.mesh.positions;
-        tbb::parallel_for(std::size_t(0), m.mesh.triangles.size(), [&](std::size_t t) {
+        parallel_chunks(std::size_t(0), m.mesh.triangles.size(), kItemGrain, [&](std::size_t t) {
             const auto& tri = m.mesh.triangles[t];
             PrimRef& ref = refs[m.first_primitive + t];
             ref.id = kNoPrimitive;
@@ -346,7 +346,7 @@ Bvh::Bvh(const World& world) {
     // Leaf order: primitive ids and a copy of each triangle's vertices.
     m_primitives.resize(n);
     m_triangles.resize(n);
-    tbb::parallel_for(std::uint32_t(0), n, [&](std::uint32_t slot) {
+    parallel_chunks(std::uint32_t(0), n, std::uint32_t(kItemGrain), [&](std::uint32_t slot) {
         const std::uint32_t id = refs[slot].id;
         m_primitives[slot] = id;
         if (id >= m_first_sphere) return;

@@ -8,12 +8,9 @@ namespace shadecheck::renderer::raytrace {
 
 namespace {
 
+/// Half the diagonal of the world's bounds; 1 for an empty world.
 double world_radius(const World& world) {
-    Eigen::AlignedBox3d box;
-    for (const MeshInstance& m : world.meshes())
-        for (const Vec3& p : m.mesh.positions)
-            if (p.allFinite()) box.extend(p);
-    for (const SphereInstance& s : world.spheres()) box.extend(s.geometry.bounds());
+    const Eigen::AlignedBox3d& box = world.bounds();
     return box.isEmpty() ? 1.0 : std::max(0.5 * box.diagonal().norm(), 1e-300);
 }
 

@@ -1,6 +1,6 @@
 #include "renderer/raytrace/raytracer.h"
 
-#include <tbb/parallel_for.h>
+#include "renderer/parallel.h"
 
 #include <algorithm>
 #include <limits>
@@ -41,7 +41,7 @@ raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh) {
 
     const int tiles_x = (vb.width + kTile - 1) / kTile;
     const int tiles_y = (vb.height + kTile - 1) / kTile;
-    tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+    parallel_chunks(0, tiles_x * tiles_y, kPixelGrain / (kTile * kTile), [&](int tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         trace_tile(camera, bvh, x0, std::min(x0 + kTile, vb.width), y0,
                    std::min(y0 + kTile, vb.height), vb);

@@ -149,7 +149,7 @@ TEST_CASE(
     s.lights.push_back(with_shadows(test::point_light(Vec3(0, 4, 0), Color::Ones())));
     s.lights.push_back(test::directional_light(-Vec3::UnitY(), Color::Ones()));  // shadows off
     const renderer::World world(s, s.render.shading);
-    const auto box = renderer::raster::world_bounds(world);
+    const auto box = world.bounds();
     CHECK((box.min() - Vec3(-0.5, -1, -1)).norm() < 1e-12);
     CHECK((box.max() - Vec3(5, 1.5, 1)).norm() < 1e-12);
     ShadowMapSettings settings;
