@@ -38,6 +38,7 @@ add_subdirectory(renderer)
 add_subdirectory(compare)
 add_subdirectory(exporters)
 add_subdirectory(reference)
+add_subdirectory(validate)
 add_subdirectory(cli)
 
 if(SHADECHECK_TESTS)

@@ -5,8 +5,9 @@ add_executable(shadecheck
   export_command.cpp
   reference_command.cpp
   compare_command.cpp
+  merge_command.cpp
 )
-target_link_libraries(shadecheck PRIVATE shadecheck::reference shadecheck::exporters
+target_link_libraries(shadecheck PRIVATE shadecheck::validate shadecheck::reference shadecheck::exporters
   shadecheck::renderer shadecheck::scene shadecheck::compare CLI11::CLI11
   fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(shadecheck PRIVATE

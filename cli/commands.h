@@ -14,6 +14,7 @@ Run add_validate_command(CLI::App& app);
 Run add_export_command(CLI::App&);
 Run add_reference_command(CLI::App&);
 Run add_compare_command(CLI::App& app);
+Run add_merge_command(CLI::App& app);
 
 /// Prints one line to stderr for each warning, prefixed "warning: ".
 void print_warnings(const std::vector<std::string>& warnings);

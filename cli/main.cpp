@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     add(shadecheck::cli::add_export_command);
     add(shadecheck::cli::add_reference_command);
     add(shadecheck::cli::add_compare_command);
+    add(shadecheck::cli::add_merge_command);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

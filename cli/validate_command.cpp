@@ -1,92 +1,73 @@
-// shadecheck validate [SCENE...] [--out DIR]: for now, every scene rendered
-// natively (with its own render settings) into DIR, and a table of scene,
-// method, shading and time. Comparisons with POV-Ray and Blender come later.
+// shadecheck validate [SCENE...] [--renderers native,povray,blender] [--out DIR]
+//   [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
+// Parse, run the suite (validate/validate.h), print the summary, exit 0 when
+// every comparison passes and 2 when any fails.
 #include <fmt/format.h>
+#include <unistd.h>
 
-#include <algorithm>
-#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.h"
-#include "renderer/image_io.h"
-#include "renderer/render.h"
-#include "scene/atomic_write.h"
 #include "scene/error.h"
-#include "scene/loader.h"
-
-#include <fstream>
+#include "validate/validate.h"
 
 namespace shadecheck::cli {
-
-namespace fs = std::filesystem;
 
 namespace {
 
 struct ValidateArgs {
     std::vector<std::string> scenes;
-    std::string out = "report";
-    std::string scenes_dir = SHADECHECK_SCENES_DIR;
+    std::string out = "report", junit, shard = "1/1", renderers = "native,povray,blender";
+    std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
+    int jobs = 0, max_height = 0;
+    double timeout = 600;
+    bool no_cache = false, no_chart = false, no_atlas = false, quiet = false;
 };
 
-std::vector<fs::path> built_in_scenes(const fs::path& dir) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-        throw Error(fmt::format("{}: built-in scene folder not found (use --scenes-dir)", dir.string()));
-    std::vector<fs::path> out;
-    for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().extension() == ".json") out.push_back(e.path());
-    std::sort(out.begin(), out.end());
+std::vector<std::string> split(const std::string& s) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+        const auto comma = s.find(',', start);
+        const std::string part = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (!part.empty()) out.push_back(part);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
     return out;
 }
 
-struct Row {
-    std::string scene, method, shading, choices;
-    int width, height;
-    double seconds;
-};
-
-std::string summarize_choices(const renderer::Render& r) {
-    std::string s;
-    for (const auto& c : r.choices) {
-        if (c.shape == "sphere" || c.shape == "plane" || c.shape == "box") continue;
-        if (!s.empty()) s += ", ";
-        s += fmt::format("{}:{}", c.shape, scene::to_string(c.used));
-    }
-    return s.empty() ? "analytic" : s;
-}
-
 int run_validate(const ValidateArgs& a) {
-    std::vector<fs::path> files(a.scenes.begin(), a.scenes.end());
-    if (files.empty()) files = built_in_scenes(a.scenes_dir);
-    const fs::path out_dir = fs::path(a.out) / "native";
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec) throw Error(fmt::format("{}: cannot create output folder: {}", out_dir.string(), ec.message()));
-
-    std::vector<Row> rows;
-    for (const fs::path& file : files) {
-        const scene::Scene s = scene::load_scene(file);
-        const renderer::Render r = renderer::render(s);
-        print_warnings(r.warnings);
-        renderer::write_exr(r, s.name, out_dir / (s.name + ".exr"));
-        renderer::write_png(r, renderer::Display::clamp, out_dir / (s.name + ".png"));
-        rows.push_back({s.name, scene::to_string(r.method), scene::to_string(r.shading),
-                        summarize_choices(r), r.width, r.height, r.seconds});
-    }
-    std::string table = fmt::format("{:<34} {:<8} {:<8} {:>9} {:>9}  {}\n", "scene", "method",
-                                    "shading", "size", "time [s]", "mesh shading used");
-    for (const Row& row : rows)
-        table += fmt::format("{:<34} {:<8} {:<8} {:>9} {:>9.4f}  {}\n", row.scene, row.method,
-                             row.shading, fmt::format("{}x{}", row.width, row.height),
-                             row.seconds, row.choices);
-    std::cout << table;
-    write_atomically(fs::path(a.out) / "summary.txt", [&](const fs::path& tmp) {
-        std::ofstream f(tmp);
-        f << table;
-        if (!f) throw Error(tmp.string() + ": write failed");
-    });
-    std::cout << fmt::format("{} scenes rendered into {}\n", rows.size(), out_dir.string());
-    return 0;
+    validate::ValidateOptions o;
+    for (const auto& s : a.scenes) o.scenes.emplace_back(s);
+    o.scenes_dir = a.scenes_dir;
+    o.renderers = split(a.renderers);
+    if (o.renderers.empty()) throw Error("--renderers: expected a comma-separated list, got nothing");
+    o.out = a.out;
+    o.junit = a.junit;
+    o.jobs = a.jobs;
+    o.shard = validate::parse_shard(a.shard);
+    o.use_cache = !a.no_cache;
+    o.cache_dir = a.cache_dir;
+    o.povray = a.povray;
+    o.blender = a.blender;
+    o.timeout_seconds = a.timeout;
+    o.max_height = a.max_height;
+    o.chart = !a.no_chart;
+    o.atlas = !a.no_atlas;
+    // Progress only on a terminal: one rewritten line.
+    const bool tty = ::isatty(STDOUT_FILENO) && !a.quiet;
+    if (tty)
+        o.progress = [](const std::string& line) {
+            std::cout << "\r\033[K" << line.substr(0, 100) << std::flush;
+        };
+    const validate::Json results = validate::run_validate(o);
+    if (tty) std::cout << "\r\033[K";
+    if (!a.quiet) std::cout << validate::summary_table(results);
+    for (const auto& w : results["run"].value("warnings", validate::Json::array()))
+        std::cerr << "warning: " << w.get<std::string>() << "\n";
+    if (!a.quiet) std::cout << fmt::format("report: {}/index.html\n", a.out);
+    return validate::exit_code(results);
 }
 
 }  // namespace
@@ -94,11 +75,30 @@ int run_validate(const ValidateArgs& a) {
 Run add_validate_command(CLI::App& app) {
     auto args = std::make_shared<ValidateArgs>();
     CLI::App* cmd = app.add_subcommand(
-        "validate", "Render the built-in suite (or the given scenes) and report");
+        "validate", "Render the suite natively and with POV-Ray and Blender, compare, report");
     cmd->add_option("scenes", args->scenes, "Scene files (default: the built-in suite)");
+    cmd->add_option("--renderers", args->renderers, "Comma-separated: native, povray, blender")
+        ->capture_default_str();
     cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
+    cmd->add_option("--junit", args->junit, "JUnit XML file (default: OUT/junit.xml)");
+    cmd->add_option("--jobs", args->jobs, "Scenes in flight (0: hardware threads)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--shard", args->shard, "Run shard K of N (deterministic), e.g. 2/3")
+        ->capture_default_str();
+    cmd->add_flag("--no-cache", args->no_cache, "Render every reference again; read and write no cache");
+    cmd->add_option("--cache-dir", args->cache_dir,
+                    "Reference cache (default: $XDG_CACHE_HOME/shadecheck or ~/.cache/shadecheck)");
+    cmd->add_option("--povray", args->povray, "POV-Ray executable (default: povray on PATH)");
+    cmd->add_option("--blender", args->blender, "Blender executable (default: blender on PATH)");
+    cmd->add_option("--timeout", args->timeout, "Seconds allowed per reference process")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-height", args->max_height, "Scale every scene down to this height (0: as is)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_flag("--no-chart", args->no_chart, "Skip the speed-against-accuracy study");
+    cmd->add_flag("--no-atlas", args->no_atlas, "Skip the failure atlas");
     cmd->add_option("--scenes-dir", args->scenes_dir, "Folder of the built-in suite")
         ->capture_default_str();
+    cmd->add_flag("-q,--quiet", args->quiet, "Print only warnings and errors");
     return [args] { return run_validate(*args); };
 }
 

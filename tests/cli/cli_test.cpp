@@ -129,13 +129,14 @@ TEST_CASE("cli: an unknown option value is refused before any work") {
     CHECK_THAT(r.err, Catch::Contains("--shading"));
 }
 
-TEST_CASE("cli: validate renders the built-in suite into the output folder and prints the table") {
+TEST_CASE("cli: validate renders the built-in suite natively into the output folder and prints the table") {
     const fs::path out = scratch() / "report";
-    const Result r = run("validate --out '" + out.string() + "'");
+    const Result r = run("validate --renderers native --no-chart --no-atlas --max-height 32 --out '" +
+                         out.string() + "'");
     INFO(r.err);
     CHECK(r.exit_code == 0);
-    CHECK_THAT(r.out, Catch::Contains("classroom") && Catch::Contains("time [s]"));
-    CHECK(fs::exists(out / "native" / "classroom.exr"));
-    CHECK(fs::exists(out / "native" / "classroom.png"));
+    CHECK_THAT(r.out, Catch::Contains("classroom") && Catch::Contains("verdict"));
+    CHECK(fs::exists(out / "scenes" / "classroom" / "native.raytrace.png"));
+    CHECK(fs::exists(out / "results.json"));
     CHECK(fs::exists(out / "summary.txt"));
 }

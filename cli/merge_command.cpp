@@ -1,0 +1,42 @@
+// shadecheck merge DIR... [--out DIR] [--junit FILE]: shards of a validate
+// run joined into one report; exit 0 when all pass, 2 when any fails.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli/commands.h"
+#include "validate/validate.h"
+
+namespace shadecheck::cli {
+
+namespace {
+
+struct MergeArgs {
+    std::vector<std::string> dirs;
+    std::string out = "report", junit;
+    bool quiet = false;
+};
+
+int run_merge(const MergeArgs& a) {
+    std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
+    const validate::Json results = validate::merge_results(dirs, a.out, a.junit);
+    if (!a.quiet) std::cout << validate::summary_table(results);
+    for (const auto& w : results["run"].value("warnings", validate::Json::array()))
+        std::cerr << "warning: " << w.get<std::string>() << "\n";
+    if (!a.quiet) std::cout << fmt::format("report: {}/index.html\n", a.out);
+    return validate::exit_code(results);
+}
+
+}  // namespace
+
+Run add_merge_command(CLI::App& app) {
+    auto args = std::make_shared<MergeArgs>();
+    CLI::App* cmd = app.add_subcommand("merge", "Join the output folders of validate shards into one report");
+    cmd->add_option("dirs", args->dirs, "Output folders of `validate --shard K/N`")->required();
+    cmd->add_option("--out", args->out, "Output folder of the merged report")->capture_default_str();
+    cmd->add_option("--junit", args->junit, "JUnit XML file (default: OUT/junit.xml)");
+    cmd->add_flag("-q,--quiet", args->quiet, "Print only warnings and errors");
+    return [args] { return run_merge(*args); };
+}
+
+}  // namespace shadecheck::cli

@@ -1,0 +1,30 @@
+# shadecheck::validate — the main job: the suite, fidelity-aware verdicts, the
+# reference cache, the reports, speed against accuracy, the failure atlas.
+# It ties every other part together (cli stays thin).
+add_library(shadecheck_validate STATIC
+  renderers.cpp
+  cache.cpp
+  compare_step.cpp
+  scene_job.cpp
+  chart.cpp
+  atlas.cpp
+  run.cpp
+  merge.cpp
+  report_text.cpp
+  report_html.cpp
+)
+add_library(shadecheck::validate ALIAS shadecheck_validate)
+target_include_directories(shadecheck_validate PUBLIC ${PROJECT_SOURCE_DIR})
+# Blender support comes with exporters/blender and reference/blender (issue #5);
+# without them the Blender renderer is a loud skip, never a pass.
+if(EXISTS ${PROJECT_SOURCE_DIR}/reference/blender.h AND EXISTS ${PROJECT_SOURCE_DIR}/exporters/blender/exporter.h)
+  set(SHADECHECK_HAVE_BLENDER 1)
+else()
+  set(SHADECHECK_HAVE_BLENDER 0)
+  message(STATUS "shadecheck: no reference/blender.h: validate reports Blender as 'support not built'")
+endif()
+target_compile_definitions(shadecheck_validate PRIVATE SHADECHECK_HAVE_BLENDER=${SHADECHECK_HAVE_BLENDER})
+target_link_libraries(shadecheck_validate
+  PUBLIC shadecheck::reference shadecheck::exporters shadecheck::renderer shadecheck::scene
+         shadecheck::compare nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt Threads::Threads shadecheck::warnings shadecheck::sanitizers)

@@ -1,0 +1,109 @@
+#pragma once
+/// What the parts of a validate run share: the options, the renderers found,
+/// the cache, and the helpers that render, compare and record.
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/compare.h"
+#include "renderer/render.h"
+#include "validate/cache.h"
+#include "validate/renderers.h"
+#include "validate/validate.h"
+
+namespace shadecheck::validate {
+
+/// A reference renderer and whether this run can use it.
+struct ReferenceState {
+    std::unique_ptr<Reference> ref;
+    bool available = false;
+    std::string version;
+    std::string reason;  ///< why it is not available (a loud skip)
+};
+
+struct Context {
+    const ValidateOptions& options;
+    ReferenceCache cache;
+    bool native = true;
+    std::vector<ReferenceState> references;
+    std::mutex log_mutex;
+    std::vector<std::string> warnings;
+
+    Context(const ValidateOptions& o, ReferenceCache c) : options(o), cache(std::move(c)) {}
+    ReferenceState* find(const std::string& name);
+    void warn(const std::string& message);
+    void progress(const std::string& message);
+};
+
+/// A reference render through the cache, or why there is none.
+struct ReferenceOutcome {
+    std::optional<ReferenceRender> render;
+    exporters::FidelityTable fidelity;  ///< the export's table (the render's when rendered)
+    std::string cache;                  ///< hit / miss / corrupted: … / off
+    std::string status;                 ///< "ok", "skipped", "error"
+    std::string reason;
+    double seconds = 0;  ///< this run's wall time for it (0 on a hit)
+};
+ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s);
+
+/// The thresholds of one comparison and where they came from.
+struct Tolerance {
+    double abs = 2e-5;          ///< a value exceeds when |B − A| > abs …
+    double rel = 0;             ///< … and (if > 0) |B − A| / max(|A|, 0.01) > rel
+    double edge_percent = 0.5;  ///< edge pixels (silhouette mask) allowed to exceed, % of the image
+    std::string source;         ///< "fidelity: exact", "method agreement", …
+};
+
+/// Tight for exact rows, the declared bounds for approximate ones (absolute
+/// and relative bounds summed, conservative).
+Tolerance tolerance_from_fidelity(const exporters::FidelityTable& table);
+
+/// A linear RGB image as the comparison sees it.
+compare::Image to_image(const renderer::Render& r);
+compare::Image to_image(const reference::LinearImage& r);
+
+/// Object ids with shadow edges and creases marked as edges (so that the
+/// comparison's silhouette mask holds every pixel where two renderers may
+/// legitimately disagree by a sample position).
+std::vector<float> edge_ids(const renderer::Render& r, const std::vector<std::uint8_t>* shadowed);
+
+/// Pixels darker with shadows than without (from two native renders).
+std::vector<std::uint8_t> shadowed_pixels(const renderer::Render& on, const renderer::Render& off);
+
+/// Writes the clamp-display sRGB preview; returns its path relative to OUT.
+std::string write_preview(const Context& c, const compare::Image& image, const std::string& rel);
+
+/// Compares B against A with the tolerance's gates, writes the error maps
+/// under OUT/`rel_dir`, and returns the comparison's record.
+Json compare_record(Context& c, const std::string& id, const std::string& a_name,
+                    const compare::Image& a, const std::string& b_name, const compare::Image& b,
+                    const std::vector<float>& ids, const Tolerance& t, bool gating,
+                    const std::string& rel_dir);
+Json skipped_comparison(const std::string& id, const std::string& a, const std::string& b,
+                        const std::string& verdict, const std::string& reason);
+
+/// The whole record of one scene (renders, comparisons, verdicts).
+Json run_scene(Context& c, const std::filesystem::path& file);
+
+/// Scales a scene's image to `height` rows (keeping the aspect ratio).
+void shrink(scene::Scene& s, int height);
+
+/// Names of suite items: "scene:<file stem>", "chart:<study>", "atlas:<regime>".
+struct Item {
+    std::string kind, name;
+    std::filesystem::path file;
+};
+
+Json run_chart(Context& c, const std::string& study);
+Json run_atlas(Context& c, const Item& item);
+/// The failure atlas's regimes, in order (files under the atlas folder).
+std::vector<Item> atlas_items(const std::filesystem::path& atlas_dir);
+std::vector<std::string> chart_studies();
+
+/// HTML escaping for reports.
+std::string html_escape(const std::string& s);
+
+}  // namespace shadecheck::validate

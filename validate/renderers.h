@@ -1,0 +1,69 @@
+#pragma once
+/// The renderers validate drives, behind one small interface: the native
+/// renderer (the subject), and the reference renderers POV-Ray and Blender,
+/// each of which exports a scene (with its fidelity table) and renders it.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "exporters/fidelity.h"
+#include "reference/linear_image.h"
+#include "scene/scene.h"
+
+namespace shadecheck::validate {
+
+/// One linear image of a reference render's term ("ambient", "lights[0]").
+struct Term {
+    std::string name;
+    reference::LinearImage image;
+};
+
+/// What a reference renderer returns for a scene (or what its cache holds).
+struct ReferenceRender {
+    reference::LinearImage image;  ///< linear RGB, scene units
+    std::vector<Term> terms;       ///< per-term images where the renderer gives them
+    exporters::FidelityTable fidelity;  ///< the export's table plus the output-precision row
+    std::string version;
+    double seconds = 0;         ///< every process, wall
+    double render_seconds = 0;  ///< the renderer's own render time
+};
+
+/// A scene exported for one reference renderer: the text the cache key hashes
+/// (everything the renderer reads), the fidelity table known before
+/// rendering, and the export itself (opaque to callers).
+struct Prepared {
+    std::string content;
+    exporters::FidelityTable fidelity;
+    std::shared_ptr<const void> handle;
+};
+
+class Reference {
+public:
+    virtual ~Reference() = default;
+    virtual std::string name() const = 0;   ///< "povray", "blender"
+    virtual std::string label() const = 0;  ///< "POV-Ray", "Blender"
+    /// Finds the renderer and returns its version. Throws Error with the reason
+    /// it cannot be used (missing, wrong version, support not built).
+    virtual std::string probe() = 0;
+    virtual int exporter_version() const = 0;
+    /// Everything besides the scene that changes the image (precision, mode).
+    virtual std::string settings() const = 0;
+    virtual Prepared prepare(const scene::Scene& scene) const = 0;
+    virtual ReferenceRender render(const Prepared& prepared) const = 0;
+};
+
+struct ReferenceConfig {
+    std::filesystem::path executable;  ///< empty: PATH
+    double timeout_seconds = 600;
+    int threads = 0;  ///< per process; 0: every hardware thread
+};
+
+std::unique_ptr<Reference> make_povray(const ReferenceConfig& config);
+/// Blender through reference/blender.h; when this build has no Blender
+/// support, probe() throws "Blender support not built".
+std::unique_ptr<Reference> make_blender(const ReferenceConfig& config);
+
+/// True when this build includes the Blender exporter and runner.
+bool blender_support_built();
+
+}  // namespace shadecheck::validate

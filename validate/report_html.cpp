@@ -1,0 +1,325 @@
+// The validate report: index.html (summary, chart, one section per scene with
+// its N-way matrix of renderers and pairwise error maps, the per-term images),
+// atlas.html (the failure atlas). Static files, no server, no network. Each
+// page records its health in the DOM for headless tests, as compare's report
+// does: data-images-loaded="k/n", data-errors="n", <pre id="errors">.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "compare/png_writer.h"
+#include "validate/context.h"
+
+namespace shadecheck::validate {
+
+namespace fs = std::filesystem;
+
+std::string html_escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '&') out += "&amp;";
+        else if (c == '<') out += "&lt;";
+        else if (c == '>') out += "&gt;";
+        else if (c == '"') out += "&quot;";
+        else out += c;
+    }
+    return out;
+}
+
+namespace {
+
+const std::string& esc_id(const std::string& s) { return s; }  // names are [A-Za-z0-9_.-]
+
+constexpr const char* kHealthScript = R"JS(
+(function () {
+  var count = 0, pending = [];
+  function record(msg) {
+    count += 1;
+    document.documentElement.setAttribute('data-errors', String(count));
+    var pre = document.getElementById('errors');
+    if (pre) pre.textContent += msg + '\n'; else pending.push(msg);
+  }
+  window.onerror = function (msg, src, line) { record('error: ' + msg + ' at ' + src + ':' + line); };
+  window.addEventListener('error', function (ev) {
+    if (ev.target && ev.target.tagName === 'IMG') record('image failed to load: ' + ev.target.src);
+  }, true);
+  ['error', 'warn'].forEach(function (level) {
+    var original = console[level];
+    console[level] = function () {
+      record('console.' + level + ': ' + Array.prototype.join.call(arguments, ' '));
+      original.apply(console, arguments);
+    };
+  });
+  document.documentElement.setAttribute('data-errors', '0');
+  window.addEventListener('DOMContentLoaded', function () {
+    var pre = document.getElementById('errors');
+    pending.forEach(function (m) { pre.textContent += m + '\n'; });
+  });
+  window.addEventListener('load', function () {
+    var imgs = document.images, ok = 0;
+    for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
+    document.documentElement.setAttribute('data-images-loaded', ok + '/' + imgs.length);
+  });
+})();
+)JS";
+
+constexpr const char* kStyle = R"CSS(
+body{font:14px/1.4 system-ui,sans-serif;margin:1em 2em;color:#222}
+table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding:2px 6px;vertical-align:top}
+th{background:#f3f3f3}.PASS,.pass{color:#070}.WARNING{color:#a60}.FAILURE,.ERROR{color:#c00;font-weight:bold}
+.SKIPPED{color:#777;font-style:italic}.INFO{color:#446}
+img.r{width:192px;image-rendering:pixelated;border:1px solid #ddd}img.m{width:192px;image-rendering:pixelated}
+.banner{background:#fee;border:2px solid #c00;padding:.5em;margin:.5em 0}
+section{border-top:2px solid #ddd;margin-top:1.5em}small{color:#555}code{font-size:12px}
+)CSS";
+
+std::string head(const std::string& title) {
+    return fmt::format("<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<script>{}</script>\n"
+                       "<title>{}</title><style>{}</style></head>\n<body>\n",
+                       kHealthScript, html_escape(title), kStyle);
+}
+
+std::string tail() { return "<pre id=\"errors\"></pre>\n</body></html>\n"; }
+
+std::string num(const Json& v) {
+    if (v.is_number()) return fmt::format("{:.3g}", v.get<double>());
+    if (v.is_string()) return html_escape(v.get<std::string>());
+    return "–";
+}
+
+std::string verdict_span(const std::string& v) {
+    return fmt::format("<span class=\"{}\">{}</span>", html_escape(v), html_escape(v.empty() ? "–" : v));
+}
+
+const Json* find_mask(const Json& cmp, const std::string& name) {
+    if (!cmp.contains("metrics")) return nullptr;
+    for (const Json& m : cmp["metrics"].value("masks", Json::array()))
+        if (m.value("name", "") == name) return &m;
+    return nullptr;
+}
+
+std::string metric(const Json* mask, const std::string& path) {
+    if (!mask) return "–";
+    const Json* j = mask;
+    std::size_t start = 0;
+    while (start <= path.size()) {
+        const auto dot = path.find('.', start);
+        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (!j->is_object() || !j->contains(key)) return "–";
+        j = &(*j)[key];
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    return num(*j);
+}
+
+std::string renderers_block(const Json& results) {
+    std::string s = "<p>Renderers: ";
+    std::string banners;
+    for (const Json& r : results.value("renderers", Json::array())) {
+        const std::string name = r.value("name", "");
+        if (r.value("status", "") == "available")
+            s += fmt::format("<b>{}</b> {} · ", html_escape(name), html_escape(r.value("version", "")));
+        else
+            banners += fmt::format("<div class=\"banner\">SKIPPED <b>{}</b>: {} — no comparison against it "
+                                   "passed; every scene shows it as skipped.</div>\n",
+                                   html_escape(name), html_escape(r.value("reason", "")));
+    }
+    return s + "</p>\n" + banners;
+}
+
+std::string summary_rows(const Json& results) {
+    std::vector<std::string> names;
+    for (const Json& r : results.value("renderers", Json::array())) names.push_back(r.value("name", ""));
+    std::string s = "<table><tr><th>scene</th>";
+    for (const auto& n : names) s += "<th>" + html_escape(n) + "</th>";
+    s += "<th>verdict</th><th>reason</th></tr>\n";
+    for (const Json& scene : results.value("scenes", Json::array())) {
+        const std::string name = scene.value("name", "?");
+        s += fmt::format("<tr><td><a href=\"#scene-{}\">{}</a></td>", esc_id(name), html_escape(name));
+        for (const auto& n : names) {
+            std::string v;
+            for (const Json& c : scene.value("comparisons", Json::array())) {
+                const std::string id = c.value("id", "");
+                if ((n == "native" && id.rfind("native.raytrace--native", 0) == 0 &&
+                     (v.empty() || v == "PASS")) ||
+                    id == "native.raytrace--" + n)
+                    v = c.value("verdict", "");
+            }
+            s += "<td>" + verdict_span(v) + "</td>";
+        }
+        s += fmt::format("<td>{}</td><td><small>{}</small></td></tr>\n", verdict_span(scene.value("verdict", "")),
+                         html_escape(scene.value("reason", "")));
+    }
+    return s + "</table>\n";
+}
+
+std::string render_cell(const Json& r) {
+    std::string s = fmt::format("<b>{}</b>", html_escape(r.value("id", "")));
+    if (r.contains("image"))
+        s += fmt::format("<br><img class=\"r\" src=\"{}\" alt=\"{}\">", html_escape(r["image"].get<std::string>()),
+                         html_escape(r.value("id", "")));
+    if (r.contains("seconds")) s += fmt::format("<br><small>{:.3f} s", r["seconds"].get<double>());
+    if (r.contains("cache")) s += " · cache " + html_escape(r["cache"].get<std::string>());
+    if (r.contains("seconds")) s += "</small>";
+    if (r.value("status", "ok") != "ok")
+        s += fmt::format("<br>{} <small>{}</small>", verdict_span(r.value("status", "") == "error" ? "ERROR" : "SKIPPED"),
+                         html_escape(r.value("reason", "")));
+    return s;
+}
+
+/// Rows and columns: native raytrace and each reference; the diagonal shows
+/// the render, the upper triangle the |B−A| map of the pair and its verdict.
+std::string matrix(const Json& scene) {
+    std::vector<const Json*> axes;
+    for (const Json& r : scene["renders"])
+        if (r.value("id", "") == "native.raytrace" || r.value("renderer", "") != "native") axes.push_back(&r);
+    std::string s = "<table><tr><th></th>";
+    for (const Json* a : axes) s += "<th>" + html_escape(a->value("id", "")) + "</th>";
+    s += "</tr>\n";
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+        s += "<tr><th>" + html_escape(axes[i]->value("id", "")) + "</th>";
+        for (std::size_t j = 0; j < axes.size(); ++j) {
+            if (i == j) { s += "<td>" + render_cell(*axes[i]) + "</td>"; continue; }
+            if (j < i) { s += "<td></td>"; continue; }
+            const std::string a = axes[i]->value("id", ""), b = axes[j]->value("id", "");
+            const Json* found = nullptr;
+            for (const Json& c : scene["comparisons"])
+                if ((c.value("a", "") == a && c.value("b", "") == b) || (c.value("a", "") == b && c.value("b", "") == a))
+                    found = &c;
+            if (!found) { s += "<td>–</td>"; continue; }
+            s += "<td>" + verdict_span(found->value("verdict", ""));
+            if (found->contains("maps"))
+                s += fmt::format("<br><img class=\"m\" src=\"{}\" alt=\"|B-A|\">",
+                                 html_escape((*found)["maps"]["abs"].get<std::string>()));
+            s += "<br><small>" + html_escape(found->value("reason", "")) + "</small></td>";
+        }
+        s += "</tr>\n";
+    }
+    return s + "</table>\n";
+}
+
+std::string comparisons_table(const Json& scene) {
+    std::string s = "<table><tr><th>comparison (A vs B)</th><th>verdict</th><th>tolerance</th>"
+                    "<th>interior max</th><th>all max</th><th>% over (all)</th><th>PSNR</th><th>SSIM</th>"
+                    "<th>FLIP mean</th><th>maps: |B−A|, B−A, FLIP</th></tr>\n";
+    for (const Json& c : scene["comparisons"]) {
+        const Json* all = find_mask(c, "all");
+        const Json* interior = find_mask(c, "interior");
+        std::string over = "–";
+        if (all && all->contains("over"))
+            for (const Json& o : (*all)["over"]) over = num(o.value("percent", Json()));
+        std::string tol = "–";
+        if (c.contains("tolerance"))
+            tol = fmt::format("{} abs{}, edges {}%<br><small>{}</small>", num(c["tolerance"]["abs"]),
+                              c["tolerance"]["rel"].get<double>() > 0 ? " / " + num(c["tolerance"]["rel"]) + " rel" : "",
+                              num(c["tolerance"]["edge_percent"]), html_escape(c["tolerance"].value("source", "")));
+        std::string maps;
+        if (c.contains("maps"))
+            for (const char* k : {"abs", "signed", "flip"})
+                if (c["maps"].contains(k))
+                    maps += fmt::format("<img class=\"m\" src=\"{}\" alt=\"{}\"> ",
+                                        html_escape(c["maps"][k].get<std::string>()), k);
+        s += fmt::format("<tr><td>{} vs {}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                         "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                         html_escape(c.value("a", "")), html_escape(c.value("b", "")),
+                         html_escape(c.value("reason", "")), verdict_span(c.value("verdict", "")), tol,
+                         metric(interior, "metrics.max_abs.error"), metric(all, "metrics.max_abs.error"), over,
+                         metric(all, "metrics.psnr"), metric(all, "ssim"), metric(all, "flip_mean"), maps);
+    }
+    return s + "</table>\n";
+}
+
+std::string terms_block(const Json& scene) {
+    std::string s;
+    for (const Json& r : scene["renders"])
+        for (const Json& t : r.value("terms", Json::array()))
+            s += fmt::format("<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
+                             "<figcaption>{} {}</figcaption></figure>",
+                             html_escape(t.value("image", "")), html_escape(t.value("name", "")),
+                             html_escape(r.value("id", "")), html_escape(t.value("name", "")));
+    return s.empty() ? "" : "<h4>Per-term images (linear, summed to the render)</h4>\n" + s + "\n";
+}
+
+std::string scene_section(const Json& scene) {
+    const std::string name = scene.value("name", "?");
+    std::string s = fmt::format("<section id=\"scene-{}\"><h2>{} {}</h2>\n<p><small>{} · {}x{} · validates: {}</small></p>\n",
+                                esc_id(name), html_escape(name), verdict_span(scene.value("verdict", "")),
+                                html_escape(scene.value("reason", "")), scene.value("width", 0),
+                                scene.value("height", 0),
+                                html_escape(scene.value("validates", Json::array()).dump()));
+    if (!scene.contains("renders") || scene["renders"].empty()) return s + "</section>\n";
+    s += "<h4>Renderers (diagonal) and pairwise |B−A| (upper triangle)</h4>\n" + matrix(scene);
+    s += "<h4>Native methods</h4><p>";
+    for (const Json& r : scene["renders"])
+        if (r.value("renderer", "") == "native") s += "<span style=\"display:inline-block;margin-right:1em\">" + render_cell(r) + "</span>";
+    s += "</p>\n" + terms_block(scene) + "<h4>Comparisons</h4>\n" + comparisons_table(scene);
+    return s + "</section>\n";
+}
+
+std::string charts_block(const Json& results) {
+    if (results.value("charts", Json::array()).empty()) return "";
+    std::string s = "<section id=\"charts\"><h2>Speed against accuracy</h2>\n";
+    for (const Json& c : results["charts"]) {
+        const std::string name = c.value("name", "");
+        s += fmt::format("<h3>{} {}</h3><p><small>{}</small></p>\n", html_escape(name),
+                         verdict_span(c.value("verdict", "")), html_escape(c.value("reason", "")));
+        if (c.contains("svg"))
+            s += fmt::format("<img src=\"{}\" alt=\"{} chart\" style=\"max-width:100%\"><br><a href=\"{}\">{}</a>\n",
+                             html_escape(c["svg"].get<std::string>()), html_escape(name),
+                             html_escape(c.value("csv", "")), html_escape(c.value("csv", "")));
+    }
+    return s + "</section>\n";
+}
+
+void write_index(const Json& results, const fs::path& out) {
+    std::string s = head("shadecheck validate");
+    const std::string verdict = exit_code(results) == 0 ? "PASS" : "FAILURE";
+    s += fmt::format("<h1>shadecheck validate: {}</h1>\n", verdict_span(verdict));
+    s += renderers_block(results);
+    s += "<p><a href=\"atlas.html\">Failure atlas</a> · <a href=\"results.json\">results.json</a> · "
+         "<a href=\"junit.xml\">junit.xml</a> · <a href=\"summary.txt\">summary.txt</a> · "
+         "<a href=\"#charts\">speed against accuracy</a></p>\n";
+    s += "<pre>" + html_escape(summary_table(results)) + "</pre>\n";
+    s += summary_rows(results) + charts_block(results);
+    for (const Json& scene : results.value("scenes", Json::array())) s += scene_section(scene);
+    compare::write_text_file(out / "index.html", s + tail());
+}
+
+void write_atlas_page(const Json& results, const fs::path& out) {
+    std::string s = head("shadecheck validate: failure atlas");
+    s += "<h1>Failure atlas</h1>\n<p>Each regime drives a method into the place where theory says it "
+         "fails, and checks that the failure is the expected one (and never a crash or a NaN). "
+         "<a href=\"index.html\">back to the report</a></p>\n";
+    for (const Json& a : results.value("atlas", Json::array())) {
+        s += fmt::format("<section id=\"atlas-{}\"><h2>{} {}</h2>\n<p>{}</p>\n<p><b>Expected:</b> {}<br>"
+                         "<b>Measured:</b> {}</p>\n",
+                         esc_id(a.value("name", "")), html_escape(a.value("title", a.value("name", ""))),
+                         verdict_span(a.value("verdict", "")), html_escape(a.value("why", "")),
+                         html_escape(a.value("expected", "")), html_escape(a.value("reason", "")));
+        for (const Json& img : a.value("images", Json::array()))
+            s += fmt::format("<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
+                             "<figcaption>{}</figcaption></figure>\n",
+                             html_escape(img.value("file", "")), html_escape(img.value("label", "")),
+                             html_escape(img.value("label", "")));
+        s += "</section>\n";
+    }
+    compare::write_text_file(out / "atlas.html", s + tail());
+}
+
+}  // namespace
+
+std::string junit_document(const Json& results);
+void write_charts(const Json& results, const fs::path& out);
+
+void write_reports(const Json& results, const fs::path& out, const fs::path& junit) {
+    fs::create_directories(out);
+    write_charts(results, out);
+    compare::write_text_file(out / "results.json", results.dump(2) + "\n");
+    compare::write_text_file(junit.empty() ? out / "junit.xml" : junit, junit_document(results));
+    compare::write_text_file(out / "summary.txt", summary_table(results));
+    write_index(results, out);
+    write_atlas_page(results, out);
+}
+
+}  // namespace shadecheck::validate

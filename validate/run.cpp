@@ -1,0 +1,211 @@
+// The validate run: the suite's items in a deterministic order, this shard's
+// share of them on --jobs worker threads, and the results document.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <thread>
+
+#include "scene/error.h"
+#include "validate/context.h"
+
+namespace shadecheck::validate {
+
+namespace fs = std::filesystem;
+
+ReferenceState* Context::find(const std::string& name) {
+    for (auto& r : references)
+        if (r.ref->name() == name) return &r;
+    return nullptr;
+}
+
+void Context::warn(const std::string& message) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    warnings.push_back(message);
+}
+
+void Context::progress(const std::string& message) {
+    if (!options.progress) return;
+    std::lock_guard<std::mutex> lock(log_mutex);
+    options.progress(message);
+}
+
+Shard parse_shard(const std::string& text) {
+    const auto slash = text.find('/');
+    try {
+        if (slash == std::string::npos) throw std::invalid_argument("no slash");
+        std::size_t used = 0;
+        const int k = std::stoi(text.substr(0, slash), &used);
+        if (used != slash) throw std::invalid_argument("K");
+        const std::string n_text = text.substr(slash + 1);
+        const int n = std::stoi(n_text, &used);
+        if (used != n_text.size() || k < 1 || n < 1 || k > n) throw std::invalid_argument("range");
+        return {k, n};
+    } catch (const std::exception&) {
+        throw Error(fmt::format("--shard: expected K/N with 1 <= K <= N (e.g. 2/3), got '{}'", text));
+    }
+}
+
+fs::path default_cache_dir(const fs::path& out) {
+    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "shadecheck";
+    if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "shadecheck";
+    return out / ".cache";
+}
+
+std::vector<std::string> chart_studies() { return {"tessellated-sphere", "teapot"}; }
+
+namespace {
+
+std::vector<fs::path> scenes_in(const fs::path& dir) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        throw Error(fmt::format("{}: built-in scene folder not found (use --scenes-dir)", dir.string()));
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_regular_file() && e.path().extension() == ".json") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+/// The suite's items in their fixed order: scenes (sorted by file name), the
+/// chart studies, the atlas regimes.
+std::vector<Item> suite_items(const ValidateOptions& o) {
+    std::vector<Item> items;
+    const bool builtin = o.scenes.empty();
+    for (const fs::path& f : builtin ? scenes_in(o.scenes_dir) : o.scenes) {
+        std::error_code ec;
+        if (!fs::is_regular_file(f, ec)) throw Error(fmt::format("{}: no such scene file", f.string()));
+        items.push_back({"scene", f.stem().string(), f});
+    }
+    if (builtin && o.chart)
+        for (const std::string& s : chart_studies()) items.push_back({"chart", s, {}});
+    if (builtin && o.atlas)
+        for (Item& a : atlas_items(o.atlas_dir.empty() ? o.scenes_dir / "atlas" : o.atlas_dir))
+            items.push_back(std::move(a));
+    return items;
+}
+
+void probe_renderers(Context& c, const ValidateOptions& o) {
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const int jobs = o.jobs > 0 ? o.jobs : int(hw);
+    ReferenceConfig pov{o.povray, o.timeout_seconds, std::max(1, int(hw) / jobs)};
+    ReferenceConfig bl{o.blender, o.timeout_seconds, std::max(1, int(hw) / jobs)};
+    std::vector<std::unique_ptr<Reference>> refs;
+    refs.push_back(make_povray(pov));
+    refs.push_back(make_blender(bl));
+    c.native = std::find(o.renderers.begin(), o.renderers.end(), "native") != o.renderers.end();
+    for (auto& r : refs) {
+        if (std::find(o.renderers.begin(), o.renderers.end(), r->name()) == o.renderers.end()) continue;
+        ReferenceState st;
+        try {
+            st.version = r->probe();
+            st.available = true;
+        } catch (const std::exception& e) {
+            st.reason = e.what();
+        }
+        st.ref = std::move(r);
+        c.references.push_back(std::move(st));
+    }
+}
+
+Json run_item(Context& c, const Item& item) {
+    if (item.kind == "chart") return run_chart(c, item.name);
+    if (item.kind == "atlas") return run_atlas(c, item);
+    return run_scene(c, item.file);
+}
+
+}  // namespace
+
+Json run_validate(const ValidateOptions& o) {
+    for (const std::string& r : o.renderers)
+        if (r != "native" && r != "povray" && r != "blender")
+            throw Error(fmt::format("--renderers: expected native, povray or blender, got '{}'", r));
+    fs::create_directories(o.out);
+    const fs::path cache_root = o.cache_dir.empty() ? default_cache_dir(o.out) : o.cache_dir;
+    Context c(o, ReferenceCache(cache_root, o.use_cache));
+    probe_renderers(c, o);
+
+    const std::vector<Item> all = suite_items(o);
+    std::vector<std::pair<std::size_t, const Item*>> mine;
+    for (std::size_t i = 0; i < all.size(); ++i)
+        if (int(i % std::size_t(o.shard.count)) + 1 == o.shard.index) mine.emplace_back(i, &all[i]);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<Json> records(mine.size());
+    std::atomic<std::size_t> next{0}, done{0};
+    const int jobs = std::max(1, o.jobs > 0 ? o.jobs : int(std::thread::hardware_concurrency()));
+    auto worker = [&] {
+        for (std::size_t k; (k = next++) < mine.size();) {
+            const Item& item = *mine[k].second;
+            try {
+                records[k] = run_item(c, item);
+            } catch (const std::exception& e) {
+                records[k] = {{"name", item.name}, {"verdict", "ERROR"}, {"reason", e.what()},
+                              {"renders", Json::array()}, {"comparisons", Json::array()}};
+            }
+            records[k]["kind"] = item.kind;
+            records[k]["suite_index"] = mine[k].first;
+            c.progress(fmt::format("[{}/{}] {} {}: {}", ++done, mine.size(), item.kind, item.name,
+                                   records[k].value("verdict", "?")));
+        }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 0; t < std::min<int>(jobs, int(mine.size())); ++t) threads.emplace_back(worker);
+    for (auto& t : threads) t.join();
+
+    Json results = {{"format", "shadecheck-validate/1"}};
+    Json renderers = Json::array();
+    if (c.native) renderers.push_back({{"name", "native"}, {"status", "available"}});
+    for (const auto& r : c.references) {
+        Json j = {{"name", r.ref->name()}, {"label", r.ref->label()},
+                  {"status", r.available ? "available" : "skipped"}};
+        if (r.available) j["version"] = r.version, j["exporter_version"] = r.ref->exporter_version();
+        else j["reason"] = r.reason;
+        renderers.push_back(j);
+    }
+    results["renderers"] = renderers;
+    results["run"] = {{"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)},
+                      {"jobs", jobs},
+                      {"cache", o.use_cache ? cache_root.string() : "off"},
+                      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+                      {"warnings", c.warnings}};
+    results["suite_size"] = all.size();
+    Json scenes = Json::array(), charts = Json::array(), atlas = Json::array();
+    for (Json& r : records) {
+        const std::string kind = r.value("kind", "scene");
+        (kind == "chart" ? charts : kind == "atlas" ? atlas : scenes).push_back(std::move(r));
+    }
+    results["scenes"] = scenes;
+    results["charts"] = charts;
+    results["atlas"] = atlas;
+    write_reports(results, o.out, o.junit);
+    return results;
+}
+
+int exit_code(const Json& results) {
+    for (const char* part : {"scenes", "charts", "atlas"})
+        for (const Json& item : results.value(part, Json::array())) {
+            const std::string v = item.value("verdict", "");
+            if (v == "FAILURE" || v == "ERROR") return 2;
+        }
+    return 0;
+}
+
+Json without_run_details(Json j) {
+    static const std::vector<std::string> drop = {"seconds", "render_seconds", "cache", "run",
+                                                  "created_unix", "trace_seconds", "pareto", "warnings"};
+    if (j.is_object()) {
+        for (const std::string& k : drop) j.erase(k);
+        // compare's own timing and the chart's measured times
+        for (auto& [k, v] : j.items()) v = without_run_details(v);
+        if (j.contains("time")) j.erase("time");
+    } else if (j.is_array()) {
+        for (auto& v : j) v = without_run_details(v);
+    }
+    return j;
+}
+
+}  // namespace shadecheck::validate

@@ -1,0 +1,83 @@
+#pragma once
+/// `shadecheck validate`, the main job (DESIGN.md): for every scene, the
+/// native renders it validates, the POV-Ray and Blender references (cached),
+/// comparisons whose thresholds come from the exporters' fidelity tables, and
+/// the reports (results.json, junit.xml, index.html, a summary table).
+///
+/// The results are one JSON document ("shadecheck-validate/1", docs/validate.md);
+/// every report is made from it alone, so that `shadecheck merge` can join
+/// shards' results and write the same reports as one run.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace shadecheck::validate {
+
+using Json = nlohmann::ordered_json;
+
+/// Which part of the suite a run does: item i (0-based, in the suite's
+/// deterministic order) belongs to shard (i mod count) + 1.
+struct Shard {
+    int index = 1, count = 1;
+};
+/// Parses "K/N" (1 ≤ K ≤ N). Throws Error naming what was found.
+Shard parse_shard(const std::string& text);
+
+struct ValidateOptions {
+    std::vector<std::filesystem::path> scenes;  ///< empty: the built-in suite
+    std::filesystem::path scenes_dir;           ///< the built-in suite's folder
+    std::vector<std::string> renderers = {"native", "povray", "blender"};
+    std::filesystem::path out = "report";
+    std::filesystem::path junit;  ///< empty: OUT/junit.xml
+    int jobs = 0;                 ///< scenes in flight; 0: hardware threads
+    Shard shard;
+    bool use_cache = true;
+    std::filesystem::path cache_dir;  ///< empty: default_cache_dir()
+    std::filesystem::path povray, blender;  ///< executables; empty: PATH
+    double timeout_seconds = 600;           ///< per reference process
+    /// Scale every scene to this image height (keeping the aspect ratio); 0 keeps
+    /// the scene's size. Tests use it to stay small.
+    int max_height = 0;
+    bool chart = true;  ///< the speed-against-accuracy study (built-in suite only by default)
+    bool atlas = true;  ///< the failure atlas (built-in suite only by default)
+    std::filesystem::path atlas_dir;  ///< empty: SCENES_DIR/atlas
+    int chart_height = 0;             ///< 0: 160
+    /// Progress lines ("[3/23] phong-m3: povray"); called from worker threads, serialised.
+    std::function<void(const std::string&)> progress;
+};
+
+/// $XDG_CACHE_HOME/shadecheck, else ~/.cache/shadecheck, else OUT/.cache.
+std::filesystem::path default_cache_dir(const std::filesystem::path& out);
+
+/// Runs the suite and returns the results document (also written, with every
+/// report, into options.out). Never throws for a scene's failure: each scene
+/// and each renderer gets a verdict with its reason.
+Json run_validate(const ValidateOptions& options);
+
+/// Writes results.json, junit.xml (or `junit`), index.html, atlas.html,
+/// summary.txt and the chart files from `results` into `out`.
+void write_reports(const Json& results, const std::filesystem::path& out,
+                   const std::filesystem::path& junit = {});
+
+/// The one-screen summary table (also summary.txt).
+std::string summary_table(const Json& results);
+
+/// Exit status of a results document: 0 when no comparison failed or
+/// errored, 2 otherwise.
+int exit_code(const Json& results);
+
+/// Joins shards' output folders into `out`: copies their files, joins their
+/// results (scenes, chart series and atlas entries in suite order) and writes
+/// the reports. Throws Error when a folder has no results.json or two shards
+/// hold the same scene.
+Json merge_results(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+                   const std::filesystem::path& junit = {});
+
+/// `results` without what legitimately differs between two runs of the same
+/// suite (times, cache state, host): for comparing a merged run with one run.
+Json without_run_details(Json results);
+
+}  // namespace shadecheck::validate
