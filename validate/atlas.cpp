@@ -94,13 +94,22 @@ double max_interior_diff(const renderer::Render& a, const renderer::Render& b) {
     return m;
 }
 
-/// Largest first (step) and second (kink) differences of luminance along rows, on interior pixels.
-std::pair<double, double> steps_and_kinks(const renderer::Render& r) {
+/// Largest first (step) and second (kink) differences of luminance along rows,
+/// on pixels where the smooth reference `lit` is above `floor` (away from the
+/// terminator, where max(N·L, 0) kinks of its own) and faces the viewer
+/// (N·V > 0.6: away from the limb, where a sphere's shading curves fast).
+std::pair<double, double> steps_and_kinks(const renderer::Render& r, const renderer::Render& lit, double floor,
+                                          const Vec3& V) {
     double step = 0, kink = 0;
     for (int j = 0; j < r.height; ++j)
         for (int i = 1; i + 1 < r.width; ++i) {
-            if (!interior(r, i - 1, j) || !interior(r, i, j) || !interior(r, i + 1, j)) continue;
+            if (!interior(r, i - 1, j, 3) || !interior(r, i, j, 3) || !interior(r, i + 1, j, 3)) continue;
             const std::size_t p = std::size_t(j) * std::size_t(r.width) + std::size_t(i);
+            if (luminance(lit, p - 1) < floor || luminance(lit, p + 1) < floor) continue;
+            bool facing = true;
+            for (std::size_t q : {p - 1, p, p + 1})
+                facing &= lit.normal[3 * q] * V.x() + lit.normal[3 * q + 1] * V.y() + lit.normal[3 * q + 2] * V.z() > 0.6;
+            if (!facing) continue;
             const double l0 = luminance(r, p - 1), l1 = luminance(r, p), l2 = luminance(r, p + 1);
             step = std::max(step, std::abs(l2 - l1));
             kink = std::max(kink, std::abs(l2 - 2 * l1 + l0));
@@ -131,16 +140,26 @@ void mach_bands(Atlas& a) {
         s.objects[0].shading = sh;
         r[scene::to_string(sh)] = a.draw(s, scene::Method::raytrace);
     }
-    const auto [fs_, fk] = steps_and_kinks(r["flat"]);
-    const auto [gs, gk] = steps_and_kinks(r["gouraud"]);
-    const auto [ps, pk] = steps_and_kinks(r["phong"]);
-    for (const char* n : {"flat", "gouraud", "phong"}) a.image(n, r[n], std::string(n) + ".png");
-    a.error_map("flat against Phong", r["phong"], r["flat"], "flat-error.png");
-    a.error_map("Gouraud against Phong", r["phong"], r["gouraud"], "gouraud-error.png");
-    const bool ok = fs_ > 4 * ps && gk > 3 * pk && gs < fs_;
-    a.verdict(ok, fmt::format("largest step between neighbours: flat {:.4f}, Gouraud {:.4f}, Phong {:.4f}; "
-                              "largest kink (second difference): flat {:.4f}, Gouraud {:.4f}, Phong {:.4f}",
-                              fs_, gs, ps, fk, gk, pk));
+    // The smooth answer: the analytic sphere (Phong on a mesh kinks too, more weakly).
+    const auto ts = std::get<scene::TessellatedSphere>(s.objects[0].shape);
+    s.objects[0].shape = scene::Sphere{ts.center, ts.radius};
+    s.objects[0].mesh = {};
+    r["analytic"] = a.draw(s, scene::Method::raytrace);
+    const double floor = 0.25;  // well above the terminator (ambient 0.008, diffuse up to 0.51)
+    const Vec3 V = (a.s.camera.position - a.s.camera.look_at).normalized();
+    const renderer::Render& smooth = r["analytic"];
+    const auto [fs_, fk] = steps_and_kinks(r["flat"], smooth, floor, V);
+    const auto [gs, gk] = steps_and_kinks(r["gouraud"], smooth, floor, V);
+    const auto [ps, pk] = steps_and_kinks(r["phong"], smooth, floor, V);
+    const auto [as, ak] = steps_and_kinks(smooth, smooth, floor, V);
+    for (const char* n : {"flat", "gouraud", "phong", "analytic"}) a.image(n, r[n], std::string(n) + ".png");
+    a.error_map("flat against the analytic sphere", smooth, r["flat"], "flat-error.png");
+    a.error_map("Gouraud against the analytic sphere", smooth, r["gouraud"], "gouraud-error.png");
+    const bool ok = fs_ > 4 * as && gk > 3 * ak && gs < fs_;
+    a.verdict(ok, fmt::format("largest step between neighbours: flat {:.4f}, Gouraud {:.4f}, Phong {:.4f}, "
+                              "analytic {:.4f}; largest kink (second difference): flat {:.4f}, Gouraud {:.4f}, "
+                              "Phong {:.4f}, analytic {:.4f}",
+                              fs_, gs, ps, as, fk, gk, pk, ak));
 }
 
 void shadow_acne(Atlas& a) {
@@ -318,8 +337,8 @@ const std::vector<Regime>& regimes() {
          "triangle (m = 200 on a 10×5 sphere) lies between vertices and is lost or smeared.",
          gouraud_missed_highlight},
         {"mach-bands", "Mach bands of flat and Gouraud shading",
-         "Flat shading steps between facets (> 4× Phong's largest step); Gouraud is continuous but kinks "
-         "(> 3× Phong's largest second difference).",
+         "Flat shading steps between facets (> 4× the analytic sphere's largest step); Gouraud is continuous "
+         "but kinks (> 3× the analytic sphere's largest second difference).",
          "Flat shading is constant per facet, so intensity jumps at every edge; Gouraud is continuous but "
          "its slope changes at edges, which the eye amplifies into Mach bands.",
          mach_bands},

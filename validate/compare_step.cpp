@@ -35,7 +35,8 @@ compare::GateSet gates_for(const Tolerance& t) {
     all.fail_percent = t.edge_percent;
     all.warn_percent = t.edge_percent / 2;
     compare::Gate interior = all;
-    interior.fail_percent = interior.warn_percent = 0;
+    interior.fail_percent = t.interior_percent;
+    interior.warn_percent = t.interior_percent / 2;
     compare::GateSet g;
     g.masks["all"] = all;
     g.masks["interior"] = interior;
@@ -54,6 +55,9 @@ Tolerance tolerance_from_fidelity(const exporters::FidelityTable& table) {
         if (!e.bound) continue;
         (e.bound->kind == exporters::BoundKind::absolute ? t.abs : t.rel) += e.bound->value;
     }
+    // A relative bound is a maximum found by sampling (the POV-Ray fade fit: 1025
+    // distances) and meets the output quantisation on top: 1% of it as margin.
+    t.rel *= 1.01;
     t.edge_percent = approximate ? 2.0 : 0.5;
     t.source = approximate ? "fidelity: approximate (declared bounds summed)"
                            : "fidelity: exact (2e-5 plus the stated residuals)";
@@ -114,6 +118,7 @@ Json compare_record(Context& c, const std::string& id, const std::string& a_name
                     const std::string& rel_dir) {
     Json rec = {{"id", id}, {"a", a_name}, {"b", b_name}, {"gating", gating}};
     rec["tolerance"] = {{"abs", t.abs}, {"rel", t.rel}, {"edge_percent", t.edge_percent},
+                        {"interior_percent", t.interior_percent},
                         {"source", t.source}};
     try {
         compare::CompareOptions o;

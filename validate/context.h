@@ -46,6 +46,9 @@ struct ReferenceOutcome {
     std::string status;                 ///< "ok", "skipped", "error"
     std::string reason;
     double seconds = 0;  ///< this run's wall time for it (0 on a hit)
+    /// Gouraud is the only unsupported feature: the renderer shaded those
+    /// meshes with Phong, so compare with a native render that does the same.
+    bool gouraud_as_phong = false;
 };
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s);
 
@@ -54,6 +57,7 @@ struct Tolerance {
     double abs = 2e-5;          ///< a value exceeds when |B − A| > abs …
     double rel = 0;             ///< … and (if > 0) |B − A| / max(|A|, 0.01) > rel
     double edge_percent = 0.5;  ///< edge pixels (silhouette mask) allowed to exceed, % of the image
+    double interior_percent = 0;  ///< interior pixels allowed to exceed, % of the interior
     std::string source;         ///< "fidelity: exact", "method agreement", …
 };
 

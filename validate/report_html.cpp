@@ -184,8 +184,14 @@ std::string matrix(const Json& scene) {
             if (j < i) { s += "<td></td>"; continue; }
             const std::string a = axes[i]->value("id", ""), b = axes[j]->value("id", "");
             const Json* found = nullptr;
+            // native.raytrace-as-phong stands in for native.raytrace where a reference has no Gouraud
+            auto same = [](std::string x, const std::string& y) {
+                if (x.rfind("native.raytrace", 0) == 0) x = "native.raytrace";
+                return x == y;
+            };
             for (const Json& c : scene["comparisons"])
-                if ((c.value("a", "") == a && c.value("b", "") == b) || (c.value("a", "") == b && c.value("b", "") == a))
+                if ((same(c.value("a", ""), a) && same(c.value("b", ""), b)) ||
+                    (same(c.value("a", ""), b) && same(c.value("b", ""), a)))
                     found = &c;
             if (!found) { s += "<td>–</td>"; continue; }
             s += "<td>" + verdict_span(found->value("verdict", ""));
@@ -201,14 +207,17 @@ std::string matrix(const Json& scene) {
 
 std::string comparisons_table(const Json& scene) {
     std::string s = "<table><tr><th>comparison (A vs B)</th><th>verdict</th><th>tolerance</th>"
-                    "<th>interior max</th><th>all max</th><th>% over (all)</th><th>PSNR</th><th>SSIM</th>"
+                    "<th>interior max</th><th>all max</th><th>% of pixels over the gate</th><th>PSNR</th><th>SSIM</th>"
                     "<th>FLIP mean</th><th>maps: |B−A|, B−A, FLIP</th></tr>\n";
     for (const Json& c : scene["comparisons"]) {
         const Json* all = find_mask(c, "all");
         const Json* interior = find_mask(c, "interior");
         std::string over = "–";
         if (all && all->contains("over"))
-            for (const Json& o : (*all)["over"]) over = num(o.value("percent", Json()));
+            for (const Json& o : (*all)["over"]) {
+                over = num(o.value("percent", Json())) + "% &gt; " + num(o.value("threshold", Json()));
+                break;
+            }
         std::string tol = "–";
         if (c.contains("tolerance"))
             tol = fmt::format("{} abs{}, edges {}%<br><small>{}</small>", num(c["tolerance"]["abs"]),
@@ -224,8 +233,8 @@ std::string comparisons_table(const Json& scene) {
                          "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                          html_escape(c.value("a", "")), html_escape(c.value("b", "")),
                          html_escape(c.value("reason", "")), verdict_span(c.value("verdict", "")), tol,
-                         metric(interior, "metrics.max_abs.error"), metric(all, "metrics.max_abs.error"), over,
-                         metric(all, "metrics.psnr"), metric(all, "ssim"), metric(all, "flip_mean"), maps);
+                         metric(interior, "max_abs.error"), metric(all, "max_abs.error"), over,
+                         metric(all, "psnr_db"), metric(all, "ssim"), metric(all, "flip.mean"), maps);
     }
     return s + "</table>\n";
 }

@@ -18,12 +18,16 @@ namespace fs = std::filesystem;
 namespace {
 
 /// Method agreement: raster and raytrace evaluate one equation, so interior
-/// pixels agree to float rounding (tests/renderer/methods_agree_test.cpp).
-Tolerance method_tolerance() { return {1e-5, 1e-5, 1.0, "method agreement (raster = raytrace)"}; }
+/// pixels agree to float rounding (tests/renderer/methods_agree_test.cpp),
+/// except where a pixel center lies on an edge shared by two triangles of one
+/// mesh and the methods pick different triangles (flat shading shows it):
+/// 0.05% of the interior.
+Tolerance method_tolerance() { return {1e-5, 1e-5, 1.0, 0.05, "method agreement (raster = raytrace)"}; }
 
 /// Shadow maps against shadow rays: a declared approximation. Texel-sized
 /// offsets of the shadow boundary (edge pixels) and bias-sized light leaks.
-Tolerance shadow_map_tolerance() { return {1e-3, 0, 3.0, "shadow map vs shadow rays (approximate)"}; }
+/// Texel-sized shadow boundary offsets reach interior pixels too: 0.5% of them.
+Tolerance shadow_map_tolerance() { return {1e-3, 0, 3.0, 0.5, "shadow map vs shadow rays (approximate)"}; }
 
 bool casts_shadows(const scene::Scene& s) {
     if (s.render.shadows == scene::ShadowMode::none) return false;
@@ -65,6 +69,15 @@ Json fidelity_json(const exporters::FidelityTable& t, const std::string& scene) 
     return Json::parse(exporters::to_json(t, scene));
 }
 
+/// The scene with every Gouraud-shaded mesh shaded with Phong instead (what a
+/// reference without Gouraud renders).
+scene::Scene gouraud_as_phong(scene::Scene s) {
+    for (scene::Object& o : s.objects)
+        if (!scene::is_analytic(o.shape) && o.shading.value_or(s.render.shading) == scene::Shading::gouraud)
+            o.shading = scene::Shading::phong;
+    return s;
+}
+
 double since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -88,7 +101,12 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
     try {
         const Prepared p = r.ref->prepare(s);
         out.fidelity = p.fidelity;
-        if (p.fidelity.overall() == exporters::Fidelity::unsupported) {
+        const auto unsupported = p.fidelity.with(exporters::Fidelity::unsupported);
+        out.gouraud_as_phong =
+            !unsupported.empty() && std::all_of(unsupported.begin(), unsupported.end(), [](const auto* e) {
+                return e->feature == "shading.gouraud";
+            });
+        if (!unsupported.empty() && !out.gouraud_as_phong) {
             out.status = "skipped";
             out.reason = "unsupported in " + r.ref->label() + ": " +
                          fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
@@ -191,6 +209,7 @@ Json run_scene(Context& c, const fs::path& file) {
 
     // References, each against native raytrace, then pairwise.
     std::vector<std::pair<std::string, ReferenceRender>> refs;
+    std::optional<renderer::Render> as_phong;
     for (ReferenceState& r : c.references) {
         const std::string id = r.ref->name();
         ReferenceOutcome o = reference_render(c, r, s);
@@ -224,10 +243,30 @@ Json run_scene(Context& c, const fs::path& file) {
                 fmt::format("{} image is {}x{}, expected {}x{}", r.ref->label(), o.render->image.width,
                             o.render->image.height, s.image.width, s.image.height)));
         } else {
-            // A = the reference renderer, B = native (the subject).
-            comparisons.push_back(compare_record(c, cid, id, to_image(o.render->image),
-                                                 "native.raytrace", to_image(*reference_native), ids,
-                                                 tolerance_from_fidelity(o.fidelity), true, dir + "/" + cid));
+            // A = native (the subject; fidelity bounds are relative to native values), B = the reference.
+            const renderer::Render* a = reference_native;
+            std::string a_id = "native.raytrace", note;
+            if (o.gouraud_as_phong) {
+                if (!as_phong) {
+                    renderer::RenderOptions ro;
+                    ro.method = scene::Method::raytrace;
+                    ro.shadows = natives[0].second.shadows;
+                    as_phong = renderer::render(gouraud_as_phong(s), ro);
+                    Json nr = {{"id", "native.raytrace-as-phong"}, {"renderer", "native"}, {"method", "raytrace"},
+                               {"shading", "phong (Gouraud meshes as Phong)"}, {"status", "ok"},
+                               {"seconds", as_phong->seconds},
+                               {"image", write_preview(c, to_image(*as_phong), dir + "/native.raytrace-as-phong.png")}};
+                    renders.insert(renders.begin() + std::ptrdiff_t(natives.size()), nr);
+                }
+                a = &*as_phong;
+                a_id = "native.raytrace-as-phong";
+                note = fmt::format("Gouraud is unsupported in {} ({}); its meshes are compared as Phong: ", r.ref->label(),
+                                   fidelity_reasons(o.fidelity, exporters::Fidelity::unsupported).substr(0, 160));
+            }
+            Json rec_cmp = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image), ids,
+                                          tolerance_from_fidelity(o.fidelity), true, dir + "/" + cid);
+            if (!note.empty()) rec_cmp["reason"] = note + rec_cmp.value("reason", "");
+            comparisons.push_back(rec_cmp);
             refs.emplace_back(id, std::move(*o.render));
         }
     }
