@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # Everything shadecheck needs from Debian 12, in one list.
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
-  libtinyobjloader-dev libfmt-dev libtbb-dev povray libssl-dev chromium
+  libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium
 
 .PHONY: all deps configure build test validate bench clean dev-test format
 

@@ -4,8 +4,9 @@ add_library(shadecheck_reference STATIC
   sandbox.cpp
   linear_image.cpp
   povray.cpp
+  blender.cpp
 )
 add_library(shadecheck::reference ALIAS shadecheck_reference)
 target_link_libraries(shadecheck_reference
   PUBLIC shadecheck::exporters shadecheck::scene
-  PRIVATE OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings shadecheck::sanitizers)
+  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json fmt::fmt shadecheck::warnings shadecheck::sanitizers)

@@ -1,0 +1,274 @@
+#include "reference/blender.h"
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "reference/process.h"
+#include "reference/sandbox.h"
+#include "scene/atomic_write.h"
+#include "scene/error.h"
+
+namespace shadecheck::reference {
+
+namespace fs = std::filesystem;
+using exporters::blender::Export;
+
+namespace {
+
+constexpr const char* kMissing =
+    "install Blender 3.4 or later (Debian/Ubuntu: apt-get install blender) or pass --blender PATH";
+
+fs::path search_path(const std::string& program) {
+    const char* path = std::getenv("PATH");
+    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+    std::size_t start = 0;
+    while (start <= dirs.size()) {
+        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / program;
+        if (end > start && access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate))
+            return fs::absolute(candidate);
+        start = end + 1;
+    }
+    return {};
+}
+
+std::string version_of(const fs::path& exe, const BlenderOptions& options) {
+    Sandbox sb(options.scratch_parent);
+    const ProcessResult r = run_process({{exe.string(), "--factory-startup", "--version"},
+                                         sb.environment(),
+                                         sb.work(),
+                                         sb.out() / "version.out",
+                                         sb.out() / "version.err",
+                                         120});
+    const std::string text = r.out + "\n" + r.err;
+    std::smatch m;
+    if (r.exit_code != 0 ||
+        !std::regex_search(text, m, std::regex(R"(Blender ([0-9]+)\.([0-9]+)(\.[0-9]+)?)")))
+        throw Error(fmt::format(
+            "{}: expected Blender to report its version with --version, got exit code {}: {}",
+            exe.string(), r.exit_code, last_lines(text, 3)));
+    const int major = std::stoi(m[1].str()), minor = std::stoi(m[2].str());
+    const std::string version = m[1].str() + "." + m[2].str() + m[3].str();
+    if (major < 3 || (major == 3 && minor < 4))
+        throw Error(fmt::format(
+            "{}: expected Blender 3.4 or later (the version whose Cycles the driver matches), "
+            "found {}; {}",
+            exe.string(), version, kMissing));
+    return version;
+}
+
+void write_file(const fs::path& file, const std::string& text) {
+    std::ofstream f(file, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) throw Error(fmt::format("{}: cannot write", file.string()));
+}
+
+std::string read_file(const fs::path& file) {
+    std::ifstream f(file, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+struct DriverRun {
+    ProcessResult process;
+    std::vector<fs::path> outs;  ///< per export
+};
+
+/// One Blender process running the fixed driver on every export.
+DriverRun run_driver(const BlenderInstall& install, const Sandbox& sb,
+                     const std::vector<Export>& exports, const BlenderOptions& options,
+                     const fs::path& blend, bool render) {
+    write_file(sb.in() / "driver.py", exporters::blender::driver_source());
+    const int threads = options.threads > 0
+                            ? options.threads
+                            : int(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::string> argv = {install.executable.string(),
+                                     "-b",
+                                     "--factory-startup",
+                                     "--disable-autoexec",
+                                     "-noaudio",
+                                     "--python-exit-code",
+                                     "1",
+                                     "-P",
+                                     (sb.in() / "driver.py").string(),
+                                     "--",
+                                     "--threads",
+                                     std::to_string(threads)};
+    if (!blend.empty()) argv.insert(argv.end(), {"--save-blend", blend.string()});
+    if (!render) argv.push_back("--no-render");
+    argv.push_back(sb.out().string());
+    DriverRun run;
+    for (std::size_t k = 0; k < exports.size(); ++k) {
+        const fs::path data = sb.in() / fmt::format("scene{}.json", k);
+        write_file(data, exports[k].data_json);
+        argv.push_back(data.string());
+        run.outs.push_back(exports.size() > 1 ? sb.out() / fmt::format("scene{}", k) : sb.out());
+    }
+    run.process = run_process({argv, sb.environment(), sb.work(), sb.out() / "blender.out",
+                               sb.out() / "blender.log", options.timeout_seconds});
+    const ProcessResult& r = run.process;
+    const std::string log = r.out + "\n" + r.err;
+    std::string names;
+    for (const Export& e : exports) names += (names.empty() ? "'" : ", '") + e.name + "'";
+    const std::string what = fmt::format("Blender ({}) rendering scene {}", install.executable.string(), names);
+    if (r.timed_out)
+        throw Error(fmt::format("{}: timed out after {} s and was stopped; last output: {}", what,
+                                options.timeout_seconds, last_lines(log, 6)));
+    if (r.exit_code != 0)
+        throw Error(fmt::format("{}: failed ({}); last output: {}", what,
+                                r.signal ? fmt::format("signal {}", r.signal)
+                                         : fmt::format("exit code {}", r.exit_code),
+                                last_lines(log, 6)));
+    return run;
+}
+
+BlenderResult read_result(const Export& e, const fs::path& out, const BlenderInstall& install,
+                          const std::string& log) {
+    const std::string what = fmt::format("Blender ({}) rendering scene '{}'", install.executable.string(), e.name);
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(read_file(out / "result.json"));
+    } catch (const std::exception& ex) {
+        throw Error(fmt::format("{}: expected the driver's result.json, got: {}; last output: {}",
+                                what, ex.what(), last_lines(log, 6)));
+    }
+    BlenderResult result;
+    result.version = j.value("blender_version", install.version);
+    result.render_seconds = j.value("render_seconds", 0.0);
+    result.fidelity = e.fidelity;
+    const auto& terms = j.at("terms");
+    if (terms.size() != e.terms.size())
+        throw Error(fmt::format("{}: expected {} term images, got {}", what, e.terms.size(),
+                                terms.size()));
+    std::vector<double> sum(3 * std::size_t(e.width) * std::size_t(e.height), 0.0);
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+        const fs::path file = out / terms[k].at("file").get<std::string>();
+        LinearImage img = read_linear_rgb(file);
+        if (img.width != e.width || img.height != e.height)
+            throw Error(fmt::format("{}: {}: expected a {}x{} image, got {}x{}", what,
+                                    e.terms[k], e.width, e.height, img.width, img.height));
+        for (std::size_t p = 0; p < sum.size(); ++p) sum[p] += img.rgb[p];
+        result.terms.push_back({e.terms[k], std::move(img)});
+    }
+    result.image = {e.width, e.height, std::vector<float>(sum.begin(), sum.end())};
+    return result;
+}
+
+}  // namespace
+
+BlenderInstall locate_blender(const BlenderOptions& options) {
+    BlenderInstall install;
+    if (!options.blender.empty()) {
+        install.executable = fs::absolute(options.blender);
+        if (access(install.executable.c_str(), X_OK) != 0 ||
+            !fs::is_regular_file(install.executable))
+            throw Error(fmt::format("--blender {}: expected an executable file, found none; {}",
+                                    options.blender.string(), kMissing));
+    } else {
+        install.executable = search_path("blender");
+        if (install.executable.empty())
+            throw Error(fmt::format("blender: not found on PATH; {}", kMissing));
+    }
+    return install;
+}
+
+BlenderInstall find_blender(const BlenderOptions& options) {
+    BlenderInstall install = locate_blender(options);
+    // Blender takes seconds to start: ask each executable once per process.
+    static std::mutex mutex;
+    static std::map<std::string, std::string> versions;
+    std::error_code ec;
+    const std::string key = fmt::format("{}@{}", install.executable.string(),
+                                        fs::last_write_time(install.executable, ec)
+                                            .time_since_epoch()
+                                            .count());
+    {
+        std::lock_guard lock(mutex);
+        if (auto it = versions.find(key); it != versions.end()) {
+            install.version = it->second;
+            return install;
+        }
+    }
+    install.version = version_of(install.executable, options);
+    std::lock_guard lock(mutex);
+    versions[key] = install.version;
+    return install;
+}
+
+std::vector<BlenderResult> render_blender_batch(const std::vector<Export>& exports,
+                                                const BlenderOptions& options) {
+    if (exports.empty()) return {};
+    BlenderInstall install = locate_blender(options);
+    // The driver checks the version (3.4 or later) in the same process.
+    Sandbox sb(options.scratch_parent, options.keep_scratch);
+    const bool one = exports.size() == 1;
+    const fs::path blend = one && !options.save_blend.empty() ? sb.out() / "scene.blend" : fs::path();
+    const DriverRun run = run_driver(install, sb, exports, options, blend, true);
+    const std::string log = run.process.out + "\n" + run.process.err;
+    std::vector<BlenderResult> results;
+    for (std::size_t k = 0; k < exports.size(); ++k) {
+        results.push_back(read_result(exports[k], run.outs[k], install, log));
+        results.back().seconds = run.process.seconds / double(exports.size());
+    }
+    if (!blend.empty()) {
+        if (!fs::exists(blend))
+            throw Error(fmt::format("Blender {}: the driver saved no .blend; last output: {}",
+                                    install.executable.string(), last_lines(log, 6)));
+        write_atomically(options.save_blend,
+                         [&](const fs::path& tmp) { fs::copy_file(blend, tmp); });
+    }
+    return results;
+}
+
+BlenderResult render_blender(const Export& e, const BlenderOptions& options) {
+    return std::move(render_blender_batch({e}, options).front());
+}
+
+void save_blend(const Export& e, const BlenderOptions& options, const fs::path& target) {
+    BlenderInstall install = locate_blender(options);
+    // The driver checks the version (3.4 or later) in the same process.
+    Sandbox sb(options.scratch_parent, options.keep_scratch);
+    const fs::path blend = sb.out() / "scene.blend";
+    const DriverRun run = run_driver(install, sb, {e}, options, blend, false);
+    if (!fs::exists(blend))
+        throw Error(fmt::format("Blender {}: the driver saved no .blend for scene '{}'; last "
+                                "output: {}",
+                                install.executable.string(), e.name,
+                                last_lines(run.process.out + "\n" + run.process.err, 6)));
+    write_atomically(target, [&](const fs::path& tmp) { fs::copy_file(blend, tmp); });
+}
+
+void write_blender_result(const BlenderResult& r, const std::string& scene_name,
+                          const fs::path& exr) {
+    std::string terms;
+    for (const BlenderTerm& t : r.terms) terms += (terms.empty() ? "" : " ") + t.name;
+    const Metadata meta = {{"shadecheck:scene", scene_name},
+                           {"shadecheck:renderer", "Blender " + r.version + " Cycles"},
+                           {"shadecheck:terms", terms},
+                           {"shadecheck:seconds", fmt::format("{:.6f}", r.seconds)},
+                           {"shadecheck:render_seconds", fmt::format("{:.6f}", r.render_seconds)}};
+    fs::path json = exr;
+    json.replace_extension(".fidelity.json");
+    const std::string text = exporters::to_json(r.fidelity, scene_name);
+    write_atomically(json, [&](const fs::path& tmp) {
+        std::ofstream f(tmp, std::ios::binary);
+        f << text;
+        f.close();
+        if (!f) throw Error(fmt::format("{}: cannot write", json.string()));
+    });
+    write_linear_exr(r.image, exr, meta);
+}
+
+}  // namespace shadecheck::reference

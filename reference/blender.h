@@ -1,0 +1,85 @@
+#pragma once
+/// Blender 3.4+ (Cycles) as a reference renderer: find it, check its version,
+/// run the fixed driver on an export's data in a scratch folder
+/// (reference/sandbox.h) with a timeout, and read the per-term 32-bit EXRs
+/// back as linear float RGB.
+///
+/// One Blender process renders the ambient term and each light on its own
+/// (Cycles picks one light at random per sample, so a multi-light render at
+/// one sample is not deterministic; research/cycles.md §1); the images are
+/// added here. Every render is one sample through each pixel centre with no
+/// bounces, denoising, adaptive sampling, clamping or light-sampling
+/// threshold: two runs give identical images.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "exporters/blender/exporter.h"
+#include "exporters/fidelity.h"
+#include "reference/linear_image.h"
+
+namespace shadecheck::reference {
+
+struct BlenderOptions {
+    std::filesystem::path blender;         ///< the executable; empty: `blender` on PATH
+    double timeout_seconds = 600;          ///< for the whole Blender process
+    int threads = 0;                       ///< Cycles threads; 0: every hardware thread
+    std::filesystem::path scratch_parent;  ///< empty: the system temporary folder
+    bool keep_scratch = false;
+    std::filesystem::path save_blend;  ///< non-empty: also save a .blend there
+};
+
+struct BlenderInstall {
+    std::filesystem::path executable;
+    std::string version;  ///< "3.4.1"
+};
+
+/// Finds the executable without starting it (options.blender, else `blender`
+/// on PATH); `version` is left empty. Throws Error naming the Debian package
+/// `blender` when it is missing.
+BlenderInstall locate_blender(const BlenderOptions& options);
+
+/// Finds the executable and checks that it is Blender 3.4 or later. Throws
+/// Error naming the Debian package `blender` when it is missing. The version
+/// is asked once per executable and process (Blender starts in seconds).
+BlenderInstall find_blender(const BlenderOptions& options);
+
+/// One term's image: "ambient", "lights[0]", ... in scene units.
+struct BlenderTerm {
+    std::string name;
+    LinearImage image;
+};
+
+struct BlenderResult {
+    LinearImage image;  ///< the terms summed, scene units
+    std::vector<BlenderTerm> terms;
+    std::string version;
+    exporters::FidelityTable fidelity;  ///< the export's table
+    double seconds = 0;         ///< whole Blender process, wall
+    double render_seconds = 0;  ///< render only (from the driver's own timing)
+};
+
+/// Renders every term of `e` in one Blender process and sums them. The
+/// version is checked by the driver in that same process (3.4 or later) and
+/// reported back, so no extra `blender --version` start is paid. Throws
+/// Error on a missing or old Blender, a failed or timed-out run (with
+/// Blender's last lines), or a missing or unreadable image.
+BlenderResult render_blender(const exporters::blender::Export& e, const BlenderOptions& options);
+
+/// Renders several exports in one Blender process (start-up is paid once),
+/// each exactly as render_blender would; `seconds` is then the whole
+/// process's share per scene (the process time divided by the count).
+std::vector<BlenderResult> render_blender_batch(
+    const std::vector<exporters::blender::Export>& exports, const BlenderOptions& options);
+
+/// Builds the scene in Blender without rendering and saves it as a .blend at
+/// `blend` (atomically), for a person to open. Throws Error as render_blender.
+void save_blend(const exporters::blender::Export& e, const BlenderOptions& options,
+                const std::filesystem::path& blend);
+
+/// Writes the image as 32-bit float OpenEXR (metadata: renderer version,
+/// times) and, beside it, OUT.fidelity.json for OUT.exr; both atomically.
+void write_blender_result(const BlenderResult& r, const std::string& scene_name,
+                          const std::filesystem::path& exr);
+
+}  // namespace shadecheck::reference
