@@ -114,3 +114,24 @@ target_compile_definitions(reference_tests PRIVATE
   SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(reference_tests PROPERTIES SKIP_RETURN_CODE 77)
+
+# validate, the main job: results.json, junit.xml, shards and merge, exit
+# codes, the reference cache, the failure atlas (small suites at 32 rows;
+# POV-Ray needed, as for reference_tests; exit 77 only with SHADECHECK_ALLOW_SKIP=1).
+add_executable(validate_tests
+  validate/validate_test.cpp
+  validate/cache_test.cpp
+  validate/atlas_test.cpp
+)
+target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_compile_definitions(validate_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(validate_tests PROPERTIES SKIP_RETURN_CODE 77)
+
+# The validate report in headless Chromium.
+add_executable(validate_html_browser_test validate/html_browser_test.cpp)
+target_link_libraries(validate_html_browser_test PRIVATE shadecheck::validate
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_compile_definitions(validate_html_browser_test PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+add_test(NAME validate.report_in_headless_chromium COMMAND validate_html_browser_test)
+set_tests_properties(validate.report_in_headless_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -47,7 +47,10 @@ compare::GateSet gates_for(const Tolerance& t) {
 
 Tolerance tolerance_from_fidelity(const exporters::FidelityTable& table) {
     Tolerance t;
+    // Single precision on both sides: 2e-5 absolute, and for values above 1
+    // (a gate's value exceeds only when it is over both) 2e-5 relative.
     t.abs = kExact;
+    t.rel = kExact;
     bool approximate = false;
     for (const auto& e : table.entries) {
         if (e.status == exporters::Fidelity::unsupported) continue;
@@ -60,7 +63,7 @@ Tolerance tolerance_from_fidelity(const exporters::FidelityTable& table) {
     t.rel *= 1.01;
     t.edge_percent = approximate ? 2.0 : 0.5;
     t.source = approximate ? "fidelity: approximate (declared bounds summed)"
-                           : "fidelity: exact (2e-5 plus the stated residuals)";
+                           : "fidelity: exact (2e-5 absolute and relative, plus the stated residuals)";
     return t;
 }
 

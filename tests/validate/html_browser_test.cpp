@@ -1,0 +1,129 @@
+// report/index.html and atlas.html of a small validate run in headless
+// Chromium: every image loads (renders, error maps, per-term images, the
+// charts) and no script or console error; a broken copy must be caught.
+// Exit 0 pass, 1 fail, 77 skipped (chromium or POV-Ray missing and
+// SHADECHECK_ALLOW_SKIP=1).
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+
+#include "validate/validate.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kSkip = 77;
+
+std::string find_chromium() {
+    if (const char* env = std::getenv("SHADECHECK_CHROMIUM")) return env;
+    for (const char* dir : {"/usr/bin", "/usr/local/bin", "/snap/bin"})
+        for (const char* name : {"chromium", "chromium-browser", "google-chrome"})
+            if (fs::exists(fs::path(dir) / name)) return (fs::path(dir) / name).string();
+    return "";
+}
+
+std::string run(const std::string& cmd) {
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return "";
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+    pclose(pipe);
+    return out;
+}
+
+std::string dump_dom(const std::string& chromium, const fs::path& page, const fs::path& profile) {
+    fs::create_directories(profile);
+    return run("timeout 120 '" + chromium +
+               "' --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+               "--disable-background-networking --disable-component-update --disable-sync "
+               "--virtual-time-budget=10000 --user-data-dir='" + profile.string() +
+               "' --dump-dom 'file://" + page.string() + "' 2>'" + (profile / "stderr.txt").string() + "'");
+}
+
+std::string attribute(const std::string& dom, const std::string& name) {
+    std::smatch m;
+    if (std::regex_search(dom, m, std::regex(name + "=\"([^\"]*)\""))) return m[1];
+    return "";
+}
+
+/// The page's own health record: all of at least `min_images` images loaded, no errors.
+bool healthy(const std::string& dom, const std::string& label, int min_images) {
+    const std::string loaded = attribute(dom, "data-images-loaded"), errors = attribute(dom, "data-errors");
+    std::smatch m;
+    std::string error_text;
+    if (std::regex_search(dom, m, std::regex("<pre id=\"errors\">([^<]*)</pre>"))) error_text = m[1];
+    std::cout << label << ": images loaded " << loaded << ", errors " << errors
+              << (error_text.empty() ? "" : "\n" + error_text) << "\n";
+    const auto slash = loaded.find('/');
+    if (slash == std::string::npos || slash == 0) return false;
+    const std::string ok = loaded.substr(0, slash), total = loaded.substr(slash + 1);
+    return ok == total && std::stoi(total) >= min_images && errors == "0" && error_text.empty();
+}
+
+bool allowed_to_skip() {
+    const char* allow = std::getenv("SHADECHECK_ALLOW_SKIP");
+    return allow && std::string(allow) == "1";
+}
+
+}  // namespace
+
+int main() {
+    const std::string chromium = find_chromium();
+    const bool povray = std::system("povray --version >/dev/null 2>&1") == 0;
+    if (chromium.empty() || !povray) {
+        const std::string what = chromium.empty() ? "chromium" : "povray";
+        if (allowed_to_skip()) {
+            std::cout << "SKIPPED: " << what << " not found (SHADECHECK_ALLOW_SKIP=1)\n";
+            return kSkip;
+        }
+        std::cerr << "FAILED: " << what << " not found: install it (make deps), or set SHADECHECK_ALLOW_SKIP=1\n";
+        return 1;
+    }
+    const fs::path dir = fs::temp_directory_path() / ("shadecheck-validate-browser-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    // A small built-in-like suite: two scenes, the chart bases, the real atlas.
+    const fs::path suite = dir / "suite";
+    fs::create_directories(suite);
+    for (const char* n : {"shadow-sphere-on-plane", "teapot-gouraud", "tessellated-sphere-phong", "teapot-phong"})
+        fs::copy_file(fs::path(SHADECHECK_SCENES) / (std::string(n) + ".json"), suite / (std::string(n) + ".json"));
+    fs::create_directory_symlink(fs::path(SHADECHECK_SCENES) / "atlas", suite / "atlas");
+    shadecheck::validate::ValidateOptions o;
+    o.scenes_dir = suite;
+    o.renderers = {"native", "povray"};
+    o.out = dir / "report";
+    o.cache_dir = dir / "cache";
+    o.max_height = 32;
+    o.jobs = 2;
+    shadecheck::validate::run_validate(o);
+
+    bool ok = true;
+    ok &= healthy(dump_dom(chromium, o.out / "index.html", dir / "p1"), "index.html", 40);
+    ok &= healthy(dump_dom(chromium, o.out / "atlas.html", dir / "p2"), "atlas.html", 27);
+    // Both charts are referenced from index.html (and so counted above).
+    std::ifstream in(o.out / "index.html");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string page = ss.str();
+    for (const char* svg : {"chart-tessellated-sphere.svg", "chart-teapot.svg"})
+        if (page.find(svg) == std::string::npos || !fs::exists(o.out / svg)) {
+            std::cerr << "FAILED: " << svg << " missing from the report\n";
+            ok = false;
+        }
+    // Negative control: a missing image and a throwing script must both be seen.
+    std::string broken = std::regex_replace(page, std::regex("src=\"scenes/[^\"]*povray.png\""), "src=\"missing.png\"");
+    broken = std::regex_replace(broken, std::regex("</body>"), "<script>undefined_function();</script></body>");
+    std::ofstream(o.out / "broken.html") << broken;
+    const bool broken_ok = healthy(dump_dom(chromium, o.out / "broken.html", dir / "p3"), "broken control", 1);
+    if (!ok) std::cerr << "FAILED: the report did not load cleanly in " << chromium << " (" << dir << ")\n";
+    if (broken_ok) std::cerr << "FAILED: the broken control page was not detected\n";
+    if (ok && !broken_ok) fs::remove_all(dir);
+    return ok && !broken_ok ? 0 : 1;
+}

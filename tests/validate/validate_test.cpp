@@ -1,0 +1,181 @@
+// shadecheck validate on small suites (32 rows, native and POV-Ray, a private
+// cache): what results.json and junit.xml carry, shards merged equal one run,
+// exit codes, a missing renderer is a loud skip.
+#include <fmt/format.h>
+
+#include <regex>
+#include <set>
+
+#include "reference/linear_image.h"
+#include "compare/sha256.h"
+#include "tests/validate/validate_support.h"
+#include "tests/validate/xml_check.h"
+
+using namespace shadecheck;
+namespace fs = std::filesystem;
+using validate::Json;
+
+namespace {
+
+const std::vector<std::string> kSuite = {"ambient-only", "attenuation-quadratic", "phong-m3",
+                                         "shadow-sphere-on-plane", "teapot-gouraud"};
+
+const std::set<std::string> kVerdicts = {"PASS", "WARNING", "FAILURE", "SKIPPED", "ERROR", "INFO"};
+
+}  // namespace
+
+TEST_CASE("validate: results.json carries every metric and verdict, and each renderer has a verdict with a reason") {
+    if (!test::have_povray()) return;
+    const auto dir = test::scratch("results");
+    auto o = test::small_options(dir / "out", dir / "cache");
+    o.scenes_dir = test::small_suite(dir / "suite", kSuite);
+    const Json r = validate::run_validate(o);
+    CHECK(validate::exit_code(r) == 0);
+    const Json file = test::read_json(dir / "out" / "results.json");
+    CHECK(file == Json::parse(r.dump()));
+    CHECK(file["format"] == "shadecheck-validate/1");
+    REQUIRE(file["scenes"].size() == kSuite.size());
+    for (const Json& s : file["scenes"]) {
+        INFO(s["name"]);
+        CHECK(kVerdicts.count(s["verdict"].get<std::string>()));
+        std::set<std::string> compared;
+        for (const Json& c : s["comparisons"]) {
+            INFO(c["id"]);
+            CHECK(kVerdicts.count(c["verdict"].get<std::string>()));
+            CHECK(!c["reason"].get<std::string>().empty());
+            compared.insert(c["id"].get<std::string>());
+            if (c["verdict"] == "SKIPPED" || c["verdict"] == "ERROR") continue;
+            for (const char* k : {"abs", "rel", "edge_percent", "interior_percent", "source"}) CHECK(c["tolerance"].contains(k));
+            std::set<std::string> masks;
+            for (const Json& m : c["metrics"]["masks"]) {
+                masks.insert(m["name"].get<std::string>());
+                for (const char* k : {"mae", "rmse", "psnr_db", "max_abs", "mean_relative", "max_relative", "over",
+                                      "ssim", "flip", "mean_signed", "pixels"})
+                    CHECK(m.contains(k));
+            }
+            CHECK(masks == std::set<std::string>{"all", "interior", "silhouette", "background"});
+            CHECK(c["metrics"].contains("checks"));
+            CHECK(c["metrics"].contains("diagnostics"));
+            for (const char* k : {"abs", "signed"}) CHECK(fs::exists(dir / "out" / c["maps"][k].get<std::string>()));
+        }
+        CHECK(compared.count("native.raytrace--native.raster"));
+        CHECK(compared.count("native.raytrace--povray"));
+    }
+    // Gouraud is POV-Ray's only gap in teapot-gouraud: compared as Phong, and said so.
+    const Json& tg = file["scenes"][4];
+    REQUIRE(tg["name"] == "teapot-gouraud");
+    for (const Json& c : tg["comparisons"])
+        if (c["id"] == "native.raytrace--povray") {
+            CHECK(c["a"] == "native.raytrace-as-phong");
+            CHECK_THAT(c["reason"].get<std::string>(), Catch::Contains("Gouraud is unsupported in POV-Ray"));
+        }
+    // The summary has one row per scene and the verdict.
+    const std::string summary = test::slurp(dir / "out" / "summary.txt");
+    for (const auto& n : kSuite) CHECK_THAT(summary, Catch::Contains(n));
+    CHECK_THAT(summary, Catch::Contains("-> PASS"));
+}
+
+TEST_CASE("validate: junit.xml parses as JUnit, with one testcase per comparison and skips as <skipped>") {
+    if (!test::have_povray()) return;
+    const auto dir = test::scratch("junit");
+    auto o = test::small_options(dir / "out", dir / "cache");
+    o.scenes = {fs::path(SHADECHECK_SCENES) / "ambient-only.json", fs::path(SHADECHECK_SCENES) / "phong-m3.json"};
+    o.renderers = {"native", "povray", "blender"};
+    o.blender = dir / "no-such-blender";  // a missing renderer: a loud skip
+    const Json r = validate::run_validate(o);
+    const test::XmlNode root = test::parse_xml(test::slurp(dir / "out" / "junit.xml"));
+    CHECK(root.name == "testsuites");
+    std::size_t cases = 0, skipped = 0, comparisons = 0;
+    for (const Json& s : r["scenes"]) comparisons += s["comparisons"].size();
+    for (const test::XmlNode& suite : root.children) {
+        CHECK(suite.name == "testsuite");
+        std::size_t n = 0, sk = 0, f = 0;
+        for (const test::XmlNode& tc : suite.children) {
+            CHECK(tc.name == "testcase");
+            CHECK(tc.attributes.count("classname"));
+            CHECK(tc.attributes.count("name"));
+            CHECK(tc.attributes.count("time"));
+            ++n;
+            for (const test::XmlNode& x : tc.children) {
+                sk += x.name == "skipped", f += x.name == "failure";
+                if (x.name == "skipped") CHECK_THAT(x.attributes.at("message"), Catch::Contains("Blender"));
+            }
+        }
+        CHECK(suite.attributes.at("tests") == std::to_string(n));
+        CHECK(suite.attributes.at("skipped") == std::to_string(sk));
+        CHECK(suite.attributes.at("failures") == std::to_string(f));
+        cases += n, skipped += sk;
+    }
+    CHECK(cases == comparisons);
+    CHECK(skipped == 2);  // Blender, once per scene
+    CHECK(root.attributes.at("tests") == std::to_string(cases));
+    // Loud: the renderer is listed as skipped with the reason, the summary says so, and the exit is not a failure.
+    bool listed = false;
+    for (const Json& x : r["renderers"])
+        if (x["name"] == "blender") listed = x["status"] == "skipped" && !x["reason"].get<std::string>().empty();
+    CHECK(listed);
+    CHECK_THAT(validate::summary_table(r), Catch::Contains("SKIPPED blender"));
+    CHECK(validate::exit_code(r) == 0);
+}
+
+TEST_CASE("validate: shards 1/3, 2/3 and 3/3 merged give the same results as one run") {
+    if (!test::have_povray()) return;
+    const auto dir = test::scratch("shards");
+    const fs::path suite = test::small_suite(dir / "suite", kSuite);
+    auto o = test::small_options(dir / "whole", dir / "cache");
+    o.scenes_dir = suite;
+    const Json whole = validate::run_validate(o);
+    std::vector<fs::path> parts;
+    std::set<std::string> seen;
+    for (int k = 1; k <= 3; ++k) {
+        o.out = dir / fmt::format("shard{}", k);
+        o.shard = {k, 3};
+        const Json part = validate::run_validate(o);
+        for (const Json& s : part["scenes"]) {
+            INFO(s["name"]);
+            CHECK(seen.insert(s["name"].get<std::string>()).second);  // disjoint
+        }
+        parts.push_back(o.out);
+    }
+    CHECK(seen.size() == kSuite.size());  // and complete
+    const Json merged = validate::merge_results(parts, dir / "merged");
+    CHECK(validate::without_run_details(merged) == validate::without_run_details(whole));
+    CHECK(test::slurp(dir / "merged" / "summary.txt").find("-> PASS") != std::string::npos);
+    for (const Json& s : merged["scenes"])
+        for (const Json& c : s["comparisons"])
+            if (c.contains("maps")) CHECK(fs::exists(dir / "merged" / c["maps"]["abs"].get<std::string>()));
+    // The same shard twice is refused.
+    CHECK_THROWS_WITH(validate::merge_results({parts[0], parts[0]}, dir / "twice"),
+                      Catch::Contains("also in another shard"));
+    CHECK_THROWS(validate::parse_shard("4/3"));
+    CHECK_THROWS(validate::parse_shard("0/3"));
+    CHECK_THROWS(validate::parse_shard("1-3"));
+}
+
+TEST_CASE("validate: a reference that disagrees fails the scene and the run exits 2") {
+    if (!test::have_povray()) return;
+    const auto dir = test::scratch("disagree");
+    auto o = test::small_options(dir / "out", dir / "cache");
+    o.scenes = {fs::path(SHADECHECK_SCENES) / "lambert-sphere.json"};
+    REQUIRE(validate::exit_code(validate::run_validate(o)) == 0);
+    // Make the cached POV-Ray image 1% brighter and keep its provenance consistent:
+    // the cache trusts it, the comparison must not.
+    fs::path entry;
+    for (const auto& e : fs::directory_iterator(dir / "cache" / "povray")) entry = e.path();
+    REQUIRE(!entry.empty());
+    reference::LinearImage img = reference::read_linear_rgb(entry / "image.exr");
+    for (float& v : img.rgb) v *= 1.01f;
+    reference::write_linear_exr(img, entry / "image.exr");
+    Json prov = test::read_json(entry / "provenance.json");
+    prov["files"]["image.exr"] = compare::sha256_file(entry / "image.exr");
+    std::ofstream(entry / "provenance.json") << prov.dump(2);
+    const Json r = validate::run_validate(o);
+    CHECK(validate::exit_code(r) == 2);
+    CHECK(r["scenes"][0]["verdict"] == "FAILURE");
+    for (const Json& c : r["scenes"][0]["comparisons"])
+        if (c["id"] == "native.raytrace--povray") {
+            CHECK(c["verdict"] == "FAILURE");
+            CHECK_THAT(c["reason"].get<std::string>(), Catch::Contains("have |B-A| >"));
+        }
+    CHECK_THAT(test::slurp(dir / "out" / "junit.xml"), Catch::Contains("<failure"));
+}
