@@ -16,3 +16,9 @@ add_executable(povray_bench povray_bench.cpp)
 target_link_libraries(povray_bench PRIVATE shadecheck::reference shadecheck::renderer TBB::tbb
   fmt::fmt shadecheck::warnings)
 target_compile_definitions(povray_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+
+# Blender Cycles beside native and POV-Ray per built-in scene: render-only and whole-process times (issue 5).
+add_executable(blender_bench blender_bench.cpp)
+target_link_libraries(blender_bench PRIVATE shadecheck::reference shadecheck::renderer TBB::tbb
+  fmt::fmt shadecheck::warnings)
+target_compile_definitions(blender_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")

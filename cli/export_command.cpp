@@ -1,10 +1,13 @@
 // shadecheck export povray SCENE -o DIR [--shading] [--shadows] [-q]
+// shadecheck export blender SCENE -o DIR [--blend] [--blender PATH] [--shading] [--shadows] [-q]
 #include <fmt/format.h>
 
 #include <iostream>
 
 #include "cli/commands.h"
+#include "exporters/blender/exporter.h"
 #include "exporters/povray/exporter.h"
+#include "reference/blender.h"
 #include "scene/error.h"
 #include "scene/loader.h"
 
@@ -13,8 +16,8 @@ namespace shadecheck::cli {
 namespace {
 
 struct ExportArgs {
-    std::string scene, out, shading, shadows;
-    bool quiet = false;
+    std::string scene, out, shading, shadows, blender;
+    bool quiet = false, blend = false;
 };
 
 exporters::povray::ExportOptions export_options(const std::string& shading,
@@ -51,6 +54,29 @@ int run_export_povray(const ExportArgs& a) {
     return 0;
 }
 
+int run_export_blender(const ExportArgs& a) {
+    const scene::Scene s = scene::load_scene(a.scene);
+    print_warnings(s.warnings);
+    const auto po = export_options(a.shading, a.shadows);
+    const auto e = exporters::blender::export_scene(s, {po.shading, po.shadows});
+    auto files = exporters::blender::write_export(e, a.out);
+    if (a.blend) {
+        reference::BlenderOptions bo;
+        bo.blender = a.blender;
+        files.blend = std::filesystem::path(a.out) / (e.name + ".blend");
+        reference::save_blend(e, bo, files.blend);
+    }
+    if (!a.quiet) {
+        std::cout << fmt::format(
+            "{}: Blender fidelity {}; {} term(s), {} triangles -> {}, {}, {}{}\n", s.name,
+            exporters::to_string(e.fidelity.overall()), e.terms.size(), e.triangles,
+            files.data.string(), files.driver.string(), files.fidelity.string(),
+            files.blend.empty() ? "" : ", " + files.blend.string());
+        print_fidelity(e.fidelity);
+    }
+    return 0;
+}
+
 }  // namespace
 
 Run add_export_command(CLI::App& app) {
@@ -66,8 +92,22 @@ Run add_export_command(CLI::App& app) {
     pov->add_option("--shadows", args->shadows, "Shadows (none: no object casts any)")
         ->check(CLI::IsMember({"ray", "map", "none"}));
     pov->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
-    return [args, pov] {
+    CLI::App* bl = cmd->add_subcommand(
+        "blender",
+        "Write NAME.json (scene data), driver.py (the fixed Blender driver) and "
+        "NAME.fidelity.json for Blender 3.4+ Cycles");
+    bl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    bl->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
+    bl->add_flag("--blend", args->blend, "Also run Blender to save NAME.blend (opens in Blender)");
+    bl->add_option("--blender", args->blender, "Blender executable for --blend (default: PATH)");
+    bl->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
+    bl->add_option("--shadows", args->shadows, "Shadows (none: no light casts any)")
+        ->check(CLI::IsMember({"ray", "map", "none"}));
+    bl->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
+    return [args, pov, bl] {
         if (pov->parsed()) return run_export_povray(*args);
+        if (bl->parsed()) return run_export_blender(*args);
         return 0;
     };
 }

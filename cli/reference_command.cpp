@@ -1,12 +1,15 @@
 // shadecheck reference povray SCENE -o OUT.exr [--povray PATH] [--timeout S]
 //   [--threads N] [--precision png16|half] [--exposure K] [--shading] [--shadows]
 //   [--keep-scratch] [-q]
+// shadecheck reference blender SCENE -o OUT.exr [--blender PATH] [--timeout S]
+//   [--threads N] [--blend FILE] [--shading] [--shadows] [--keep-scratch] [-q]
 #include <fmt/format.h>
 
 #include <iostream>
 
 #include "cli/commands.h"
 #include "exporters/povray/exporter.h"
+#include "reference/blender.h"
 #include "reference/povray.h"
 #include "scene/error.h"
 #include "scene/loader.h"
@@ -24,7 +27,7 @@ exporters::povray::ExportOptions export_options(const std::string& shading,
 }
 
 struct ReferenceArgs {
-    std::string scene, output, povray, shading, shadows, precision = "png16";
+    std::string scene, output, povray, blender, blend, shading, shadows, precision = "png16";
     double timeout = 600;
     int threads = 0;
     double exposure = 0;
@@ -59,6 +62,28 @@ int run_reference_povray(const ReferenceArgs& a) {
     return 0;
 }
 
+int run_reference_blender(const ReferenceArgs& a) {
+    const scene::Scene s = scene::load_scene(a.scene);
+    print_warnings(s.warnings);
+    const auto po = export_options(a.shading, a.shadows);
+    const auto e = exporters::blender::export_scene(s, {po.shading, po.shadows});
+    reference::BlenderOptions o;
+    o.blender = a.blender;
+    o.timeout_seconds = a.timeout;
+    o.threads = a.threads;
+    o.keep_scratch = a.keep;
+    o.save_blend = a.blend;
+    const reference::BlenderResult r = reference::render_blender(e, o);
+    reference::write_blender_result(r, s.name, a.output);
+    if (!a.quiet)
+        std::cout << fmt::format(
+            "{}: Blender {} Cycles {}x{}, {} term(s), {} triangles, fidelity {}; {:.3f} s "
+            "(one process; render {:.3f} s) -> {}\n",
+            s.name, r.version, e.width, e.height, r.terms.size(), e.triangles,
+            exporters::to_string(r.fidelity.overall()), r.seconds, r.render_seconds, a.output);
+    return 0;
+}
+
 }  // namespace
 
 Run add_reference_command(CLI::App& app) {
@@ -87,8 +112,28 @@ Run add_reference_command(CLI::App& app) {
         ->check(CLI::IsMember({"ray", "map", "none"}));
     pov->add_flag("--keep-scratch", args->keep, "Keep POV-Ray's scratch folder (for debugging)");
     pov->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
-    return [args, pov] {
+    CLI::App* bl = cmd->add_subcommand(
+        "blender",
+        "Export to Blender 3.4+, render with Cycles (one process, one term at a time), write "
+        "linear float OpenEXR");
+    bl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    bl->add_option("-o,--output", args->output, "Output OpenEXR (32-bit float, linear RGB)")
+        ->required();
+    bl->add_option("--blender", args->blender, "Blender executable (default: blender on PATH)");
+    bl->add_option("--timeout", args->timeout, "Seconds allowed for the Blender process")
+        ->check(CLI::PositiveNumber);
+    bl->add_option("--threads", args->threads, "Cycles threads (0: all)")
+        ->check(CLI::NonNegativeNumber);
+    bl->add_option("--blend", args->blend, "Also save the scene as this .blend");
+    bl->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
+    bl->add_option("--shadows", args->shadows, "Shadows (none: no light casts any)")
+        ->check(CLI::IsMember({"ray", "map", "none"}));
+    bl->add_flag("--keep-scratch", args->keep, "Keep Blender's scratch folder (for debugging)");
+    bl->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
+    return [args, pov, bl] {
         if (pov->parsed()) return run_reference_povray(*args);
+        if (bl->parsed()) return run_reference_blender(*args);
         return 0;
     };
 }

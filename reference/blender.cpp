@@ -122,7 +122,8 @@ DriverRun run_driver(const BlenderInstall& install, const Sandbox& sb,
     const std::string log = r.out + "\n" + r.err;
     std::string names;
     for (const Export& e : exports) names += (names.empty() ? "'" : ", '") + e.name + "'";
-    const std::string what = fmt::format("Blender ({}) rendering scene {}", install.executable.string(), names);
+    const std::string what =
+        fmt::format("Blender ({}) rendering scene {}", install.executable.string(), names);
     if (r.timed_out)
         throw Error(fmt::format("{}: timed out after {} s and was stopped; last output: {}", what,
                                 options.timeout_seconds, last_lines(log, 6)));
@@ -136,7 +137,8 @@ DriverRun run_driver(const BlenderInstall& install, const Sandbox& sb,
 
 BlenderResult read_result(const Export& e, const fs::path& out, const BlenderInstall& install,
                           const std::string& log) {
-    const std::string what = fmt::format("Blender ({}) rendering scene '{}'", install.executable.string(), e.name);
+    const std::string what =
+        fmt::format("Blender ({}) rendering scene '{}'", install.executable.string(), e.name);
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(read_file(out / "result.json"));
@@ -150,15 +152,15 @@ BlenderResult read_result(const Export& e, const fs::path& out, const BlenderIns
     result.fidelity = e.fidelity;
     const auto& terms = j.at("terms");
     if (terms.size() != e.terms.size())
-        throw Error(fmt::format("{}: expected {} term images, got {}", what, e.terms.size(),
-                                terms.size()));
+        throw Error(
+            fmt::format("{}: expected {} term images, got {}", what, e.terms.size(), terms.size()));
     std::vector<double> sum(3 * std::size_t(e.width) * std::size_t(e.height), 0.0);
     for (std::size_t k = 0; k < terms.size(); ++k) {
         const fs::path file = out / terms[k].at("file").get<std::string>();
         LinearImage img = read_linear_rgb(file);
         if (img.width != e.width || img.height != e.height)
-            throw Error(fmt::format("{}: {}: expected a {}x{} image, got {}x{}", what,
-                                    e.terms[k], e.width, e.height, img.width, img.height));
+            throw Error(fmt::format("{}: {}: expected a {}x{} image, got {}x{}", what, e.terms[k],
+                                    e.width, e.height, img.width, img.height));
         for (std::size_t p = 0; p < sum.size(); ++p) sum[p] += img.rgb[p];
         result.terms.push_back({e.terms[k], std::move(img)});
     }
@@ -190,10 +192,9 @@ BlenderInstall find_blender(const BlenderOptions& options) {
     static std::mutex mutex;
     static std::map<std::string, std::string> versions;
     std::error_code ec;
-    const std::string key = fmt::format("{}@{}", install.executable.string(),
-                                        fs::last_write_time(install.executable, ec)
-                                            .time_since_epoch()
-                                            .count());
+    const std::string key =
+        fmt::format("{}@{}", install.executable.string(),
+                    fs::last_write_time(install.executable, ec).time_since_epoch().count());
     {
         std::lock_guard lock(mutex);
         if (auto it = versions.find(key); it != versions.end()) {
@@ -214,7 +215,8 @@ std::vector<BlenderResult> render_blender_batch(const std::vector<Export>& expor
     // The driver checks the version (3.4 or later) in the same process.
     Sandbox sb(options.scratch_parent, options.keep_scratch);
     const bool one = exports.size() == 1;
-    const fs::path blend = one && !options.save_blend.empty() ? sb.out() / "scene.blend" : fs::path();
+    const fs::path blend =
+        one && !options.save_blend.empty() ? sb.out() / "scene.blend" : fs::path();
     const DriverRun run = run_driver(install, sb, exports, options, blend, true);
     const std::string log = run.process.out + "\n" + run.process.err;
     std::vector<BlenderResult> results;
@@ -243,10 +245,11 @@ void save_blend(const Export& e, const BlenderOptions& options, const fs::path& 
     const fs::path blend = sb.out() / "scene.blend";
     const DriverRun run = run_driver(install, sb, {e}, options, blend, false);
     if (!fs::exists(blend))
-        throw Error(fmt::format("Blender {}: the driver saved no .blend for scene '{}'; last "
-                                "output: {}",
-                                install.executable.string(), e.name,
-                                last_lines(run.process.out + "\n" + run.process.err, 6)));
+        throw Error(
+            fmt::format("Blender {}: the driver saved no .blend for scene '{}'; last "
+                        "output: {}",
+                        install.executable.string(), e.name,
+                        last_lines(run.process.out + "\n" + run.process.err, 6)));
     write_atomically(target, [&](const fs::path& tmp) { fs::copy_file(blend, tmp); });
 }
 

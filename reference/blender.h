@@ -55,8 +55,8 @@ struct BlenderResult {
     std::vector<BlenderTerm> terms;
     std::string version;
     exporters::FidelityTable fidelity;  ///< the export's table
-    double seconds = 0;         ///< whole Blender process, wall
-    double render_seconds = 0;  ///< render only (from the driver's own timing)
+    double seconds = 0;                 ///< whole Blender process, wall
+    double render_seconds = 0;          ///< render only (from the driver's own timing)
 };
 
 /// Renders every term of `e` in one Blender process and sums them. The

@@ -114,3 +114,25 @@ target_compile_definitions(reference_tests PRIVATE
   SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(reference_tests PROPERTIES SKIP_RETURN_CODE 77)
+
+# Blender (Cycles) as a reference: real renders, so Blender must be installed
+# (exit 77 = skipped only with SHADECHECK_ALLOW_SKIP=1). Each test case runs
+# one Blender process for all its scenes, since Blender takes seconds to start.
+add_executable(blender_tests
+  reference/povray_support.cpp
+  blender/planes_test.cpp
+  blender/facts_test.cpp
+  blender/specular_test.cpp
+  blender/spheres_test.cpp
+  blender/hostile_test.cpp
+  blender/runner_test.cpp
+  blender/cli_blender_test.cpp
+)
+target_link_libraries(blender_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
+  nlohmann_json::nlohmann_json shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+add_dependencies(blender_tests shadecheck)
+target_compile_definitions(blender_tests PRIVATE
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(blender_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)

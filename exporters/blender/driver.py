@@ -129,8 +129,10 @@ def matrix(rows):
 def add_camera(scene, cam):
     data = bpy.data.cameras.new("SC_Camera")
     data.sensor_fit = "VERTICAL"
-    data.shift_x = 0.0
-    data.shift_y = 0.0
+    # Cycles' sample lands 0.25/511 px off the pixel centre; the exporter
+    # computes the shift that moves it back.
+    data.shift_x = float(cam.get("shift_x", 0.0))
+    data.shift_y = float(cam.get("shift_y", 0.0))
     data.clip_start = float(cam["clip_start"])
     data.clip_end = float(cam["clip_end"])
     if cam["type"] == "ORTHO":
@@ -362,7 +364,9 @@ def add_object(scene, index, o, materials):
     obj = bpy.data.objects.new("SC_Object_%d" % index, mesh)
     obj["shadecheck_subject"] = "objects[%d]" % index
     obj.cycles.shadow_terminator_offset = 0.0
-    obj.cycles.shadow_terminator_geometry_offset = 0.0
+    # 0 except for tessellated analytic spheres, whose facets would otherwise
+    # shadow their neighbours near the terminator (the native sphere is smooth).
+    obj.cycles.shadow_terminator_geometry_offset = float(o.get("terminator_offset", 0.0))
     scene.collection.objects.link(obj)
 
 

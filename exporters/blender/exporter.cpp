@@ -53,7 +53,14 @@ json camera_json(const scene::Scene& s, double far) {
     const Vec3 f = to_blender((c.look_at - c.position).normalized());
     const Vec3 right = f.cross(to_blender(c.up)).normalized();
     const Vec3 up = right.cross(f);
+    // Cycles' first sample lands kCyclesSampleOffset px right of and above the
+    // pixel centre (its filter table's even size); shift the view back by it.
+    // With sensor_fit VERTICAL, Blender's shift is in units of the image
+    // height (measured: with the larger side, a 41x33 image kept 1e-4 px).
+    const double shift = -kCyclesSampleOffset / s.image.height;
     json j = {{"matrix_world", matrix_world(right, up, -f, to_blender(c.position))},
+              {"shift_x", shift},
+              {"shift_y", shift},
               {"clip_start", std::max(1e-6, far * 1e-7)},
               {"clip_end", std::max(1.0, far * 4)}};
     if (c.type == scene::CameraType::orthographic) {
@@ -123,12 +130,9 @@ json mesh_json(const scene::TriangleMesh& w, int material, bool smooth) {
             if (it == slots_of.end()) it = slots_of.insert(slots_of.end(), g);
             slots.push_back(int(it - slots_of.begin()));
         }
-    return {{"vertices", v},
-            {"triangles", t},
-            {"normals", n},
-            {"smooth", smooth && w.has_vertex_normals()},
-            {"materials", slots_of},
-            {"triangle_slots", slots}};
+    return {{"vertices", v},         {"triangles", t},
+            {"normals", n},          {"smooth", smooth && w.has_vertex_normals()},
+            {"materials", slots_of}, {"triangle_slots", slots}};
 }
 
 double farthest(const scene::Scene& s, const std::vector<scene::TriangleMesh>& meshes) {
@@ -167,6 +171,7 @@ Export export_scene(const scene::Scene& s, const ExportOptions& options) {
             rows.sphere(int(i), t);
             meshes.push_back(std::move(t.world));
             objects.push_back(mesh_json(meshes.back(), o.material, true));
+            objects.back()["terminator_offset"] = kSphereTerminatorOffset;
             continue;
         }
         meshes.push_back(scene::transformed(o.mesh, o.world_from_object));
@@ -183,7 +188,8 @@ Export export_scene(const scene::Scene& s, const ExportOptions& options) {
     json lights = json::array();
     e.terms.push_back("ambient");
     for (std::size_t l = 0; l < s.lights.size(); ++l) {
-        lights.push_back(light_json(s.lights[l], s.lights[l].shadows && mode != scene::ShadowMode::none));
+        lights.push_back(
+            light_json(s.lights[l], s.lights[l].shadows && mode != scene::ShadowMode::none));
         e.terms.push_back(fmt::format("lights[{}]", l));
     }
     json materials = json::array();
@@ -218,8 +224,8 @@ ExportFiles write_export(const Export& e, const std::filesystem::path& dir) {
     if (ec)
         throw Error(
             fmt::format("{}: cannot create the export folder: {}", dir.string(), ec.message()));
-    ExportFiles files{dir / (e.name + ".json"), dir / "driver.py",
-                      dir / (e.name + ".fidelity.json"), {}};
+    ExportFiles files{
+        dir / (e.name + ".json"), dir / "driver.py", dir / (e.name + ".fidelity.json"), {}};
     write_text(files.data, e.data_json);
     write_text(files.driver, driver_source());
     write_text(files.fidelity, to_json(e.fidelity, e.name));

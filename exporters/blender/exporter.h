@@ -29,6 +29,12 @@ namespace shadecheck::exporters::blender {
 /// (reference caches key on it).
 inline constexpr int kExporterVersion = 1;
 
+/// Where Cycles' one sample per pixel lands, in pixels right of and above the
+/// pixel centre: its filter table maps the fixed random 0.5 to 0.5 + 0.25/511
+/// (research/cycles.md §6; measured: 4.9e-4 px). The exporter shifts the
+/// camera back by it (tests/blender/facts_test.cpp pins both).
+inline constexpr double kCyclesSampleOffset = 0.25 / 511;
+
 /// Overrides of the scene's render defaults, as for the native renderer.
 struct ExportOptions {
     std::optional<scene::Shading> shading;     ///< for meshes without their own
@@ -38,7 +44,7 @@ struct ExportOptions {
 struct Export {
     std::string name;  ///< the scene's name: the stem of the files written
     int width = 0, height = 0;
-    std::string data_json;  ///< the scene as data for the fixed driver ("shadecheck-blender/1")
+    std::string data_json;   ///< the scene as data for the fixed driver ("shadecheck-blender/1")
     FidelityTable fidelity;  ///< renderer = "blender"
     /// The terms the driver renders, in order, each its own image:
     /// "ambient" (also the background and the depth-cue colour), "lights[k]".

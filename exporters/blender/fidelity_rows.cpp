@@ -18,7 +18,8 @@ using scene::LightType;
 std::string residual_list(bool blinn) {
     std::string out;
     for (const SpecularResidual& r : kSpecularResidual)
-        out += fmt::format("{}m={}: {:.2g}", out.empty() ? "" : ", ", r.m, blinn ? r.blinn : r.phong);
+        out +=
+            fmt::format("{}m={}: {:.2g}", out.empty() ? "" : ", ", r.m, blinn ? r.blinn : r.phong);
     return out;
 }
 
@@ -110,7 +111,7 @@ void light_rows(const scene::Scene& s, scene::ShadowMode mode, FidelityTable& t)
                                  "by the map's resolution and bias near shadow edges; "
                                : "") +
                    "cast_shadow per light, one shadow ray per light sample, shadow terminator "
-                   "offsets 0",
+                   "offsets 0 (spheres: see shape.sphere)",
                std::nullopt});
 }
 
@@ -148,13 +149,16 @@ void scene_rows(const scene::Scene& s, FidelityTable& t) {
 }  // namespace
 
 void Rows::sphere(int index, const SphereTessellation& t) {
-    FidelityEntry e{"shape.sphere", fmt::format("objects[{}]", index), Fidelity::approximate,
-                    fmt::format("Blender has no analytic sphere: UV mesh {} rings x {} segments, "
-                                "radial custom normals, every facet within {:.3g} world units "
-                                "({:.3g} px <= {} px) inside the sphere",
-                                t.rings, t.segments, t.depth, t.depth_pixels,
-                                kSphereTolerancePixels),
-                    std::nullopt};
+    FidelityEntry e{
+        "shape.sphere", fmt::format("objects[{}]", index), Fidelity::approximate,
+        fmt::format("Blender has no analytic sphere: UV mesh {} rings x {} segments, "
+                    "radial custom normals, every facet within {:.3g} world units "
+                    "({:.3g} px <= {} px) inside the sphere; shadow_terminator_geometry_offset {} "
+                    "keeps facets from shadowing their neighbours near the "
+                    "terminator (not part of the bound)",
+                    t.rings, t.segments, t.depth, t.depth_pixels, kSphereTolerancePixels,
+                    kSphereTerminatorOffset),
+        std::nullopt};
     if (t.shading_bound) {
         e.why += fmt::format(
             "; derived shading bound {:.3g} (absolute) where the native N.V >= {}: the shaded "

@@ -23,11 +23,13 @@ struct SpecularResidual {
 
 /// Measured by tests/blender/specular_test.cpp (Blender 3.4.1): the table and
 /// the test's limits are these very numbers.
+/// Measured 8.1e-7, 8.3e-7, 1.8e-6, 5.4e-6 (Phong) and 6.1e-7, 6.5e-7, 1.2e-6,
+/// 5.0e-6 (Blinn), rounded up to one significant digit.
 inline constexpr SpecularResidual kSpecularResidual[] = {
-    {1, 1e-4, 1e-4},
-    {3, 1e-4, 1e-4},
-    {11, 1e-4, 1e-4},
-    {50, 1e-4, 1e-4},
+    {1, 9e-7, 7e-7},
+    {3, 9e-7, 7e-7},
+    {11, 2e-6, 2e-6},
+    {50, 6e-6, 6e-6},
 };
 
 /// The largest residual over the measured exponents, for a highlight.

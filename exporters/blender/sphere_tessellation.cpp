@@ -81,8 +81,8 @@ double point_bound(const scene::Scene& s, const scene::Material& mat, const Vec3
             dc = dN + std::min(2.0, 2 * (dL + dV) / std::max(u, 1e-12));
         }
         const double c_hi = std::clamp(std::max(c, 0.0) + dc, 0.0, 1.0);
-        const double dspec = std::abs(n_dot_l) <= dNL ? std::pow(c_hi, mat.m)
-                                                       : spec_change(dc, c_hi, mat.m);
+        const double dspec =
+            std::abs(n_dot_l) <= dNL ? std::pow(c_hi, mat.m) : spec_change(dc, c_hi, mat.m);
         const double Ip = l.intensity.maxCoeff();
         sum += Ip * (f * (kd * std::min(dNL, 2.0) + ks * dspec) + df * (kd + ks));
     }
@@ -107,8 +107,8 @@ double shading_bound(const scene::Scene& s, const Vec3& c, double r, const scene
                                ? Vec3(-forward)
                                : Vec3((cam.position - p).normalized());
             if (n.dot(V) < kSphereMinCosine) continue;
-            worst = std::max(worst, point_bound(s, mat, p, n, V, (cam.position - p).norm(), r,
-                                                depth));
+            worst =
+                std::max(worst, point_bound(s, mat, p, n, V, (cam.position - p).norm(), r, depth));
         }
     return worst;
 }
@@ -123,9 +123,8 @@ SphereTessellation tessellate_sphere(const scene::Scene& s, int object_index) {
     const Eigen::Matrix3d gram = lin.transpose() * lin;
     const double k = std::sqrt(gram.trace() / 3);
     const bool similarity = (gram - k * k * Eigen::Matrix3d::Identity()).norm() <= 1e-9 * k * k;
-    const double k_max = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(gram)
-                                       .eigenvalues()
-                                       .maxCoeff());
+    const double k_max =
+        std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(gram).eigenvalues().maxCoeff());
     const Vec3 c = obj.world_from_object * sphere.center;
     const double r_world = sphere.radius * k_max;
 
@@ -156,8 +155,8 @@ SphereTessellation tessellate_sphere(const scene::Scene& s, int object_index) {
     out.depth_pixels = out.depth * ppu;
     out.world = scene::transformed(mesh, obj.world_from_object);
     if (similarity)
-        out.shading_bound = shading_bound(s, c, sphere.radius * k, s.materials[std::size_t(obj.material)],
-                                          out.depth);
+        out.shading_bound = shading_bound(s, c, sphere.radius * k,
+                                          s.materials[std::size_t(obj.material)], out.depth);
     return out;
 }
 

@@ -28,6 +28,9 @@ namespace shadecheck::exporters::blender {
 inline constexpr double kSphereTolerancePixels = 0.05;
 inline constexpr double kSphereMinCosine = 0.3;
 inline constexpr int kSphereMaxRings = 512;
+/// Cycles' shadow_terminator_geometry_offset for sphere meshes: without it a
+/// facet's shadow ray near the terminator hits its neighbours.
+inline constexpr double kSphereTerminatorOffset = 0.1;
 
 struct SphereTessellation {
     int rings = 0, segments = 0;
