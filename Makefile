@@ -38,7 +38,10 @@ build: configure
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-validate: build
+# Only the shadecheck command is needed (not the tests or benchmarks). Exit 2
+# (a comparison failed) fails make; report/index.html says where and why.
+validate: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target shadecheck
 	./$(BUILD_DIR)/shadecheck validate --out report
 
 bench: build
