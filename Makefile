@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # Everything shadecheck needs from Debian 12, in one list.
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
-  libtinyobjloader-dev libfmt-dev libtbb-dev povray libssl-dev chromium
+  libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium
 
 .PHONY: all deps configure build test validate bench clean dev-test format
 
@@ -38,7 +38,10 @@ build: configure
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-validate: build
+# Only the shadecheck command is needed (not the tests or benchmarks). Exit 2
+# (a comparison failed) fails make; report/index.html says where and why.
+validate: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target shadecheck
 	./$(BUILD_DIR)/shadecheck validate --out report
 
 bench: build

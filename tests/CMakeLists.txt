@@ -115,3 +115,46 @@ target_compile_definitions(reference_tests PRIVATE
   SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(reference_tests PROPERTIES SKIP_RETURN_CODE 77)
+
+# validate, the main job: results.json, junit.xml, shards and merge, exit
+# codes, the reference cache, the failure atlas (small suites at 32 rows;
+# POV-Ray needed, as for reference_tests; exit 77 only with SHADECHECK_ALLOW_SKIP=1).
+add_executable(validate_tests
+  validate/validate_test.cpp
+  validate/cache_test.cpp
+  validate/atlas_test.cpp
+)
+target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_compile_definitions(validate_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(validate_tests PROPERTIES SKIP_RETURN_CODE 77)
+
+# The validate report in headless Chromium.
+add_executable(validate_html_browser_test validate/html_browser_test.cpp)
+target_link_libraries(validate_html_browser_test PRIVATE shadecheck::validate
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_compile_definitions(validate_html_browser_test PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+add_test(NAME validate.report_in_headless_chromium COMMAND validate_html_browser_test)
+set_tests_properties(validate.report_in_headless_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Blender (Cycles) as a reference: real renders, so Blender must be installed
+# (exit 77 = skipped only with SHADECHECK_ALLOW_SKIP=1). Each test case runs
+# one Blender process for all its scenes, since Blender takes seconds to start.
+add_executable(blender_tests
+  reference/povray_support.cpp
+  blender/planes_test.cpp
+  blender/facts_test.cpp
+  blender/specular_test.cpp
+  blender/spheres_test.cpp
+  blender/hostile_test.cpp
+  blender/runner_test.cpp
+  blender/cli_blender_test.cpp
+)
+target_link_libraries(blender_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
+  nlohmann_json::nlohmann_json shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+add_dependencies(blender_tests shadecheck)
+target_compile_definitions(blender_tests PRIVATE
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(blender_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
