@@ -54,7 +54,9 @@ Color direct_term(const Light& light, const scene::Material& material, const Sur
     const LightVector lv = light_vector(light, sp.P);
     const double n_dot_l = sp.N.dot(lv.L);
     if (n_dot_l <= 0) return Color::Zero();
-    const double spec = specular_factor(material.highlight, material.m, sp.N, lv.L, sp.V);
+    // ks = 0: the highlight adds exactly 0 (spec is finite), so pow is skipped.
+    const double spec =
+        material.ks != 0 ? specular_factor(material.highlight, material.m, sp.N, lv.L, sp.V) : 0.0;
     const Color brdf = material.kd * material.Od * n_dot_l + material.ks * material.Os * spec;
     return attenuation_factor(light, lv.d) * light.intensity * brdf;
 }

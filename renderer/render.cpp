@@ -25,11 +25,11 @@ bool any_shadowed_light(const scene::Scene& scene) {
     return false;
 }
 
-void shade_pixels(const World& world, const raster::VisibilityBuffer& vb,
-                  const ShadowOracle* shadows, Render& out) {
-    const SurfaceShader shader(world, shadows, vb.hits);
-    parallel_chunks(0, out.height, std::max(1, kPixelGrain / std::max(1, out.width)), [&](int j) {
-        for (int i = 0; i < out.width; ++i) {
+/// Shades pixels [x0, x1) × [y0, y1) of `vb` into `out`.
+void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb, int x0, int x1,
+                 int y0, int y1, Render& out) {
+    for (int j = y0; j < y1; ++j) {
+        for (int i = x0; i < x1; ++i) {
             const std::size_t p = std::size_t(j) * std::size_t(out.width) + std::size_t(i);
             const PixelSample s = shader.shade(vb.hits[p], i, j);
             for (int c = 0; c < 3; ++c) {
@@ -39,7 +39,15 @@ void shade_pixels(const World& world, const raster::VisibilityBuffer& vb,
             out.depth[p] = s.object_id ? float(s.depth) : kBackgroundDepth;
             out.object_id[p] = float(s.object_id);
         }
-    });
+    }
+}
+
+/// Whether shading needs the whole visibility buffer first: flat and Gouraud
+/// terms are precomputed for what it hits.
+bool terms_need_visibility(const World& world) {
+    for (const MeshInstance& m : world.meshes())
+        if (m.shading == scene::Shading::flat || m.shading == scene::Shading::gouraud) return true;
+    return false;
 }
 
 }  // namespace
@@ -76,10 +84,25 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
         shadows = std::make_unique<raytrace::RayShadows>(world, *bvh);
     if (shadowed && out.shadows == scene::ShadowMode::map)
         shadows = std::make_unique<raster::ShadowMaps>(world, options.shadow_map);
-    const raster::VisibilityBuffer vb = out.method == scene::Method::raytrace
-                                            ? raytrace::trace_primary(world, *bvh)
-                                            : raster::rasterize(world);
-    shade_pixels(world, vb, shadows.get(), out);
+    const auto visibility = [&](const raster::BlockDone& done) {
+        return out.method == scene::Method::raytrace ? raytrace::trace_primary(world, *bvh, done)
+                                                     : raster::rasterize(world, nullptr, done);
+    };
+    if (terms_need_visibility(world)) {
+        const raster::VisibilityBuffer vb = visibility({});
+        const SurfaceShader shader(world, shadows.get(), vb.hits);
+        const int rows = std::max(1, kPixelGrain / std::max(1, out.width));
+        parallel_chunks(0, (out.height + rows - 1) / rows, 1, [&](int b) {
+            shade_block(shader, vb, 0, out.width, b * rows, std::min(out.height, (b + 1) * rows),
+                        out);
+        });
+    } else {
+        // Each block is shaded as soon as it is visible, on the same thread.
+        const SurfaceShader shader(world, shadows.get());
+        visibility([&](const raster::VisibilityBuffer& vb, int x0, int x1, int y0, int y1) {
+            shade_block(shader, vb, x0, x1, y0, y1, out);
+        });
+    }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
 }

@@ -239,12 +239,10 @@ void draw_sphere(const CameraModel& camera, const SphereInstance& s, const int b
 
 }  // namespace
 
-VisibilityBuffer rasterize(const World& world, RasterStats* stats) {
-    return rasterize(world, world.camera(), stats);
-}
+namespace {
 
-VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats,
-                           bool depth_only) {
+VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, RasterStats* stats,
+                                 bool depth_only, const BlockDone& done) {
     const int W = camera.width(), H = camera.height();
     VisibilityBuffer vb;
     vb.width = W;
@@ -280,6 +278,7 @@ VisibilityBuffer rasterize(const World& world, const CameraModel& camera, Raster
         for (std::size_t s = 0; s < sphere_px.size(); ++s)
             draw_sphere(camera, world.spheres()[s], sphere_px[s].data(), row0, row1, vb);
         fragments += local;
+        if (done) done(vb, 0, W, row0, row1);
     });
     if (stats) {
         stats->triangles_in = world.triangle_count();
@@ -287,6 +286,17 @@ VisibilityBuffer rasterize(const World& world, const CameraModel& camera, Raster
         stats->fragments = fragments;
     }
     return vb;
+}
+
+}  // namespace
+
+VisibilityBuffer rasterize(const World& world, RasterStats* stats, const BlockDone& done) {
+    return rasterize_bands(world, world.camera(), stats, false, done);
+}
+
+VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats,
+                           bool depth_only) {
+    return rasterize_bands(world, camera, stats, depth_only, {});
 }
 
 }  // namespace shadecheck::renderer::raster

@@ -7,6 +7,7 @@
 /// perspective-correctly (linearly in 1/z). Analytic spheres are ray-cast
 /// impostors over their screen bounds that write their true depth. Rows are
 /// processed in bands in parallel; no per-pixel allocation.
+#include <functional>
 #include <vector>
 
 #include "renderer/surface_shader.h"
@@ -26,8 +27,15 @@ struct RasterStats {
     std::size_t fragments = 0;        ///< pixel centers covered (before the depth test)
 };
 
-/// Rasterizes the world as its scene camera sees it.
-VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr);
+/// Called with a finished block of a buffer, pixels [x0, x1) × [y0, y1), on
+/// the thread that filled it, so that shading can follow while the block is
+/// in cache (and without a second parallel pass over the image).
+using BlockDone = std::function<void(const VisibilityBuffer& vb, int x0, int x1, int y0, int y1)>;
+
+/// Rasterizes the world as its scene camera sees it; `done`, when set, is
+/// called once for every band of rows once it is final.
+VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr,
+                           const BlockDone& done = {});
 
 /// Rasterizes the world as another camera sees it (for example a light's
 /// shadow-map face); the image size is the camera's. With `depth_only` the

@@ -31,7 +31,8 @@ void trace_tile(const CameraModel& camera, const Bvh& bvh, int x0, int x1, int y
 
 }  // namespace
 
-raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh) {
+raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh,
+                                       const raster::BlockDone& done) {
     const CameraModel& camera = world.camera();
     raster::VisibilityBuffer vb;
     vb.width = camera.width();
@@ -43,8 +44,9 @@ raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh) {
     const int tiles_y = (vb.height + kTile - 1) / kTile;
     parallel_chunks(0, tiles_x * tiles_y, kPixelGrain / (kTile * kTile), [&](int tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-        trace_tile(camera, bvh, x0, std::min(x0 + kTile, vb.width), y0,
-                   std::min(y0 + kTile, vb.height), vb);
+        const int x1 = std::min(x0 + kTile, vb.width), y1 = std::min(y0 + kTile, vb.height);
+        trace_tile(camera, bvh, x0, x1, y0, y1, vb);
+        if (done) done(vb, x0, x1, y0, y1);
     });
     return vb;
 }

@@ -16,6 +16,8 @@ namespace shadecheck::renderer::raytrace {
 /// the view-axis depth t·(d·forward) of the hit, +∞ where none.
 /// Parallel over 16×16 pixel tiles; no allocation per pixel. `bvh` must have
 /// been built from `world`.
-raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh);
+/// `done`, when set, is called once for every finished tile.
+raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh,
+                                       const raster::BlockDone& done = {});
 
 }  // namespace shadecheck::renderer::raytrace
