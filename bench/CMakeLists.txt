@@ -17,4 +17,6 @@ target_link_libraries(compare_bench PRIVATE shadecheck::compare OpenImageIO::Ope
 add_executable(povray_bench povray_bench.cpp closed_form.cpp)
 target_link_libraries(povray_bench PRIVATE shadecheck::reference shadecheck::renderer TBB::tbb
   fmt::fmt shadecheck::warnings shadecheck::allocator)
-target_compile_definitions(povray_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+target_compile_definitions(povray_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
+add_dependencies(povray_bench shadecheck)

@@ -7,7 +7,11 @@
 //            POV-Ray: the "Trace Time" of its own statistics (wall) and the
 //            CPU-seconds it reports beside it; its parse time is left out.
 //   whole  - native: load + render + write the EXR, in this process (no
-//            process start-up);
+//            process start-up); and `process`: a `shadecheck render SCENE
+//            -o OUT.exr --method M -q` process, start to exit (it uses every
+//            hardware thread: the same count only with --threads = nproc;
+//            not measured with --height, as the command renders the file,
+//            nor with --native-only);
 //            POV-Ray: export + every POV-Ray process, start to exit.
 // POV-Ray writes exposure-scaled 16-bit PNG with the exposure given (1.05 ×
 // the closed form's maximum), so each pass is one process and its output
@@ -28,6 +32,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -118,6 +123,7 @@ scene::Scene load(const fs::path& file, const Args& a) {
 
 struct Timed {
     double render = 0, render_cpu = 0, whole = 0;
+    double process = 0;  ///< native: the shadecheck command, start to exit
     double error = -1;  ///< against the closed form; −1: not measured
 };
 
@@ -138,8 +144,17 @@ Timed time_native(const fs::path& file, const Args& a, scene::Method method,
         whole.push_back(since(t0));
         render.push_back(last.seconds);
     }
+    std::vector<double> process;
+    for (int r = 0; r < a.repeat && a.height == 0 && a.povray; ++r) {
+        const std::string cmd =
+            fmt::format("'{}' render '{}' -o '{}' --method {} -q", SHADECHECK_BINARY, file.string(),
+                        exr.string(), scene::to_string(method));
+        const auto t0 = Clock::now();
+        if (std::system(cmd.c_str()) != 0) throw Error(fmt::format("{}: failed", cmd));
+        process.push_back(since(t0));
+    }
     fs::remove(exr);
-    return {median(render), median(cpu), median(whole)};
+    return {median(render), median(cpu), median(whole), process.empty() ? 0.0 : median(process)};
 }
 
 Timed time_povray(const scene::Scene& s, const Args& a, double exposure,
@@ -220,13 +235,17 @@ void bench_scene(const fs::path& file, const Args& a, std::vector<Outcome>& outc
         renderer::Render last;
         Timed t = time_native(file, a, m, last);
         if (cf.exact) t.error = bench::max_interior_error(cf, last.rgb.data());
-        fmt::print("{:<24} {:<9} render {:8.4f} s (cpu {:8.4f})  whole {:8.4f} s  err {}", "",
-                   scene::to_string(m), t.render, t.render_cpu, t.whole, error_text(t.error));
+        fmt::print(
+            "{:<24} {:<9} render {:8.4f} s (cpu {:8.4f})  whole {:8.4f} s  process {:7.4f} s  err "
+            "{}",
+            "", scene::to_string(m), t.render, t.render_cpu, t.whole, t.process,
+            error_text(t.error));
         if (a.povray)
             fmt::print(
-                "  POV-Ray/native: render {:6.1f}x (cpu {:6.1f}x) whole {:6.1f}x  "
-                "max|native-POV-Ray| {:.2e}",
+                "  POV-Ray/native: render {:6.1f}x (cpu {:6.1f}x) whole {:6.1f}x "
+                "(process {:5.1f}x)  max|native-POV-Ray| {:.2e}",
                 pov.render / t.render, pov.render_cpu / t.render_cpu, pov.whole / t.whole,
+                t.process > 0 ? pov.whole / t.process : 0.0,
                 interior_difference(cf, last.rgb.data(), pov_image.rgb.data()));
         fmt::print("\n");
         outcomes.push_back({s.name, m, t, pov});
@@ -242,15 +261,17 @@ void print_goals(const std::vector<Outcome>& outcomes) {
             const bool fast = render >= g.factor;
             const bool accurate =
                 o.native.error >= 0 && o.pov.error >= 0 && o.native.error <= o.pov.error;
+            const char* verdict = fast && accurate ? "MET"
+                                  : fast           ? "NOT MET (error)"
+                                  : accurate       ? "NOT MET (speed)"
+                                                   : "NOT MET (speed and error)";
             fmt::print(
-                "  {} {} >= {:g}x: render {:.1f}x (cpu {:.1f}x), whole {:.1f}x; "
+                "  {} {} >= {:g}x: render {:.1f}x (cpu {:.1f}x), whole {:.1f}x (process {:.1f}x); "
                 "error {} vs POV-Ray {}: {}\n",
                 g.scene, scene::to_string(g.method), g.factor, render,
                 o.pov.render_cpu / o.native.render_cpu, o.pov.whole / o.native.whole,
-                error_text(o.native.error), error_text(o.pov.error),
-                fast && accurate ? "MET"
-                : fast           ? "NOT MET (error)"
-                                 : "NOT MET (speed)");
+                o.native.process > 0 ? o.pov.whole / o.native.process : 0.0,
+                error_text(o.native.error), error_text(o.pov.error), verdict);
         }
 }
 
