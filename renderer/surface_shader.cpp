@@ -114,10 +114,16 @@ SurfaceShader::SurfaceShader(const World& world, const ShadowOracle* shadows,
                     const PrimitiveRef ref = world.resolve(hit.primitive);
                     auto& flags = needed[std::size_t(ref.mesh - meshes.data())];
                     if (flags.empty()) continue;
-                    const double side =
-                        triangle_point(world, ref.mesh->mesh, ref.triangle, hit.b1, hit.b2).side;
-                    std::atomic_ref<std::uint8_t>(flags[ref.triangle])
-                        .fetch_or(side > 0 ? kFront : kBack, std::memory_order_relaxed);
+                    // Flat terms are one per face whatever the side.
+                    const std::uint8_t bit =
+                        ref.mesh->shading == scene::Shading::flat ||
+                                triangle_point(world, ref.mesh->mesh, ref.triangle, hit.b1, hit.b2)
+                                        .side > 0
+                            ? kFront
+                            : kBack;
+                    std::atomic_ref<std::uint8_t> flag(flags[ref.triangle]);
+                    if (!(flag.load(std::memory_order_relaxed) & bit))
+                        flag.fetch_or(bit, std::memory_order_relaxed);
                 }
             });
     }
