@@ -17,10 +17,12 @@ target_link_libraries(compare_bench PRIVATE shadecheck::compare OpenImageIO::Ope
 add_executable(povray_bench povray_bench.cpp closed_form.cpp)
 target_link_libraries(povray_bench PRIVATE shadecheck::reference shadecheck::renderer TBB::tbb
   fmt::fmt shadecheck::warnings shadecheck::allocator)
-target_compile_definitions(povray_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+target_compile_definitions(povray_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
+add_dependencies(povray_bench shadecheck)
 
 # Blender Cycles beside native and POV-Ray per built-in scene: render-only and whole-process times (issue 5).
 add_executable(blender_bench blender_bench.cpp)
 target_link_libraries(blender_bench PRIVATE shadecheck::reference shadecheck::renderer TBB::tbb
-  fmt::fmt shadecheck::warnings)
+  fmt::fmt shadecheck::warnings shadecheck::allocator)
 target_compile_definitions(blender_bench PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
