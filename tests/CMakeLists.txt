@@ -127,6 +127,7 @@ add_executable(blender_tests
   blender/hostile_test.cpp
   blender/runner_test.cpp
   blender/cli_blender_test.cpp
+  blender/exporter_test.cpp
 )
 target_link_libraries(blender_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
   nlohmann_json::nlohmann_json shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)

@@ -11,10 +11,6 @@
 
 namespace shadecheck::exporters::blender {
 
-namespace {
-
-/// The largest depth below the sphere of any triangle: r − √(r² − ρ²) for
-/// the planar circumradius ρ of each (object space).
 double facet_depth(const scene::TriangleMesh& m, double r) {
     double worst = 0;
     for (const auto& t : m.triangles) {
@@ -30,6 +26,8 @@ double facet_depth(const scene::TriangleMesh& m, double r) {
     }
     return worst;
 }
+
+namespace {
 
 /// Pixels per world unit at view depth z (perspective) or everywhere (orthographic).
 double pixels_per_unit(const scene::Scene& s, double z) {
@@ -135,7 +133,8 @@ SphereTessellation tessellate_sphere(const scene::Scene& s, int object_index) {
     const double ppu = pixels_per_unit(s, z_near);
 
     // depth ≈ r·π²/(4·rings²) for the UV grid with segments = 2·rings; start
-    // there and grow until the measured depth meets the bound.
+    // there, grow until the measured depth meets the bound, then take the
+    // fewest rings that still meet it.
     const double r_obj = sphere.radius;
     const double target = kSphereTolerancePixels / (ppu * k_max);  // object units
     int rings = std::clamp(int(std::ceil(std::numbers::pi * std::sqrt(r_obj / (4 * target)))), 2,
@@ -147,6 +146,15 @@ SphereTessellation tessellate_sphere(const scene::Scene& s, int object_index) {
         depth = facet_depth(mesh, r_obj);
         if (depth <= target || rings >= kSphereMaxRings) break;
         rings = std::min(kSphereMaxRings, int(std::ceil(rings * 1.1)));
+    }
+    while (rings > 2 && depth <= target) {
+        scene::TriangleMesh fewer =
+            scene::uv_sphere_mesh({sphere.center, r_obj, 2 * rings - 2, rings - 1});
+        const double d = facet_depth(fewer, r_obj);
+        if (d > target) break;
+        mesh = std::move(fewer);
+        depth = d;
+        --rings;
     }
     SphereTessellation out;
     out.rings = rings;

@@ -44,4 +44,8 @@ struct SphereTessellation {
 
 SphereTessellation tessellate_sphere(const scene::Scene& s, int object_index);
 
+/// The largest depth below a sphere of radius r of any triangle of `m` (whose
+/// vertices lie on it): r − √(r² − ρ²) for each triangle's planar circumradius ρ.
+double facet_depth(const scene::TriangleMesh& m, double r);
+
 }  // namespace shadecheck::exporters::blender

@@ -49,8 +49,8 @@ TEST_CASE("cli: export blender writes the data, the fixed driver and the fidelit
 }
 
 TEST_CASE(
-    "cli: reference blender renders an EXR with its fidelity table and saves a .blend; "
-    "export blender --blend saves one too") {
+    "cli: reference blender renders an EXR with its fidelity table and saves a .blend "
+    "and export blender --blend saves one too") {
     test::require_blender();
     const TempDir dir;
     const std::string scene = std::string(SHADECHECK_SCENES) + "/shadow-sphere-on-plane.json";

@@ -72,7 +72,7 @@ TEST_CASE("blender runner: a Blender older than 3.4 is refused") {
     CHECK_THAT(msg, Catch::Contains("2.93.18"));
 }
 
-TEST_CASE("blender runner: a crash shows Blender's last lines; no output file is written") {
+TEST_CASE("blender runner: a crash shows Blender's last lines and no output file is written") {
     const Fake fake(
         "echo 'Blender 3.4.1'\necho 'Traceback (most recent call last):' >&2\n"
         "echo 'RuntimeError: the driver broke here' >&2\nexit 1\n");
