@@ -30,8 +30,8 @@ void camera_rows(const scene::Scene& s, FidelityTable& t) {
                  : "PERSP camera, sensor_fit VERTICAL, angle_y = fov_y",
            std::nullopt});
     t.add({"image", "image", Fidelity::exact,
-           "1 sample: Cycles' first sample goes through the pixel centre (filter table offset "
-           "error ~5e-4 px); BOX filter; no bounces, denoising, adaptive sampling, clamping or "
+           "1 sample: Cycles' first sample lands 0.25/511 px right of and above the pixel "
+           "centre (its filter table's even size), which a camera shift undoes; BOX filter; no bounces, denoising, adaptive sampling, clamping or "
            "light threshold; 32-bit float OpenEXR written scene-linear",
            std::nullopt});
 }
