@@ -220,3 +220,25 @@ TEST_CASE(
         CHECK(r[5].image.max_value() > 0.1f);
     }
 }
+
+TEST_CASE(
+    "blender fact: two Blender processes render a multi-light specular scene to "
+    "bit-identical images") {
+    test::require_blender();
+    const scene::Scene s = test::make_scene(R"({"format": "shadecheck-scene/1", "name": "busy2",
+      "image": {"width": 48, "height": 32},
+      "camera": {"type": "perspective", "position": [0, 2, 4], "look_at": [0, 0, 0],
+                 "up": [0, 1, 0], "fov_y_deg": 40},
+      "ambient": [0.1, 0.1, 0.1],
+      "lights": [{"type": "point", "position": [1, 2, 1], "intensity": [2, 2, 2],
+                  "attenuation": {"model": "inverse_square"}},
+                 {"type": "directional", "direction": [-1, -1, 0], "intensity": [0.4, 0.4, 0.4]}],
+      "materials": {"m": {"ka": 0.5, "kd": 0.6, "ks": 0.4, "m": 11, "highlight": "blinn"}},
+      "objects": [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "size": 6, "material": "m"},
+                  {"shape": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "m"}]})");
+    const auto e = exporters::blender::export_scene(s);
+    const auto a = reference::render_blender(e, test::blender_test_options());
+    const auto b = reference::render_blender(e, test::blender_test_options());
+    CHECK(a.image.rgb == b.image.rgb);
+    CHECK(a.image.max_value() > 0.1f);
+}
