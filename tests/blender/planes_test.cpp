@@ -89,6 +89,17 @@ std::vector<Case> cases() {
                                 "color": [0.3, 0.1, 0.6]})",
              R"("camera": {"type": "perspective", "position": [0, 2.5, 3], "look_at": [0, 0, 0],
                            "up": [0, 1, 0], "fov_y_deg": 45})"))});
+    c.push_back({"two-sided: a plane seen from behind its normal, Phong highlight",
+                 test::make_scene(R"({"format": "shadecheck-scene/1", "name": "back",
+      "image": {"width": 64, "height": 48},
+      "camera": {"type": "perspective", "position": [0, 3, 1], "look_at": [0, 0, 0],
+                 "up": [0, 1, 0], "fov_y_deg": 50},
+      "ambient": [0.1, 0.1, 0.1],
+      "lights": [{"type": "point", "position": [0.5, 2, 0.5], "intensity": [2, 2, 2],
+                  "attenuation": {"model": "inverse_square"}}],
+      "materials": {"m": {"ka": 0.5, "kd": 0.6, "ks": 0.4, "m": 7}},
+      "objects": [{"shape": "plane", "point": [0, 0, 0], "normal": [0, -1, 0], "size": 6,
+                   "material": "m"}]})")});
     return c;
 }
 
