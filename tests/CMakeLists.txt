@@ -124,6 +124,7 @@ add_executable(blender_tests
   blender/facts_test.cpp
   blender/specular_test.cpp
   blender/spheres_test.cpp
+  blender/meshes_test.cpp
   blender/hostile_test.cpp
   blender/runner_test.cpp
   blender/cli_blender_test.cpp

@@ -205,15 +205,27 @@ void Rows::mesh(int index, const scene::TriangleMesh& world, scene::Shading mode
         case scene::Shading::phong:
             break;
     }
+    if (!world.has_vertex_normals()) {
+        m_objects.push_back({"shading.phong", subject, Fidelity::exact,
+                             "faceted mesh (no vertex normals): the face normal per pixel, as native",
+                             std::nullopt});
+        return;
+    }
+    // Measured, not derived (tests/blender, "smooth meshes"): the causes are
+    // known but not separated, so the bound is the worst measured residual
+    // rounded up, and a change that makes it grow fails that test.
     m_objects.push_back(
-        {"shading.phong", subject, Fidelity::exact,
-         world.has_vertex_normals()
-             ? "smooth mesh with custom split normals, interpolated barycentrically and "
-               "renormalised per pixel as native Phong; Cycles 3.4 bends a normal towards the "
-               "face normal where its reflection would go below the surface "
-               "(ensure_valid_reflection: grazing views, silhouettes only)"
-             : "faceted mesh (no vertex normals): the face normal per pixel, as native",
-         std::nullopt});
+        {"shading.phong", subject, Fidelity::approximate,
+         fmt::format("smooth mesh with custom split normals, interpolated barycentrically and "
+                     "renormalised per pixel as native Phong, but: Blender stores a custom normal "
+                     "as two 16-bit integers per corner (an angle in the corner's normal space, "
+                     "BKE unit_float_to_short), vertices are single precision, and Cycles 3.4 "
+                     "bends a normal towards the face where its reflection would go below the "
+                     "surface (ensure_valid_reflection: grazing views, internal silhouettes). "
+                     "Measured at 256x256 on interior pixels: tessellated-sphere-phong <= 1.7e-4, "
+                     "teapot-phong <= 1.5e-2 (99.2% of pixels within 1e-4); bound {:g} absolute",
+                     kSmoothMeshBound),
+         Bound{kSmoothMeshBound, BoundKind::absolute}});
 }
 
 FidelityTable Rows::finish() const {

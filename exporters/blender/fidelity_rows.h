@@ -9,6 +9,11 @@
 
 namespace shadecheck::exporters::blender {
 
+/// The bound of a smooth (Phong) mesh with vertex normals: the worst residual
+/// measured on the built-in smooth meshes, rounded up (tests/blender
+/// meshes_test.cpp holds it; fidelity_rows.cpp says what causes it).
+inline constexpr double kSmoothMeshBound = 2e-2;
+
 class Rows {
   public:
     Rows(const scene::Scene& s, scene::ShadowMode mode) : m_scene(s), m_mode(mode) {}
