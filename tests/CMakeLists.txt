@@ -146,9 +146,11 @@ add_executable(blender_tests
   blender/facts_test.cpp
   blender/specular_test.cpp
   blender/spheres_test.cpp
+  blender/meshes_test.cpp
   blender/hostile_test.cpp
   blender/runner_test.cpp
   blender/cli_blender_test.cpp
+  blender/exporter_test.cpp
 )
 target_link_libraries(blender_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
   nlohmann_json::nlohmann_json shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
