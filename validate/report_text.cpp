@@ -79,7 +79,7 @@ std::string summary_table(const Json& results) {
         if (v == "FAILURE" || v == "ERROR")
             for (const Json& c : scene.value("comparisons", Json::array()))
                 if (c.value("verdict", "") == "FAILURE" || c.value("verdict", "") == "ERROR") {
-                    s += fmt::format("  ({}: {})", c.value("id", ""), c.value("reason", "").substr(0, 80));
+                    s += fmt::format("  ({}: {})", c.value("id", ""), c.value("reason", "").substr(0, 60));
                     break;
                 }
         s += "\n";
