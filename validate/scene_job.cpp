@@ -112,8 +112,11 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
                          fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
             return out;
         }
+        // The export's fidelity table is hashed with its content: a cached render
+        // is only used with the table it was judged by.
+        const std::string hashed = p.content + "\n--fidelity--\n" + exporters::to_json(p.fidelity, s.name);
         const CacheKeyInputs key{r.ref->name(), r.version, r.ref->settings(), s.name,
-                                 r.ref->exporter_version(), compare::sha256_bytes(p.content)};
+                                 r.ref->exporter_version(), compare::sha256_bytes(hashed)};
         CacheLookup hit = c.cache.find(key);
         out.cache = hit.state;
         if (hit.state.rfind("corrupted", 0) == 0)
