@@ -106,7 +106,7 @@ TEST_CASE("cache: disabled, nothing is read or written") {
     CHECK(!fs::exists(dir / "c"));
 }
 
-TEST_CASE("cache: validate misses, then hits, then re-renders a corrupted entry; --no-cache renders") {
+TEST_CASE("cache: validate misses, then hits, then re-renders a corrupted entry, and --no-cache renders") {
     if (!test::have_povray()) return;
     const auto dir = test::scratch("cache-run");
     auto o = test::small_options(dir / "out", dir / "cache");
