@@ -75,15 +75,25 @@ compare::Image to_image(const reference::LinearImage& r) {
     return compare::make_image(r.width, r.height, {"R", "G", "B"}, r.rgb);
 }
 
-std::vector<std::uint8_t> shadowed_pixels(const renderer::Render& on, const renderer::Render& off) {
-    std::vector<std::uint8_t> s(on.object_id.size(), 0);
-    for (std::size_t p = 0; p < s.size(); ++p)
-        for (std::size_t k = 0; k < 3; ++k)
-            if (on.rgb[3 * p + k] < off.rgb[3 * p + k] - 1e-6f) s[p] = 1;
-    return s;
+std::vector<std::uint32_t> shadow_signature(const scene::Scene& s) {
+    std::vector<std::uint32_t> bits(std::size_t(s.image.width) * std::size_t(s.image.height), 0);
+    renderer::RenderOptions on, off;
+    on.method = off.method = scene::Method::raytrace;
+    on.shadows = scene::ShadowMode::ray, off.shadows = scene::ShadowMode::none;
+    for (std::size_t k = 0; k < s.lights.size(); ++k) {
+        if (!s.lights[k].shadows) continue;
+        scene::Scene one = s;
+        one.lights = {s.lights[k]};
+        const renderer::Render a = renderer::render(one, on), b = renderer::render(one, off);
+        const std::uint32_t bit = std::uint32_t(1) << std::min<std::size_t>(k, 31);
+        for (std::size_t p = 0; p < bits.size(); ++p)
+            for (std::size_t c = 0; c < 3; ++c)
+                if (a.rgb[3 * p + c] < b.rgb[3 * p + c] - 1e-6f) bits[p] |= bit;
+    }
+    return bits;
 }
 
-std::vector<float> edge_ids(const renderer::Render& r, const std::vector<std::uint8_t>* shadowed) {
+std::vector<float> edge_ids(const renderer::Render& r, const std::vector<std::uint32_t>* shadowed) {
     const int W = r.width, H = r.height;
     std::vector<float> ids = r.object_id;
     for (int j = 0; j < H; ++j)

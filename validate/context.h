@@ -49,6 +49,7 @@ struct ReferenceOutcome {
     /// Gouraud is the only unsupported feature: the renderer shaded those
     /// meshes with Phong, so compare with a native render that does the same.
     bool gouraud_as_phong = false;
+    std::string gouraud_reason;  ///< the reference's unsupported-Gouraud rows, when compared as Phong
 };
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s);
 
@@ -72,10 +73,14 @@ compare::Image to_image(const reference::LinearImage& r);
 /// Object ids with shadow edges and creases marked as edges (so that the
 /// comparison's silhouette mask holds every pixel where two renderers may
 /// legitimately disagree by a sample position).
-std::vector<float> edge_ids(const renderer::Render& r, const std::vector<std::uint8_t>* shadowed);
+std::vector<float> edge_ids(const renderer::Render& r, const std::vector<std::uint32_t>* shadowed);
 
-/// Pixels darker with shadows than without (from two native renders).
-std::vector<std::uint8_t> shadowed_pixels(const renderer::Render& on, const renderer::Render& off);
+/// Which lights are blocked at each pixel: bit k for light k (lights from the
+/// 32nd on share the last bit), from a native raytrace of each shadow-casting
+/// light alone, with and without shadows. A boundary between "shadowed by one
+/// light" and "shadowed by two" is a shadow edge too, which a single
+/// darker-than-unshadowed flag cannot see.
+std::vector<std::uint32_t> shadow_signature(const scene::Scene& s);
 
 /// Writes the clamp-display sRGB preview; returns its path relative to OUT.
 std::string write_preview(const Context& c, const compare::Image& image, const std::string& rel);

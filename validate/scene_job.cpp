@@ -99,7 +99,7 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
     }
     const auto t0 = std::chrono::steady_clock::now();
     try {
-        const Prepared p = r.ref->prepare(s);
+        Prepared p = r.ref->prepare(s);
         out.fidelity = p.fidelity;
         const auto unsupported = p.fidelity.with(exporters::Fidelity::unsupported);
         out.gouraud_as_phong =
@@ -111,6 +111,12 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
             out.reason = "unsupported in " + r.ref->label() + ": " +
                          fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
             return out;
+        }
+        if (out.gouraud_as_phong) {
+            // What stands in for Gouraud is the reference's export of the meshes
+            // shaded Phong: render that, and take the thresholds from its table.
+            out.gouraud_reason = fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
+            p = r.ref->prepare(gouraud_as_phong(s));
         }
         // The export's fidelity table is hashed with its content: a cached render
         // is only used with the table it was judged by.
@@ -165,7 +171,7 @@ Json run_scene(Context& c, const fs::path& file) {
 
     // Native renders: the subject.
     std::vector<std::pair<std::string, renderer::Render>> natives;
-    std::vector<std::uint8_t> shadowed;
+    std::vector<std::uint32_t> shadowed;
     if (c.native) {
         for (const Variant& v : native_variants(s)) {
             c.progress(fmt::format("{}: {}", s.name, v.id));
@@ -190,9 +196,7 @@ Json run_scene(Context& c, const fs::path& file) {
             renders.push_back(r);
         }
         if (casts_shadows(s) && !natives.empty() && natives[0].first == "native.raytrace") {
-            renderer::RenderOptions off;
-            off.method = scene::Method::raytrace, off.shadows = scene::ShadowMode::none;
-            shadowed = shadowed_pixels(natives[0].second, renderer::render(s, off));
+            shadowed = shadow_signature(s);
         }
     }
     const renderer::Render* reference_native =
@@ -264,7 +268,7 @@ Json run_scene(Context& c, const fs::path& file) {
                 a = &*as_phong;
                 a_id = "native.raytrace-as-phong";
                 note = fmt::format("Gouraud is unsupported in {} ({}); its meshes are compared as Phong: ", r.ref->label(),
-                                   fidelity_reasons(o.fidelity, exporters::Fidelity::unsupported).substr(0, 160));
+                                   o.gouraud_reason.substr(0, 160));
             }
             Json rec_cmp = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image), ids,
                                           tolerance_from_fidelity(o.fidelity), true, dir + "/" + cid);
