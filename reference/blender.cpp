@@ -28,20 +28,6 @@ namespace {
 constexpr const char* kMissing =
     "install Blender 3.4 or later (Debian/Ubuntu: apt-get install blender) or pass --blender PATH";
 
-fs::path search_path(const std::string& program) {
-    const char* path = std::getenv("PATH");
-    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
-    std::size_t start = 0;
-    while (start <= dirs.size()) {
-        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / program;
-        if (end > start && access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate))
-            return fs::absolute(candidate);
-        start = end + 1;
-    }
-    return {};
-}
-
 std::string version_of(const fs::path& exe, const BlenderOptions& options) {
     Sandbox sb(options.scratch_parent);
     const ProcessResult r = run_process({{exe.string(), "--factory-startup", "--version"},
@@ -179,7 +165,7 @@ BlenderInstall locate_blender(const BlenderOptions& options) {
             throw Error(fmt::format("--blender {}: expected an executable file, found none; {}",
                                     options.blender.string(), kMissing));
     } else {
-        install.executable = search_path("blender");
+        install.executable = find_on_path("blender");
         if (install.executable.empty())
             throw Error(fmt::format("blender: not found on PATH; {}", kMissing));
     }

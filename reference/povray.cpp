@@ -26,20 +26,6 @@ namespace {
 constexpr const char* kMissing =
     "install POV-Ray 3.7 (Debian/Ubuntu: apt-get install povray) or pass --povray PATH";
 
-fs::path search_path(const std::string& program) {
-    const char* path = std::getenv("PATH");
-    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
-    std::size_t start = 0;
-    while (start <= dirs.size()) {
-        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / program;
-        if (end > start && access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate))
-            return fs::absolute(candidate);
-        start = end + 1;
-    }
-    return {};
-}
-
 /// The seconds in POV-Ray's "  Trace Time:  0 hours  0 minutes  1 seconds (1.234 seconds)".
 double stat_seconds(const std::string& log, const std::string& label) {
     const std::regex re(label + R"(:[^(\n]*\(([0-9.]+) seconds\))");
@@ -141,7 +127,7 @@ PovrayInstall find_povray(const PovrayOptions& options) {
             throw Error(fmt::format("--povray {}: expected an executable file, found none; {}",
                                     options.povray.string(), kMissing));
     } else {
-        install.executable = search_path("povray");
+        install.executable = find_on_path("povray");
         if (install.executable.empty())
             throw Error(fmt::format("povray: not found on PATH; {}", kMissing));
     }

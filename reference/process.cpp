@@ -8,8 +8,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -148,6 +150,20 @@ std::string last_lines(const std::string& text, std::size_t n) {
     for (std::size_t i = lines.size() > n ? lines.size() - n : 0; i < lines.size(); ++i)
         out += (out.empty() ? "" : " | ") + lines[i];
     return out;
+}
+
+std::filesystem::path find_on_path(const std::string& program) {
+    const char* path = std::getenv("PATH");
+    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+    std::size_t start = 0;
+    while (start <= dirs.size()) {
+        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+        const std::filesystem::path candidate = std::filesystem::path(dirs.substr(start, end - start)) / program;
+        if (end > start && access(candidate.c_str(), X_OK) == 0 && std::filesystem::is_regular_file(candidate))
+            return std::filesystem::absolute(candidate);
+        start = end + 1;
+    }
+    return {};
 }
 
 }  // namespace shadecheck::reference

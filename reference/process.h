@@ -34,4 +34,8 @@ ProcessResult run_process(const ProcessSpec& spec);
 /// The last `n` non-empty lines of `text`, trimmed, joined with " | ".
 std::string last_lines(const std::string& text, std::size_t n);
 
+/// The absolute path of an executable regular file `program` in a folder of
+/// $PATH (default /usr/local/bin:/usr/bin:/bin), or empty.
+std::filesystem::path find_on_path(const std::string& program);
+
 }  // namespace shadecheck::reference

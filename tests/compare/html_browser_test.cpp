@@ -17,6 +17,8 @@
 #include "compare/reports.h"
 #include "compare_test_images.h"
 
+#include "tests/support/chromium.h"
+
 namespace fs = std::filesystem;
 using namespace compare_test;
 
@@ -24,36 +26,11 @@ namespace {
 
 constexpr int kSkip = 77;
 
-std::string find_chromium() {
-    if (const char* env = std::getenv("SHADECHECK_CHROMIUM")) return env;
-    for (const char* dir : {"/usr/bin", "/usr/local/bin", "/snap/bin"})
-        for (const char* name : {"chromium", "chromium-browser", "google-chrome"})
-            if (fs::exists(fs::path(dir) / name)) return (fs::path(dir) / name).string();
-    return "";
-}
-
-std::string run(const std::string& cmd) {
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return "";
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-    pclose(pipe);
-    return out;
-}
+using shadecheck::test::attribute;
+using shadecheck::test::find_chromium;
 
 std::string dump_dom(const std::string& chromium, const fs::path& page, const fs::path& profile) {
-    return run("timeout 120 '" + chromium +
-               "' --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-               "--disable-background-networking --disable-component-update --disable-sync "
-               "--virtual-time-budget=5000 --user-data-dir='" + profile.string() +
-               "' --dump-dom 'file://" + page.string() + "' 2>'" + (profile / "stderr.txt").string() + "'");
-}
-
-std::string attribute(const std::string& dom, const std::string& name) {
-    std::smatch m;
-    if (std::regex_search(dom, m, std::regex(name + "=\"([^\"]*)\""))) return m[1];
-    return "";
+    return shadecheck::test::dump_dom(chromium, page, profile, 5000);
 }
 
 /// Reports the page's own health record; true when all n images loaded and no error was seen.
