@@ -31,39 +31,7 @@ std::string esc(const std::string& s) {
 std::string num(double v) { return std::isinf(v) ? "∞" : fmt::format("{:.4g}", v); }
 std::string opt(const std::optional<double>& v) { return v ? num(*v) : "–"; }
 
-// Installed first in <head>, so it sees errors of everything after it.
-constexpr const char* kHealthScript = R"JS(
-(function () {
-  var count = 0, pending = [];
-  function record(msg) {
-    count += 1;
-    document.documentElement.setAttribute('data-errors', String(count));
-    var pre = document.getElementById('errors');
-    if (pre) pre.textContent += msg + '\n'; else pending.push(msg);
-  }
-  window.onerror = function (msg, src, line) { record('error: ' + msg + ' at ' + src + ':' + line); };
-  window.addEventListener('error', function (ev) {
-    if (ev.target && ev.target.tagName === 'IMG') record('image failed to load: ' + ev.target.src);
-  }, true);
-  ['error', 'warn'].forEach(function (level) {
-    var original = console[level];
-    console[level] = function () {
-      record('console.' + level + ': ' + Array.prototype.join.call(arguments, ' '));
-      original.apply(console, arguments);
-    };
-  });
-  document.documentElement.setAttribute('data-errors', '0');
-  window.addEventListener('DOMContentLoaded', function () {
-    var pre = document.getElementById('errors');
-    pending.forEach(function (m) { pre.textContent += m + '\n'; });
-  });
-  window.addEventListener('load', function () {
-    var imgs = document.images, ok = 0;
-    for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
-    document.documentElement.setAttribute('data-images-loaded', ok + '/' + imgs.length);
-  });
-})();
-)JS";
+
 
 // Zoom (wheel, buttons) and pan (drag) shared by every view; the flip view
 // swaps A and B on click, or while hovered when "hover" is ticked.
@@ -176,7 +144,7 @@ std::string page(const CompareResult& r, double scale) {
         "<title>shadecheck compare: {}</title><style>{}</style></head>\n"
         "<body data-width=\"{}\" data-height=\"{}\">\n<h1><span class=\"{}\">{}</span> — B against A</h1>\n"
         "<p>A: <code>{}</code> ({}, {})<br>B: <code>{}</code> ({}, {})<br>{}x{}, channels {}; masks: {}</p>\n",
-        kHealthScript, verdict, kStyle, r.width, r.height, verdict, verdict, esc(r.a.path),
+        html_health_script(), verdict, kStyle, r.width, r.height, verdict, verdict, esc(r.a.path),
         esc(r.a.format), esc(r.a.transfer), esc(r.b.path), esc(r.b.format), esc(r.b.transfer),
         r.width, r.height, esc(fmt::format("{}", fmt::join(r.channels, ","))), esc(r.mask_source));
     s += list("Findings", r.findings) + list("Warnings", r.warnings);
@@ -212,5 +180,43 @@ void write_html(const std::filesystem::path& dir, const CompareResult& r, const 
     write_json(dir / "result.json", r);
     write_text_file(dir / "index.html", page(r, scale));
 }
+
+namespace {
+// Installed first in <head>, so it sees errors of everything after it.
+constexpr const char* kHealthScript = R"JS(
+(function () {
+  var count = 0, pending = [];
+  function record(msg) {
+    count += 1;
+    document.documentElement.setAttribute('data-errors', String(count));
+    var pre = document.getElementById('errors');
+    if (pre) pre.textContent += msg + '\n'; else pending.push(msg);
+  }
+  window.onerror = function (msg, src, line) { record('error: ' + msg + ' at ' + src + ':' + line); };
+  window.addEventListener('error', function (ev) {
+    if (ev.target && ev.target.tagName === 'IMG') record('image failed to load: ' + ev.target.src);
+  }, true);
+  ['error', 'warn'].forEach(function (level) {
+    var original = console[level];
+    console[level] = function () {
+      record('console.' + level + ': ' + Array.prototype.join.call(arguments, ' '));
+      original.apply(console, arguments);
+    };
+  });
+  document.documentElement.setAttribute('data-errors', '0');
+  window.addEventListener('DOMContentLoaded', function () {
+    var pre = document.getElementById('errors');
+    pending.forEach(function (m) { pre.textContent += m + '\n'; });
+  });
+  window.addEventListener('load', function () {
+    var imgs = document.images, ok = 0;
+    for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
+    document.documentElement.setAttribute('data-images-loaded', ok + '/' + imgs.length);
+  });
+})();
+)JS";
+}  // namespace
+
+const char* html_health_script() { return kHealthScript; }
 
 }  // namespace shadecheck::compare

@@ -18,6 +18,12 @@ std::string text_summary(const CompareResult& result);
 std::string to_json(const CompareResult& result);
 void write_json(const std::filesystem::path& file, const CompareResult& result);
 
+/// The script every shadecheck HTML page installs first in <head>: it records
+/// the page's health in the DOM for headless tests — data-errors="n" on
+/// <html> (script errors, images that failed, console.error/warn, listed in
+/// <pre id="errors">) and, once loaded, data-images-loaded="k/n".
+const char* html_health_script();
+
 /// Writes DIR/index.html with a.png, b.png (preview display transform of
 /// error_maps.h), abs.png, signed.png, flip.png and result.json beside it.
 /// Works from file:// with no server: images are referenced relatively.

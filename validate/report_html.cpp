@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "compare/png_writer.h"
+#include "compare/reports.h"
 #include "validate/context.h"
 
 namespace shadecheck::validate {
@@ -30,39 +31,6 @@ namespace {
 
 const std::string& esc_id(const std::string& s) { return s; }  // names are [A-Za-z0-9_.-]
 
-constexpr const char* kHealthScript = R"JS(
-(function () {
-  var count = 0, pending = [];
-  function record(msg) {
-    count += 1;
-    document.documentElement.setAttribute('data-errors', String(count));
-    var pre = document.getElementById('errors');
-    if (pre) pre.textContent += msg + '\n'; else pending.push(msg);
-  }
-  window.onerror = function (msg, src, line) { record('error: ' + msg + ' at ' + src + ':' + line); };
-  window.addEventListener('error', function (ev) {
-    if (ev.target && ev.target.tagName === 'IMG') record('image failed to load: ' + ev.target.src);
-  }, true);
-  ['error', 'warn'].forEach(function (level) {
-    var original = console[level];
-    console[level] = function () {
-      record('console.' + level + ': ' + Array.prototype.join.call(arguments, ' '));
-      original.apply(console, arguments);
-    };
-  });
-  document.documentElement.setAttribute('data-errors', '0');
-  window.addEventListener('DOMContentLoaded', function () {
-    var pre = document.getElementById('errors');
-    pending.forEach(function (m) { pre.textContent += m + '\n'; });
-  });
-  window.addEventListener('load', function () {
-    var imgs = document.images, ok = 0;
-    for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
-    document.documentElement.setAttribute('data-images-loaded', ok + '/' + imgs.length);
-  });
-})();
-)JS";
-
 constexpr const char* kStyle = R"CSS(
 body{font:14px/1.4 system-ui,sans-serif;margin:1em 2em;color:#222}
 table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding:2px 6px;vertical-align:top}
@@ -76,7 +44,7 @@ section{border-top:2px solid #ddd;margin-top:1.5em}small{color:#555}code{font-si
 std::string head(const std::string& title) {
     return fmt::format("<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<script>{}</script>\n"
                        "<title>{}</title><style>{}</style></head>\n<body>\n",
-                       kHealthScript, html_escape(title), kStyle);
+                       compare::html_health_script(), html_escape(title), kStyle);
 }
 
 std::string tail() { return "<pre id=\"errors\"></pre>\n</body></html>\n"; }
