@@ -133,7 +133,7 @@ std::pair<double, double> refine(const Plane& a, const Plane& b, int nx, int ny,
 Shift phase_correlation_shift(const Plane& a, const Plane& b) {
     Shift s;
     if (a.width < 8 || a.height < 8) return s;
-    const int w = smooth_size(std::min(a.width, 1024)), h = smooth_size(std::min(a.height, 1024));
+    const int w = smooth_size(std::min(a.width, 512)), h = smooth_size(std::min(a.height, 512));
     Grid fa, fb;
     if (!windowed_crop(a, w, h, fa) || !windowed_crop(b, w, h, fb)) return s;
     fft2(fa, w, h, false);

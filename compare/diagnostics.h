@@ -23,7 +23,7 @@ Gain least_squares_gain(const Image& a, const Image& b, const std::vector<std::u
 /// Translation of B relative to A by phase correlation: B(x, y) ≈ A(x − dx, y − dy),
 /// so dx > 0 means B's content lies to the right of A's, dy > 0 below (row 0 is
 /// the top). The integer part is the peak of the phase correlation of a centred
-/// crop of at most 1024x1024 pixels (sizes with factors 2, 3, 5 only), mean
+/// crop of at most 512x512 pixels (sizes with factors 2, 3, 5 only), mean
 /// removed, Hann-windowed; the sub-pixel part is one symmetric Lucas–Kanade
 /// least-squares step on the crop after undoing the integer shift, with a
 /// gain and an offset as extra unknowns (exact for integer shifts; for a

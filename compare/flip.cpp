@@ -221,8 +221,8 @@ Plane flip_map(const RgbRows& reference, const RgbRows& test, int width, int hei
     const Kernels k = kernels(ppd);
     const float cmax = float(flip_cmax()), inv_sqrt2 = float(1.0 / std::sqrt(2.0));
     Plane error(width, height);
-    // Strips of 64 rows: each is filtered on its own with a halo, in parallel.
-    for_each_strip(error.height, 64, [&](int y0, int y1) {
+    // Strips of 128 rows: each is filtered on its own with a halo, in parallel.
+    for_each_strip(error.height, 128, [&](int y0, int y1) {
         const Planes3 yr = ycxcz_strip(reference(y0, y1, k.halo)), yt = ycxcz_strip(test(y0, y1, k.halo));
         const Plane colour = colour_difference(csf_filter(yr, k), csf_filter(yt, k), cmax);
         const Features fr = features(yr[0], k), ft = features(yt[0], k);
