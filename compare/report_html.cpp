@@ -16,17 +16,7 @@ namespace shadecheck::compare {
 
 namespace {
 
-std::string esc(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '&') out += "&amp;";
-        else if (c == '<') out += "&lt;";
-        else if (c == '>') out += "&gt;";
-        else if (c == '"') out += "&quot;";
-        else out += c;
-    }
-    return out;
-}
+std::string esc(const std::string& s) { return html_escape(s); }
 
 std::string num(double v) { return std::isinf(v) ? "∞" : fmt::format("{:.4g}", v); }
 std::string opt(const std::optional<double>& v) { return v ? num(*v) : "–"; }
@@ -218,5 +208,17 @@ constexpr const char* kHealthScript = R"JS(
 }  // namespace
 
 const char* html_health_script() { return kHealthScript; }
+
+std::string html_escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '&') out += "&amp;";
+        else if (c == '<') out += "&lt;";
+        else if (c == '>') out += "&gt;";
+        else if (c == '"') out += "&quot;";
+        else out += c;
+    }
+    return out;
+}
 
 }  // namespace shadecheck::compare

@@ -5,8 +5,6 @@
 
 namespace shadecheck::compare {
 
-namespace {
-
 std::string xml_escape(const std::string& s) {
     std::string out;
     for (char c : s) {
@@ -23,8 +21,6 @@ std::string xml_escape(const std::string& s) {
     }
     return out;
 }
-
-}  // namespace
 
 JunitCase junit_case(const CompareResult& r, const std::string& classname, const std::string& name) {
     JunitCase c{classname, name, r.seconds, JunitCase::Status::pass, to_string(r.evaluation.verdict),

@@ -18,6 +18,12 @@ std::string text_summary(const CompareResult& result);
 std::string to_json(const CompareResult& result);
 void write_json(const std::filesystem::path& file, const CompareResult& result);
 
+/// Text for HTML element content and quoted attributes: & < > " escaped.
+std::string html_escape(const std::string& s);
+/// Text for XML content and attributes: & < > " ' escaped, and the control
+/// characters XML 1.0 forbids (all below 0x20 but tab and newline) dropped.
+std::string xml_escape(const std::string& s);
+
 /// The script every shadecheck HTML page installs first in <head>: it records
 /// the page's health in the DOM for headless tests — data-errors="n" on
 /// <html> (script errors, images that failed, console.error/warn, listed in

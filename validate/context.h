@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "compare/reports.h"
 #include "renderer/render.h"
 #include "validate/cache.h"
 #include "validate/renderers.h"
@@ -113,6 +114,6 @@ std::vector<Item> atlas_items(const std::filesystem::path& atlas_dir);
 std::vector<std::string> chart_studies();
 
 /// HTML escaping for reports.
-std::string html_escape(const std::string& s);
+using compare::html_escape;
 
 }  // namespace shadecheck::validate

@@ -15,18 +15,6 @@ namespace shadecheck::validate {
 
 namespace fs = std::filesystem;
 
-std::string html_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '&') out += "&amp;";
-        else if (c == '<') out += "&lt;";
-        else if (c == '>') out += "&gt;";
-        else if (c == '"') out += "&quot;";
-        else out += c;
-    }
-    return out;
-}
-
 namespace {
 
 const std::string& esc_id(const std::string& s) { return s; }  // names are [A-Za-z0-9_.-]

@@ -8,6 +8,8 @@
 
 namespace shadecheck::validate {
 
+using compare::xml_escape;
+
 namespace {
 
 std::string short_verdict(const std::string& v) {
@@ -36,23 +38,6 @@ std::string renderer_cell(const Json& scene, const std::string& renderer) {
         if (rank(v) > rank(worst)) worst = v;
     }
     return short_verdict(worst);
-}
-
-std::string xml_escape(const std::string& s) {
-    std::string out;
-    for (char ch : s) {
-        switch (ch) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&apos;"; break;
-            default:
-                if (static_cast<unsigned char>(ch) < 0x20 && ch != '\n' && ch != '\t') out += ' ';
-                else out += ch;
-        }
-    }
-    return out;
 }
 
 }  // namespace
