@@ -3,7 +3,8 @@
 // run. Clocks, each the median of --repeat runs:
 //   render - native: Render::seconds (set-up, visibility, shading: all of
 //            renderer::render, output buffers included), wall, and the
-//            process CPU time it took;
+//            process CPU time it took, after one untimed warm-up render
+//            (whose time is printed as `first`);
 //            POV-Ray: the "Trace Time" of its own statistics (wall) and the
 //            CPU-seconds it reports beside it; its parse time is left out.
 //   whole  - native: load + render + write the EXR, in this process (no
@@ -124,14 +125,25 @@ scene::Scene load(const fs::path& file, const Args& a) {
 struct Timed {
     double render = 0, render_cpu = 0, whole = 0;
     double process = 0;  ///< native: the shadecheck command, start to exit
-    double error = -1;  ///< against the closed form; −1: not measured
+    double first = 0;    ///< native: the untimed warm-up render, the process's first of the scene
+    double error = -1;   ///< against the closed form; −1: not measured
 };
 
 /// Native: median render (wall, CPU) and whole (load + render + write) times; the last render.
 Timed time_native(const fs::path& file, const Args& a, scene::Method method,
                   renderer::Render& last) {
+    double first = 0;
     std::vector<double> render, cpu, whole;
     const fs::path exr = fs::temp_directory_path() / "shadecheck-povray-bench.exr";
+    // One untimed render first: the repeats measure the renderer in steady
+    // state, not the process's first touch of its buffers and code (reported
+    // apart as `first`; POV-Ray's Trace Time follows its own parse, which has
+    // warmed its process).
+    {
+        renderer::RenderOptions o;
+        o.method = method;
+        first = renderer::render(load(file, a), o).seconds;
+    }
     for (int r = 0; r < a.repeat; ++r) {
         const auto t0 = Clock::now();
         const scene::Scene s = load(file, a);
@@ -154,7 +166,8 @@ Timed time_native(const fs::path& file, const Args& a, scene::Method method,
         process.push_back(since(t0));
     }
     fs::remove(exr);
-    return {median(render), median(cpu), median(whole), process.empty() ? 0.0 : median(process)};
+    return {median(render), median(cpu), median(whole), process.empty() ? 0.0 : median(process),
+            first};
 }
 
 Timed time_povray(const scene::Scene& s, const Args& a, double exposure,
@@ -236,9 +249,9 @@ void bench_scene(const fs::path& file, const Args& a, std::vector<Outcome>& outc
         Timed t = time_native(file, a, m, last);
         if (cf.exact) t.error = bench::max_interior_error(cf, last.rgb.data());
         fmt::print(
-            "{:<24} {:<9} render {:8.4f} s (cpu {:8.4f})  whole {:8.4f} s  process {:7.4f} s  err "
-            "{}",
-            "", scene::to_string(m), t.render, t.render_cpu, t.whole, t.process,
+            "{:<24} {:<9} render {:8.4f} s (cpu {:8.4f}, first {:.4f})  whole {:8.4f} s  process "
+            "{:7.4f} s  err {}",
+            "", scene::to_string(m), t.render, t.render_cpu, t.first, t.whole, t.process,
             error_text(t.error));
         if (a.povray)
             fmt::print(

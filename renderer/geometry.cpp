@@ -26,13 +26,14 @@ SphereGeometry::SphereGeometry(const Affine& world_from_object_, const Vec3& cen
                                double radius_)
     : world_from_object(world_from_object_), object_from_world(world_from_object_.inverse()),
       normal_from_object(world_from_object_.linear().inverse().transpose()), center(center_),
-      radius(radius_) {}
+      radius(radius_), untransformed(world_from_object_.matrix().isIdentity(0.0)) {}
 
 std::optional<double> SphereGeometry::intersect(const Ray& ray, double t_min,
                                                 double t_max) const {
     // Solve |o' + t·d' − c|² = r² in object space; t stays the world-space parameter.
-    const Vec3 o = object_from_world * ray.o - center;
-    const Vec3 d = object_from_world.linear() * ray.d;
+    // (The identity's product is exact for finite input: skip it.)
+    const Vec3 o = untransformed ? Vec3(ray.o - center) : Vec3(object_from_world * ray.o - center);
+    const Vec3 d = untransformed ? ray.d : Vec3(object_from_world.linear() * ray.d);
     const double a = d.squaredNorm();
     const double half_b = o.dot(d);
     const double c = o.squaredNorm() - radius * radius;

@@ -22,6 +22,7 @@ struct SphereGeometry {
     Eigen::Matrix3d normal_from_object;  ///< inverse transpose of the linear part
     Vec3 center;                         ///< object space
     double radius;                       ///< object space
+    bool untransformed;                  ///< object space is world space (the identity)
 
     SphereGeometry(const Affine& world_from_object, const Vec3& center, double radius);
     /// Nearest t in (t_min, t_max) along a world-space ray.

@@ -28,10 +28,21 @@ bool any_shadowed_light(const scene::Scene& scene) {
 /// Shades pixels [x0, x1) × [y0, y1) of `vb` into `out`.
 void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb, int x0, int x1,
                  int y0, int y1, Render& out) {
+    const Color& background = shader.background();
     for (int j = y0; j < y1; ++j) {
         for (int i = x0; i < x1; ++i) {
             const std::size_t p = std::size_t(j) * std::size_t(out.width) + std::size_t(i);
-            const PixelSample s = shader.shade(vb.hits[p], i, j);
+            const SurfaceHit& hit = vb.hits[vb.index(i, j)];
+            if (hit.primitive == kNoPrimitive) {  // what shade() returns, without the call
+                for (int c = 0; c < 3; ++c) {
+                    out.rgb[3 * p + std::size_t(c)] = float(background[c]);
+                    out.normal[3 * p + std::size_t(c)] = 0.0f;
+                }
+                out.depth[p] = kBackgroundDepth;
+                out.object_id[p] = 0.0f;
+                continue;
+            }
+            const PixelSample s = shader.shade(hit, i, j);
             for (int c = 0; c < 3; ++c) {
                 out.rgb[3 * p + std::size_t(c)] = float(s.rgb[c]);
                 out.normal[3 * p + std::size_t(c)] = float(s.normal[c]);
@@ -84,12 +95,10 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
         shadows = std::make_unique<raytrace::RayShadows>(world, *bvh);
     if (shadowed && out.shadows == scene::ShadowMode::map)
         shadows = std::make_unique<raster::ShadowMaps>(world, options.shadow_map);
-    const auto visibility = [&](const raster::BlockDone& done) {
-        return out.method == scene::Method::raytrace ? raytrace::trace_primary(world, *bvh, done)
-                                                     : raster::rasterize(world, nullptr, done);
-    };
     if (terms_need_visibility(world)) {
-        const raster::VisibilityBuffer vb = visibility({});
+        const raster::VisibilityBuffer vb = out.method == scene::Method::raytrace
+                                                ? raytrace::trace_primary(world, *bvh)
+                                                : raster::rasterize(world);
         const SurfaceShader shader(world, shadows.get(), vb.hits);
         const int rows = std::max(1, kPixelGrain / std::max(1, out.width));
         parallel_chunks(0, (out.height + rows - 1) / rows, 1, [&](int b) {
@@ -99,9 +108,13 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
     } else {
         // Each block is shaded as soon as it is visible, on the same thread.
         const SurfaceShader shader(world, shadows.get());
-        visibility([&](const raster::VisibilityBuffer& vb, int x0, int x1, int y0, int y1) {
+        const auto shade = [&](const raster::VisibilityBuffer& vb, int x0, int x1, int y0, int y1) {
             shade_block(shader, vb, x0, x1, y0, y1, out);
-        });
+        };
+        if (out.method == scene::Method::raytrace)
+            raytrace::trace_streamed(world, *bvh, shade);
+        else
+            raster::rasterize_streamed(world, shade);
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;

@@ -77,13 +77,14 @@ struct TrianglePoint {
     Vec3 P, V, Ng_front;
     double side;
 };
-[[gnu::noinline]] TrianglePoint triangle_point(const World& world, const scene::TriangleMesh& mesh,
+[[gnu::noinline]] TrianglePoint triangle_point(const World& world, const MeshInstance& inst,
                                                std::uint32_t t, double b1, double b2) {
+    const scene::TriangleMesh& mesh = inst.mesh;
     const auto& tri = mesh.triangles[t];
     const Vec3 P =
         interpolate(mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]], b1, b2);
     const Vec3 V = world.camera().to_viewer(P);
-    const Vec3 Ng_front = face_normal(mesh, t);
+    const Vec3& Ng_front = inst.face_normals[t];
     return {P, V, Ng_front, Ng_front.dot(V) < 0 ? -1.0 : 1.0};
 }
 
@@ -117,7 +118,7 @@ SurfaceShader::SurfaceShader(const World& world, const ShadowOracle* shadows,
                     // Flat terms are one per face whatever the side.
                     const std::uint8_t bit =
                         ref.mesh->shading == scene::Shading::flat ||
-                                triangle_point(world, ref.mesh->mesh, ref.triangle, hit.b1, hit.b2)
+                                triangle_point(world, *ref.mesh, ref.triangle, hit.b1, hit.b2)
                                         .side > 0
                             ? kFront
                             : kBack;
@@ -219,7 +220,7 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTe
                                           std::uint32_t t, double b1, double b2) const {
     const scene::TriangleMesh& mesh = inst.mesh;
     const auto& tri = mesh.triangles[t];
-    const TrianglePoint tp = triangle_point(m_world, mesh, t, b1, b2);
+    const TrianglePoint tp = triangle_point(m_world, inst, t, b1, b2);
     const Vec3 &P = tp.P, &V = tp.V;
     const double side = tp.side;
     const Vec3 Ng = side * tp.Ng_front;

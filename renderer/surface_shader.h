@@ -52,6 +52,8 @@ public:
   /// The sample at pixel (i, j) (column, row from the top); its camera ray
   /// is formed only where a sphere needs it.
   PixelSample shade(const SurfaceHit& hit, int i, int j) const;
+  /// The colour shade() gives a pixel that hits nothing.
+  const Color& background() const { return m_world.scene().background; }
 
 private:
     /// Ambient and per-light direct terms, stride 1 + lights, for faces

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "renderer/parallel.h"
 #include "renderer/shading_choice.h"
+#include "renderer/surface_shader.h"
 #include "scene/error.h"
 
 namespace shadecheck::renderer {
@@ -72,6 +74,10 @@ World::World(const scene::Scene& scene, scene::Shading shading)
         instance.analytic = scene::is_analytic(object.shape);
         repair(instance.mesh, fmt::format("objects[{}] ({})", i, scene::shape_name(object.shape)), m_warnings);
         triangles += instance.mesh.triangle_count();
+        instance.face_normals.resize(instance.mesh.triangle_count());
+        parallel_chunks(std::size_t(0), instance.face_normals.size(), kItemGrain, [&](std::size_t t) {
+            instance.face_normals[t] = face_normal(instance.mesh, std::uint32_t(t));
+        });
         m_meshes.push_back(std::move(instance));
     }
     if (triangles + m_spheres.size() >= kNoPrimitive)

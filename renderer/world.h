@@ -18,6 +18,9 @@ inline constexpr std::uint32_t kNoPrimitive = std::numeric_limits<std::uint32_t>
 struct MeshInstance {
     int object = 0;  ///< index into Scene::objects
     scene::TriangleMesh mesh;
+    /// face_normal(mesh, t) per triangle (unit, or zero for a degenerate one),
+    /// computed once: the shader reads one per mesh pixel.
+    std::vector<Vec3> face_normals;
     scene::Shading shading = scene::Shading::phong;  ///< flat, gouraud or phong
     std::uint32_t first_primitive = 0;               ///< global index of triangle 0
     bool analytic = false;                           ///< a plane or box: evaluated per pixel

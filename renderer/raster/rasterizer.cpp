@@ -12,10 +12,18 @@ namespace shadecheck::renderer::raster {
 
 namespace {
 
-constexpr int kSubpixelBits = 8;  // vertices snap to 1/256 pixel
+// Vertices snap to 1/16384 pixel for coverage. Projected vertices lie in the
+// guard band (twice the image's extent, so |x|, |y| < 1.5 × 8192 for the
+// largest image the loader accepts): coordinates stay below 2^28, their
+// differences below 2^29, and an edge function (a sum of two products of
+// differences) below 2^59, well inside int64. At 1/256 pixel (8 bits) a pixel
+// centre up to 1/512 pixel from a shared edge could be covered by the
+// triangle the exact ray does not hit, and interpolated there a little
+// outside it: 4.0e-5 of error on the teapot against the closed form.
+constexpr int kSubpixelBits = 14;
 constexpr std::int64_t kSubpixel = std::int64_t(1) << kSubpixelBits;
 constexpr int kBandRows = 16;
-constexpr std::uint32_t kChunk = 4096;  // triangles per set-up task
+constexpr std::uint32_t kChunk = 1024;  // triangles per set-up task
 
 /// A triangle ready for scan conversion. Coverage uses the snapped integer
 /// vertices; interpolation uses planes through the exact projected vertices.
@@ -149,14 +157,16 @@ std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, 
             if (E[0] >= bias[0] && E[1] >= bias[1] && E[2] >= bias[2]) {
                 ++fragments;
                 const double dx = i + 0.5 - t.ref_x, dy = j + 0.5 - t.ref_y;
-                double q[3];
-                for (int a = 0; a < 3; ++a) q[a] = t.plane[a][0] + t.plane[a][1] * dx + t.plane[a][2] * dy;
-                const double z = orthographic ? q[2] : 1.0 / q[2];
-                const std::size_t p = std::size_t(j) * std::size_t(vb.width) + std::size_t(i);
-                if (z < vb.depth[p] && z > 0) {
+                const auto plane = [&](int a) {
+                    return t.plane[a][0] + t.plane[a][1] * dx + t.plane[a][2] * dy;
+                };
+                const double q2 = plane(2);
+                const double z = orthographic ? q2 : 1.0 / q2;
+                const std::size_t p = vb.index(i, j);
+                if (z < vb.depth[p] && z > 0) {  // the weights only for a fragment that is kept
                     vb.depth[p] = z;
                     const double w = orthographic ? 1.0 : z;
-                    if (!vb.hits.empty()) vb.hits[p] = {t.primitive, q[0] * w, q[1] * w, 0};
+                    if (!vb.hits.empty()) vb.hits[p] = {t.primitive, plane(0) * w, plane(1) * w, 0};
                 }
             }
             for (int k = 0; k < 3; ++k) E[k] += A[k] * kSubpixel;
@@ -228,7 +238,7 @@ void draw_sphere(const CameraModel& camera, const SphereInstance& s, const int b
                                                 std::numeric_limits<double>::infinity());
             if (!t) continue;
             const double z = *t * cos_axis;
-            const std::size_t p = std::size_t(j) * std::size_t(vb.width) + std::size_t(i);
+            const std::size_t p = vb.index(i, j);
             if (z < vb.depth[p]) {
                 vb.depth[p] = z;
                 if (!vb.hits.empty()) vb.hits[p] = {s.primitive, 0, 0, *t};
@@ -241,15 +251,23 @@ void draw_sphere(const CameraModel& camera, const SphereInstance& s, const int b
 
 namespace {
 
+/// Rows [row0, row0 + rows) of a W-wide image, cleared: no surface, depth +∞.
+void clear_rows(VisibilityBuffer& vb, int W, int row0, int rows, bool depth_only) {
+    vb.width = W;
+    vb.height = rows;
+    vb.row0 = row0;
+    const std::size_t pixels = std::size_t(W) * std::size_t(rows);
+    if (!depth_only) vb.hits.assign(pixels, SurfaceHit{});
+    vb.depth.assign(pixels, std::numeric_limits<double>::infinity());
+}
+
+/// Streamed (`done` set): each band is drawn into its own buffer, handed to
+/// `done` and dropped; the returned buffer is empty. Otherwise the whole image.
 VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, RasterStats* stats,
                                  bool depth_only, const BlockDone& done) {
     const int W = camera.width(), H = camera.height();
     VisibilityBuffer vb;
-    vb.width = W;
-    vb.height = H;
-    const std::size_t pixels = std::size_t(W) * std::size_t(H);
-    if (!depth_only) vb.hits.assign(pixels, SurfaceHit{});
-    vb.depth.assign(pixels, std::numeric_limits<double>::infinity());
+    if (!done) clear_rows(vb, W, 0, H, depth_only);
 
     const std::vector<ScreenTriangle> tris = set_up_all(world, camera);
     // Bin triangles by band of rows (counting sort keeps submission order).
@@ -272,13 +290,16 @@ VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, 
     std::atomic<std::size_t> fragments{0};
     parallel_chunks(0, bands, 1, [&](int b) {
         const int row0 = b * kBandRows, row1 = std::min(H, row0 + kBandRows);
+        VisibilityBuffer band;
+        if (done) clear_rows(band, W, row0, row1 - row0, depth_only);
+        VisibilityBuffer& target = done ? band : vb;
         std::size_t local = 0;
         for (std::uint32_t k = offsets[std::size_t(b)]; k < offsets[std::size_t(b) + 1]; ++k)
-            local += draw_triangle(tris[binned[k]], camera.orthographic(), row0, row1, vb);
+            local += draw_triangle(tris[binned[k]], camera.orthographic(), row0, row1, target);
         for (std::size_t s = 0; s < sphere_px.size(); ++s)
-            draw_sphere(camera, world.spheres()[s], sphere_px[s].data(), row0, row1, vb);
+            draw_sphere(camera, world.spheres()[s], sphere_px[s].data(), row0, row1, target);
         fragments += local;
-        if (done) done(vb, 0, W, row0, row1);
+        if (done) done(band, 0, W, row0, row1);
     });
     if (stats) {
         stats->triangles_in = world.triangle_count();
@@ -290,8 +311,12 @@ VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, 
 
 }  // namespace
 
-VisibilityBuffer rasterize(const World& world, RasterStats* stats, const BlockDone& done) {
-    return rasterize_bands(world, world.camera(), stats, false, done);
+VisibilityBuffer rasterize(const World& world, RasterStats* stats) {
+    return rasterize_bands(world, world.camera(), stats, false, {});
+}
+
+void rasterize_streamed(const World& world, const BlockDone& done, RasterStats* stats) {
+    rasterize_bands(world, world.camera(), stats, false, done);
 }
 
 VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats,

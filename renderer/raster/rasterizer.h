@@ -1,7 +1,7 @@
 #pragma once
 /// The Z-buffer rasterizer: visible-surface determination by scan conversion.
 /// Triangles are clipped in camera space (near plane and a guard band),
-/// projected, snapped to 1/256 pixel, and covered at pixel centers with a
+/// projected, snapped to 1/16384 pixel, and covered at pixel centers with a
 /// top-left fill rule (a pixel on an edge shared by two triangles belongs to
 /// exactly one). The weights of the original triangle are interpolated
 /// perspective-correctly (linearly in 1/z). Analytic spheres are ray-cast
@@ -15,10 +15,18 @@
 
 namespace shadecheck::renderer::raster {
 
+/// Rows [row0, row0 + height) of an image `width` pixels wide: the whole
+/// image (row0 = 0), or one band of rows when visibility is streamed.
 struct VisibilityBuffer {
     int width = 0, height = 0;
-    std::vector<SurfaceHit> hits;  ///< row-major, row 0 at the top (empty when depth only)
+    int row0 = 0;                  ///< image row of the buffer's first row
+    std::vector<SurfaceHit> hits;  ///< row-major, top row first (empty when depth only)
     std::vector<double> depth;     ///< view depth of the nearest surface, +∞ where none
+
+    /// The element of image pixel (i, j), j in [row0, row0 + height).
+    std::size_t index(int i, int j) const {
+        return std::size_t(j - row0) * std::size_t(width) + std::size_t(i);
+    }
 };
 
 struct RasterStats {
@@ -27,15 +35,19 @@ struct RasterStats {
     std::size_t fragments = 0;        ///< pixel centers covered (before the depth test)
 };
 
-/// Called with a finished block of a buffer, pixels [x0, x1) × [y0, y1), on
-/// the thread that filled it, so that shading can follow while the block is
-/// in cache (and without a second parallel pass over the image).
+/// Called with a finished block, pixels [x0, x1) × [y0, y1), of a buffer
+/// that holds at least those rows, on the thread that filled it, so that
+/// shading can follow while the block is in cache (and without a second
+/// parallel pass over the image).
 using BlockDone = std::function<void(const VisibilityBuffer& vb, int x0, int x1, int y0, int y1)>;
 
-/// Rasterizes the world as its scene camera sees it; `done`, when set, is
-/// called once for every band of rows once it is final.
-VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr,
-                           const BlockDone& done = {});
+/// Rasterizes the world as its scene camera sees it, the whole image.
+VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr);
+
+/// The same visibility streamed: `done` is called once for every band of
+/// rows, with a buffer that holds only that band (the whole image is never
+/// held, so a render touches a band's worth of memory per thread).
+void rasterize_streamed(const World& world, const BlockDone& done, RasterStats* stats = nullptr);
 
 /// Rasterizes the world as another camera sees it (for example a light's
 /// shadow-map face); the image size is the camera's. With `depth_only` the

@@ -382,8 +382,22 @@ bool Bvh::traverse(const Ray& ray, double t_min, double t_max, std::uint32_t ski
                    SurfaceHit* hit) const {
     if (m_nodes.empty() || !(t_min < t_max) || !ray.o.allFinite() || !ray.d.allFinite())
         return false;
-    const RayBox rb(ray);
     const TriangleRay tri_ray(ray);
+    bool found = false;
+    // Tests a leaf's primitives; true when an any-hit query is answered.
+    const auto leaf = [&](const Node& n) {
+        for (std::uint32_t s = n.index; s < n.index + n.count; ++s) {
+            if (m_primitives[s] == skip) continue;
+            if (intersect_slot(s, ray, tri_ray, t_min, t_max, hit)) {
+                if constexpr (kAnyHit) return true;
+                found = true;
+            }
+        }
+        return false;
+    };
+    // A one-leaf tree (a few primitives): the root's box test would only cost.
+    if (m_nodes[0].count > 0) return leaf(m_nodes[0]) || found;
+    const RayBox rb(ray);
     if (entry(m_nodes[0], rb, t_min, t_max) == kMiss) return false;
     struct Pending {
         std::uint32_t node;
@@ -392,17 +406,10 @@ bool Bvh::traverse(const Ray& ray, double t_min, double t_max, std::uint32_t ski
     Pending stack[kStackSize];
     int top = 0;
     std::uint32_t current = 0;
-    bool found = false;
     for (;;) {
         const Node& n = m_nodes[current];
         if (n.count > 0) {
-            for (std::uint32_t s = n.index; s < n.index + n.count; ++s) {
-                if (m_primitives[s] == skip) continue;
-                if (intersect_slot(s, ray, tri_ray, t_min, t_max, hit)) {
-                    if constexpr (kAnyHit) return true;
-                    found = true;
-                }
-            }
+            if (leaf(n)) return true;
         } else {
             // Visit the child the ray enters first; keep the other for later.
             const double ta = entry(m_nodes[n.index], rb, t_min, t_max);

@@ -11,7 +11,8 @@ namespace {
 
 constexpr int kTile = 16;
 
-/// Casts the primary rays of one tile, pixels [x0, x1) × [y0, y1).
+/// Casts the primary rays of one tile, pixels [x0, x1) × [y0, y1), into
+/// `vb` (which holds those rows, cleared).
 void trace_tile(const CameraModel& camera, const Bvh& bvh, int x0, int x1, int y0, int y1,
                 raster::VisibilityBuffer& vb) {
     constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -19,7 +20,7 @@ void trace_tile(const CameraModel& camera, const Bvh& bvh, int x0, int x1, int y
         for (int i = x0; i < x1; ++i) {
             const Ray ray = camera.ray(i + 0.5, j + 0.5);
             const double cos_axis = ray.d.dot(camera.forward());
-            const std::size_t p = std::size_t(j) * std::size_t(vb.width) + std::size_t(i);
+            const std::size_t p = vb.index(i, j);
             // The rasterizer's near plane: view depth t·cos_axis > near.
             if (const auto hit = bvh.closest_hit(ray, camera.near() / cos_axis, kInf)) {
                 vb.hits[p] = *hit;
@@ -29,26 +30,40 @@ void trace_tile(const CameraModel& camera, const Bvh& bvh, int x0, int x1, int y
     }
 }
 
+void clear_rows(raster::VisibilityBuffer& vb, int width, int row0, int rows) {
+    vb.width = width;
+    vb.height = rows;
+    vb.row0 = row0;
+    vb.hits.assign(std::size_t(width) * std::size_t(rows), SurfaceHit{});
+    vb.depth.assign(vb.hits.size(), std::numeric_limits<double>::infinity());
+}
+
 }  // namespace
 
-raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh,
-                                       const raster::BlockDone& done) {
+raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh) {
     const CameraModel& camera = world.camera();
     raster::VisibilityBuffer vb;
-    vb.width = camera.width();
-    vb.height = camera.height();
-    vb.hits.assign(std::size_t(vb.width) * std::size_t(vb.height), SurfaceHit{});
-    vb.depth.assign(vb.hits.size(), std::numeric_limits<double>::infinity());
-
+    clear_rows(vb, camera.width(), 0, camera.height());
     const int tiles_x = (vb.width + kTile - 1) / kTile;
     const int tiles_y = (vb.height + kTile - 1) / kTile;
     parallel_chunks(0, tiles_x * tiles_y, kPixelGrain / (kTile * kTile), [&](int tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         const int x1 = std::min(x0 + kTile, vb.width), y1 = std::min(y0 + kTile, vb.height);
         trace_tile(camera, bvh, x0, x1, y0, y1, vb);
-        if (done) done(vb, x0, x1, y0, y1);
     });
     return vb;
+}
+
+void trace_streamed(const World& world, const Bvh& bvh, const raster::BlockDone& done) {
+    const CameraModel& camera = world.camera();
+    const int W = camera.width(), H = camera.height();
+    parallel_chunks(0, (H + kTile - 1) / kTile, 1, [&](int band) {
+        const int y0 = band * kTile, y1 = std::min(y0 + kTile, H);
+        raster::VisibilityBuffer vb;
+        clear_rows(vb, W, y0, y1 - y0);
+        for (int x0 = 0; x0 < W; x0 += kTile) trace_tile(camera, bvh, x0, std::min(x0 + kTile, W), y0, y1, vb);
+        done(vb, 0, W, y0, y1);
+    });
 }
 
 }  // namespace shadecheck::renderer::raytrace

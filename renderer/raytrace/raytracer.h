@@ -16,8 +16,10 @@ namespace shadecheck::renderer::raytrace {
 /// the view-axis depth t·(d·forward) of the hit, +∞ where none.
 /// Parallel over 16×16 pixel tiles; no allocation per pixel. `bvh` must have
 /// been built from `world`.
-/// `done`, when set, is called once for every finished tile.
-raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh,
-                                       const raster::BlockDone& done = {});
+raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh);
+
+/// The same visibility streamed: bands of 16 rows (traced tile by tile) in
+/// parallel, `done` called once per band with a buffer holding only it.
+void trace_streamed(const World& world, const Bvh& bvh, const raster::BlockDone& done);
 
 }  // namespace shadecheck::renderer::raytrace

@@ -32,7 +32,7 @@ class TriangleRay {
 
   private:
     Vec3 m_origin;
-    int m_kx, m_ky, m_kz;     ///< permutation: m_kz is the dominant axis of d
+    int m_kz;                 ///< the dominant axis of d (x, y follow it cyclically)
     double m_sx, m_sy, m_sz;  ///< shear: x += sx·z, y += sy·z, z *= sz
 };
 

@@ -83,8 +83,8 @@ Agreement compare_visibility(const scene::Scene& s) {
             ++a.interior;
             if (t.primitive != r.primitive && ids[p] == object_of(w, t.primitive) &&
                 !w.resolve(r.primitive).sphere &&
-                edge_distance(w, r.primitive, i + 0.5, j + 0.5) <= 1.0 / 64) {
-                // The raster snaps vertices to 1/256 pixel for coverage: a center
+                edge_distance(w, r.primitive, i + 0.5, j + 0.5) <= 1.0 / 4096) {
+                // The raster snaps vertices to 1/16384 pixel for coverage: a center
                 // that close to an edge shared inside one object may go to either side.
                 ++a.edge_ties;
                 CHECK(std::abs(traced.depth[p] - raster.depth[p]) <= 1e-3 * raster.depth[p]);
