@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "bench_util.h"
 #include "exporters/blender/exporter.h"
 #include "exporters/povray/exporter.h"
 #include "reference/blender.h"
@@ -31,7 +32,8 @@
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::since;
 
 namespace {
 
@@ -46,10 +48,7 @@ Args parse_args(int argc, char** argv) {
     Args a;
     for (int k = 1; k < argc; ++k) {
         const std::string s = argv[k];
-        const auto value = [&] {
-            if (k + 1 >= argc) throw Error(fmt::format("{}: expected a value after it", s));
-            return std::stoi(argv[++k]);
-        };
+        const auto value = [&] { return bench::int_option(argc, argv, k); };
         if (s == "--threads")
             a.threads = value();
         else if (s == "--height")
@@ -67,22 +66,11 @@ Args parse_args(int argc, char** argv) {
     return a;
 }
 
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 struct Timed {
     double render = 0, whole = 0;
 };
 
-scene::Scene load(const fs::path& file, int height) {
-    scene::Scene s = scene::load_scene(file);
-    if (height > 0) {
-        const double aspect = double(s.image.width) / s.image.height;
-        s.image = {int(std::lround(height * aspect)), height};
-    }
-    return s;
-}
+scene::Scene load(const fs::path& file, int height) { return bench::load_at_height(file, height); }
 
 Timed time_native(const fs::path& file, const Args& a, scene::Method method,
                   renderer::Render& last) {

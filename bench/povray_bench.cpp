@@ -34,11 +34,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
+#include "bench_util.h"
 #include "closed_form.h"
 #include "exporters/povray/exporter.h"
 #include "reference/povray.h"
@@ -49,7 +48,11 @@
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::cpu_now;
+using bench::load_average;
+using bench::median;
+using bench::since;
 
 namespace {
 
@@ -66,10 +69,7 @@ Args parse_args(int argc, char** argv) {
     Args a;
     for (int k = 1; k < argc; ++k) {
         const std::string s = argv[k];
-        const auto value = [&] {
-            if (k + 1 >= argc) throw Error(fmt::format("{}: expected a value after it", s));
-            return std::stoi(argv[++k]);
-        };
+        const auto value = [&] { return bench::int_option(argc, argv, k); };
         if (s == "--threads")
             a.threads = value();
         else if (s == "--height")
@@ -91,36 +91,7 @@ Args parse_args(int argc, char** argv) {
     return a;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
-
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-double cpu_now() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-std::string load_average() {
-    std::ifstream f("/proc/loadavg");
-    std::string one, five, fifteen;
-    f >> one >> five >> fifteen;
-    return one.empty() ? "unknown" : fmt::format("{} {} {}", one, five, fifteen);
-}
-
-scene::Scene load(const fs::path& file, const Args& a) {
-    scene::Scene s = scene::load_scene(file);
-    if (a.height > 0) {
-        const double aspect = double(s.image.width) / s.image.height;
-        s.image = {int(std::lround(a.height * aspect)), a.height};
-    }
-    return s;
-}
+scene::Scene load(const fs::path& file, const Args& a) { return bench::load_at_height(file, a.height); }
 
 struct Timed {
     double render = 0, render_cpu = 0, whole = 0;

@@ -251,12 +251,7 @@ void write_blender_result(const BlenderResult& r, const std::string& scene_name,
     fs::path json = exr;
     json.replace_extension(".fidelity.json");
     const std::string text = exporters::to_json(r.fidelity, scene_name);
-    write_atomically(json, [&](const fs::path& tmp) {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        f.close();
-        if (!f) throw Error(fmt::format("{}: cannot write", json.string()));
-    });
+    write_text_atomically(json, text);
     write_linear_exr(r.image, exr, meta);
 }
 

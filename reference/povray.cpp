@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -152,10 +153,22 @@ LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Expo
                                      fmt::format("Declare=SC_Exposure={:.6e}", spec.exposure)};
     for (const std::string& s : exporters::povray::render_settings(e, spec.probe ? "E" : "N"))
         argv.push_back(s);
-    const ProcessResult r =
-        run_process({argv, sb.environment(), sb.work(), sb.out() / (stem + ".out"),
-                     sb.out() / (stem + ".log"), options.timeout_seconds});
-    const std::string log = r.err + "\n" + r.out;
+    // POV-Ray 3.7 gives up when its worker thread has not started within its
+    // own short wait (vfeInitializeTimedOut), which happens on a loaded
+    // machine: that failure, and only it, is retried.
+    constexpr const char* kStartupTimeout = "Timed out waiting for worker thread startup";
+    constexpr int kAttempts = 4;
+    ProcessResult r;
+    std::string log;
+    for (int attempt = 1;; ++attempt) {
+        r = run_process({argv, sb.environment(), sb.work(), sb.out() / (stem + ".out"),
+                         sb.out() / (stem + ".log"), options.timeout_seconds});
+        log = r.err + "\n" + r.out;
+        if (r.exit_code == 0 || r.timed_out || attempt == kAttempts ||
+            log.find(kStartupTimeout) == std::string::npos)
+            break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
+    }
     const std::string what =
         fmt::format("POV-Ray {} rendering scene '{}' (pass {}{})", install.version, e.name,
                     spec.pass, spec.probe ? ", exposure probe" : "");
@@ -163,9 +176,12 @@ LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Expo
         throw Error(fmt::format("{}: timed out after {} s and was stopped; last output: {}", what,
                                 options.timeout_seconds, last_lines(log, 6)));
     if (r.exit_code != 0 || !fs::exists(image))
-        throw Error(fmt::format("{}: failed ({}); last output: {}", what,
+        throw Error(fmt::format("{}: failed ({}{}); last output: {}", what,
                                 r.signal ? fmt::format("signal {}", r.signal)
                                          : fmt::format("exit code {}", r.exit_code),
+                                log.find(kStartupTimeout) == std::string::npos
+                                    ? ""
+                                    : fmt::format(", {} attempts", kAttempts),
                                 last_lines(log, 6)));
     record = {spec.pass,
               spec.probe,
@@ -279,12 +295,7 @@ void write_povray_result(const PovrayResult& result, const std::string& scene_na
     fs::path json = exr;
     json.replace_extension(".fidelity.json");
     const std::string text = exporters::to_json(result.fidelity, scene_name);
-    write_atomically(json, [&](const fs::path& tmp) {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        f.close();
-        if (!f) throw Error(fmt::format("{}: cannot write", json.string()));
-    });
+    write_text_atomically(json, text);
     write_linear_exr(result.image, exr, meta);
 }
 

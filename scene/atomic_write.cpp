@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <fstream>
 #include <string>
 #include <system_error>
 
@@ -33,6 +34,15 @@ void write_atomically(const std::filesystem::path& target,
         fs::remove(tmp, ec);
         throw Error(target.string() + ": cannot write: " + ec.message());
     }
+}
+
+void write_text_atomically(const std::filesystem::path& target, std::string_view text) {
+    write_atomically(target, [&](const std::filesystem::path& tmp) {
+        std::ofstream f(tmp, std::ios::binary);
+        f.write(text.data(), std::streamsize(text.size()));
+        f.close();
+        if (!f) throw Error(tmp.string() + ": cannot write: disk full or not writable");
+    });
 }
 
 }  // namespace shadecheck

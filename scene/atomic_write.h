@@ -3,6 +3,7 @@
 /// temporary name in the same folder, then rename over the target.
 #include <filesystem>
 #include <functional>
+#include <string_view>
 
 namespace shadecheck {
 
@@ -12,5 +13,9 @@ namespace shadecheck {
 /// removed and the error propagates (as shadecheck::Error for the rename).
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path& tmp)>& write);
+
+/// write_atomically with `text` as the file's bytes; a short write (disk
+/// full, not writable) is a shadecheck::Error naming the file.
+void write_text_atomically(const std::filesystem::path& target, std::string_view text);
 
 }  // namespace shadecheck

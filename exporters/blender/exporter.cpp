@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -142,16 +141,6 @@ double farthest(const scene::Scene& s, const std::vector<scene::TriangleMesh>& m
     return far;
 }
 
-void write_text(const std::filesystem::path& target, const std::string& text) {
-    write_atomically(target, [&](const std::filesystem::path& tmp) {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        f.close();
-        if (!f)
-            throw Error(fmt::format("{}: cannot write: disk full or not writable", tmp.string()));
-    });
-}
-
 }  // namespace
 
 Export export_scene(const scene::Scene& s, const ExportOptions& options) {
@@ -226,9 +215,9 @@ ExportFiles write_export(const Export& e, const std::filesystem::path& dir) {
             fmt::format("{}: cannot create the export folder: {}", dir.string(), ec.message()));
     ExportFiles files{
         dir / (e.name + ".json"), dir / "driver.py", dir / (e.name + ".fidelity.json"), {}};
-    write_text(files.data, e.data_json);
-    write_text(files.driver, driver_source());
-    write_text(files.fidelity, to_json(e.fidelity, e.name));
+    write_text_atomically(files.data, e.data_json);
+    write_text_atomically(files.driver, driver_source());
+    write_text_atomically(files.fidelity, to_json(e.fidelity, e.name));
     return files;
 }
 

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 
 #include "exporters/povray/context.h"
 #include "exporters/povray/sdl.h"
@@ -35,16 +34,6 @@ std::string ini_text(const Export& e) {
             "[pass{0}]\nOutput_File_Name={2}.pass{0}.exr\nDeclare=SC_Pass={0}\n",
             p, comment_line(e.passes[p].what), e.name);
     return out;
-}
-
-void write_text(const std::filesystem::path& target, const std::string& text) {
-    write_atomically(target, [&](const std::filesystem::path& tmp) {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        f.close();
-        if (!f)
-            throw Error(fmt::format("{}: cannot write: disk full or not writable", tmp.string()));
-    });
 }
 
 }  // namespace
@@ -88,9 +77,9 @@ ExportFiles write_export(const Export& e, const std::filesystem::path& dir) {
             fmt::format("{}: cannot create the export folder: {}", dir.string(), ec.message()));
     ExportFiles files{dir / (e.name + ".pov"), dir / (e.name + ".ini"),
                       dir / (e.name + ".fidelity.json")};
-    write_text(files.pov, e.pov);
-    write_text(files.ini, e.ini);
-    write_text(files.fidelity, to_json(e.fidelity, e.name));
+    write_text_atomically(files.pov, e.pov);
+    write_text_atomically(files.ini, e.ini);
+    write_text_atomically(files.fidelity, to_json(e.fidelity, e.name));
     return files;
 }
 

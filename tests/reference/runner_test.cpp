@@ -131,6 +131,52 @@ TEST_CASE("povray runner: a render that runs too long is stopped at the timeout,
     CHECK(seconds < 10);                             // SIGTERM reached the sleeping child too
 }
 
+TEST_CASE("povray runner: POV-Ray's worker-startup timeout is retried, and only that failure") {
+    // A stand-in that fails its first render the way POV-Ray 3.7 does when its
+    // worker thread starts late on a loaded machine, then is the real POV-Ray.
+    const reference::PovrayInstall real = test::require_povray();
+    const fs::path dir =
+        fs::temp_directory_path() / ("shadecheck-late-povray-" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    const fs::path fake = dir / "povray", marker = dir / "failed-once", runs = dir / "runs";
+    const std::string pov = "'" + real.executable.string() + "'";
+    {
+        std::ofstream f(fake);
+        f << "#!/bin/sh\n"
+          << "if [ \"$1\" != --version ] && [ ! -e '" << marker.string() << "' ]; then\n"
+          << "  touch '" << marker.string() << "'\n"
+          << "  echo 'Failed to start render: Timed out waiting for worker thread startup' >&2\n"
+          << "  exit 1\n"
+          << "fi\n"
+          << "exec " << pov << " \"$@\"\n";
+    }
+    fs::permissions(fake, fs::perms::owner_all);
+    reference::PovrayOptions o = test::test_options();
+    o.povray = fake;
+    const auto e = exporters::povray::export_scene(test::load_data_scene("povray/clean.json"));
+    const reference::PovrayResult r = reference::render_povray(e, o);
+    CHECK(fs::exists(marker));  // the first attempt did fail
+    CHECK(r.image.width == e.width);
+
+    // Any other failure is reported at once, not retried.
+    {
+        std::ofstream f(fake);
+        f << "#!/bin/sh\n"
+          << "if [ \"$1\" = --version ]; then exec " << pov << " --version; fi\n"
+          << "echo render >> '" << runs.string() << "'\n"
+          << "echo 'Parse Error: broken' >&2\n"
+          << "exit 1\n";
+    }
+    const std::string msg = error_of([&] { reference::render_povray(e, o); });
+    CHECK_THAT(msg, Catch::Contains("Parse Error"));
+    std::ifstream lines(runs);
+    std::string line;
+    int count = 0;
+    while (std::getline(lines, line)) ++count;
+    CHECK(count == 1);
+    fs::remove_all(dir);
+}
+
 TEST_CASE(
     "povray runner: the scratch HOME holds a strict povray.conf, the child sees no other ini") {
     const reference::Sandbox sb;
