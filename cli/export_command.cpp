@@ -87,10 +87,8 @@ Run add_export_command(CLI::App& app) {
         "povray", "Write NAME.pov, NAME.ini and NAME.fidelity.json for POV-Ray 3.7");
     pov->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
     pov->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
-    pov->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
-    pov->add_option("--shadows", args->shadows, "Shadows (none: no object casts any)")
-        ->check(CLI::IsMember({"ray", "map", "none"}));
+    add_shading_option(pov, args->shading);
+    add_shadows_option(pov, args->shadows, "Shadows (none: no object casts any)");
     pov->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
     CLI::App* bl = cmd->add_subcommand(
         "blender",
@@ -100,10 +98,8 @@ Run add_export_command(CLI::App& app) {
     bl->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
     bl->add_flag("--blend", args->blend, "Also run Blender to save NAME.blend (opens in Blender)");
     bl->add_option("--blender", args->blender, "Blender executable for --blend (default: PATH)");
-    bl->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
-    bl->add_option("--shadows", args->shadows, "Shadows (none: no light casts any)")
-        ->check(CLI::IsMember({"ray", "map", "none"}));
+    add_shading_option(bl, args->shading);
+    add_shadows_option(bl, args->shadows, "Shadows (none: no light casts any)");
     bl->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
     return [args, pov, bl] {
         if (pov->parsed()) return run_export_povray(*args);

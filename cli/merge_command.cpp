@@ -1,9 +1,5 @@
 // shadecheck merge DIR... [--out DIR] [--junit FILE]: shards of a validate
 // run joined into one report; exit 0 when all pass, 2 when any fails.
-#include <fmt/format.h>
-
-#include <iostream>
-
 #include "cli/commands.h"
 #include "validate/validate.h"
 
@@ -20,11 +16,7 @@ struct MergeArgs {
 int run_merge(const MergeArgs& a) {
     std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
     const validate::Json results = validate::merge_results(dirs, a.out, a.junit);
-    if (!a.quiet) std::cout << validate::summary_table(results);
-    for (const auto& w : results["run"].value("warnings", validate::Json::array()))
-        std::cerr << "warning: " << w.get<std::string>() << "\n";
-    if (!a.quiet) std::cout << fmt::format("report: {}/index.html\n", a.out);
-    return validate::exit_code(results);
+    return finish_validation(results, a.out, a.quiet);
 }
 
 }  // namespace

@@ -106,10 +106,8 @@ Run add_reference_command(CLI::App& app) {
     pov->add_option("--exposure", args->exposure,
                     "png16: a known upper bound of the image (skips the exposure probe)")
         ->check(CLI::PositiveNumber);
-    pov->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
-    pov->add_option("--shadows", args->shadows, "Shadows (none: no object casts any)")
-        ->check(CLI::IsMember({"ray", "map", "none"}));
+    add_shading_option(pov, args->shading);
+    add_shadows_option(pov, args->shadows, "Shadows (none: no object casts any)");
     pov->add_flag("--keep-scratch", args->keep, "Keep POV-Ray's scratch folder (for debugging)");
     pov->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
     CLI::App* bl = cmd->add_subcommand(
@@ -125,10 +123,8 @@ Run add_reference_command(CLI::App& app) {
     bl->add_option("--threads", args->threads, "Cycles threads (0: all)")
         ->check(CLI::NonNegativeNumber);
     bl->add_option("--blend", args->blend, "Also save the scene as this .blend");
-    bl->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
-    bl->add_option("--shadows", args->shadows, "Shadows (none: no light casts any)")
-        ->check(CLI::IsMember({"ray", "map", "none"}));
+    add_shading_option(bl, args->shading);
+    add_shadows_option(bl, args->shadows, "Shadows (none: no light casts any)");
     bl->add_flag("--keep-scratch", args->keep, "Keep Blender's scratch folder (for debugging)");
     bl->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
     return [args, pov, bl] {

@@ -65,10 +65,8 @@ Run add_render_command(CLI::App& app) {
         ->required();
     cmd->add_option("--method", args->method, "Visible-surface method")
         ->check(CLI::IsMember({"raster", "raytrace"}));
-    cmd->add_option("--shading", args->shading, "Shading of meshes (default: the scene's)")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "auto"}));
-    cmd->add_option("--shadows", args->shadows, "Shadow method")
-        ->check(CLI::IsMember({"ray", "map", "none"}));
+    add_shading_option(cmd, args->shading);
+    add_shadows_option(cmd, args->shadows, "Shadow method");
     cmd->add_option("--shadow-map-resolution", args->shadow_map.resolution,
                     "Texels per side of each shadow map (--shadows map)")
         ->capture_default_str();

@@ -63,14 +63,18 @@ int run_validate(const ValidateArgs& a) {
         };
     const validate::Json results = validate::run_validate(o);
     if (tty) std::cout << "\r\033[K";
-    if (!a.quiet) std::cout << validate::summary_table(results);
-    for (const auto& w : results["run"].value("warnings", validate::Json::array()))
-        std::cerr << "warning: " << w.get<std::string>() << "\n";
-    if (!a.quiet) std::cout << fmt::format("report: {}/index.html\n", a.out);
-    return validate::exit_code(results);
+    return finish_validation(results, a.out, a.quiet);
 }
 
 }  // namespace
+
+int finish_validation(const validate::Json& results, const std::string& out, bool quiet) {
+    if (!quiet) std::cout << validate::summary_table(results);
+    for (const auto& w : results["run"].value("warnings", validate::Json::array()))
+        std::cerr << "warning: " << w.get<std::string>() << "\n";
+    if (!quiet) std::cout << fmt::format("report: {}/index.html\n", out);
+    return validate::exit_code(results);
+}
 
 Run add_validate_command(CLI::App& app) {
     auto args = std::make_shared<ValidateArgs>();
