@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <tuple>
 
 #include "compare/colour.h"
@@ -33,18 +34,17 @@ void require_size(std::size_t n, const CompareResult& r, const char* what) {
 /// "all", then interior/silhouette/background (and lit/shadowed) when object ids exist.
 std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptions& o, CompareResult& r) {
     const std::size_t n = a.pixel_count();
-    std::vector<std::uint8_t> base(n, 1);
-    if (o.user_mask) {
-        require_size(o.user_mask->size(), r, "--mask");
-        base = *o.user_mask;
-    }
+    if (o.user_mask) require_size(o.user_mask->size(), r, "--mask");
     const std::vector<float>* ids = nullptr;
     const std::vector<float>* shadow = a.shadow ? &*a.shadow : b.shadow ? &*b.shadow : nullptr;
     if (o.object_id) ids = &*o.object_id, r.mask_source = o.object_id_source;
     else if (a.object_id) ids = &*a.object_id, r.mask_source = "objectId channel of A";
     else if (b.object_id) ids = &*b.object_id, r.mask_source = "objectId channel of B";
     else r.mask_source = "no object ids (no objectId channel in A or B, no --object-id)";
-    std::vector<Mask> masks{{"all", o.user_mask ? "pixels in --mask" : "every pixel", base}};
+    // Masks are moved, never copied: each copy of a 2048² mask is 4 MB of fresh pages.
+    std::vector<Mask> masks;
+    masks.push_back({"all", o.user_mask ? "pixels in --mask" : "every pixel",
+                     o.user_mask ? *o.user_mask : std::vector<std::uint8_t>(n, 1)});
     if (!ids) {
         if (o.ignore_edges > 0)
             throw Error(ErrorKind::io, "--ignore-edges needs object ids: " + r.mask_source);
@@ -54,19 +54,19 @@ std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptio
     std::vector<Mask> regions = masks_from_object_id(*ids, a.width, a.height);
     if (shadow) {
         std::vector<Mask> s = masks_from_shadow(*shadow, regions[0]);
-        regions.insert(regions.end(), s.begin(), s.end());
+        regions.insert(regions.end(), std::make_move_iterator(s.begin()), std::make_move_iterator(s.end()));
     }
     const auto near = o.ignore_edges > 0 ? dilate(regions[1].in, a.width, a.height, o.ignore_edges)
                                           : std::vector<std::uint8_t>{};
     for (auto& m : regions) {
-        if (o.user_mask) m.in = intersect(m.in, base);
+        if (o.user_mask) m.in = intersect(m.in, *o.user_mask);
         if (o.ignore_edges > 0 && m.name != "silhouette") m.in = subtract(m.in, near);
     }
     if (o.ignore_edges > 0) {
         masks[0].in = subtract(masks[0].in, near);
         masks[0].description += fmt::format(", less pixels within {} px of a silhouette", o.ignore_edges);
     }
-    masks.insert(masks.end(), regions.begin(), regions.end());
+    masks.insert(masks.end(), std::make_move_iterator(regions.begin()), std::make_move_iterator(regions.end()));
     return masks;
 }
 

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include "compare/plane.h"
 
 namespace shadecheck::compare {
 
@@ -14,7 +17,9 @@ std::size_t Mask::count() const {
 
 namespace {
 
-bool id_changes_around(const std::vector<std::int32_t>& id, int w, int h, int x, int y) {
+using Ids = std::vector<std::int32_t, UninitialisedAllocator<std::int32_t>>;
+
+bool id_changes_around(const Ids& id, int w, int h, int x, int y) {
     const std::int32_t centre = id[std::size_t(y) * std::size_t(w) + std::size_t(x)];
     for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy)
         for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx)
@@ -26,12 +31,17 @@ bool id_changes_around(const std::vector<std::int32_t>& id, int w, int h, int x,
 
 std::vector<Mask> masks_from_object_id(const std::vector<float>& id_values, int width, int height) {
     const std::size_t n = std::size_t(width) * std::size_t(height);
-    // Ids are small integers stored as float: compare rounded values.
-    std::vector<std::int32_t> id(n);
-    for (std::size_t p = 0; p < n; ++p) id[p] = std::int32_t(std::lround(id_values[p]));
-    Mask interior{"interior", "object pixels whose 3x3 neighbourhood has one object id", std::vector<std::uint8_t>(n)};
-    Mask silhouette{"silhouette", "pixels where the object id changes within the 3x3 neighbourhood", std::vector<std::uint8_t>(n)};
-    Mask background{"background", "pixels with no object (id 0) away from silhouettes", std::vector<std::uint8_t>(n)};
+    // Ids are small integers stored as float: compare rounded values. (Plane
+    // storage: not zeroed first, and huge-page advised; see plane.h.)
+    Ids id(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t p = r.begin(); p < r.end(); ++p) id[p] = std::int32_t(std::lround(id_values[p]));
+    });
+    std::vector<Mask> masks;
+    masks.push_back({"interior", "object pixels whose 3x3 neighbourhood has one object id", std::vector<std::uint8_t>(n)});
+    masks.push_back({"silhouette", "pixels where the object id changes within the 3x3 neighbourhood", std::vector<std::uint8_t>(n)});
+    masks.push_back({"background", "pixels with no object (id 0) away from silhouettes", std::vector<std::uint8_t>(n)});
+    Mask &interior = masks[0], &silhouette = masks[1], &background = masks[2];
     tbb::parallel_for(0, height, [&](int y) {
         for (int x = 0; x < width; ++x) {
             const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
@@ -43,7 +53,7 @@ std::vector<Mask> masks_from_object_id(const std::vector<float>& id_values, int 
                 background.in[p] = 1;
         }
     });
-    return {interior, silhouette, background};
+    return masks;
 }
 
 std::vector<Mask> masks_from_shadow(const std::vector<float>& shadow, const Mask& interior) {
