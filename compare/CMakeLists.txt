@@ -28,3 +28,12 @@ target_link_libraries(shadecheck_compare
   PUBLIC TBB::tbb
   PRIVATE OpenImageIO::OpenImageIO Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
           OpenSSL::Crypto shadecheck::warnings shadecheck::sanitizers)
+# The per-pixel loops (FLIP's colour math, the filters) vectorise only when
+# GCC may inline sqrt and evaluate both sides of a select. Neither flag
+# changes a value: nothing here reads errno after a math call or tests the
+# floating-point exception flags.
+target_compile_options(shadecheck_compare PRIVATE -fno-math-errno -fno-trapping-math)
+# No FMA contraction in FLIP's colour math (its AVX2 clone would have FMA):
+# L_ref − L_test contracted as fma(116, fy_ref, −(116·fy_test − 16)) rounds one
+# side only, and identical images would no longer differ by exactly 0.
+set_source_files_properties(flip.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "compare/fast_math.h"
+#include "compare/vector_clones.h"
+
 namespace shadecheck::compare {
 
 namespace {
@@ -43,13 +46,13 @@ Vec3 ycxcz_to_xyz(Vec3 c) {
     return {(y + c.y / 500.0f) * kWhite[0], y * kWhite[1], (y - c.z / 200.0f) * kWhite[2]};
 }
 
-float lab_f(float t) {
+[[gnu::always_inline]] inline float lab_f(float t) {
     constexpr float d = 6.0f / 29.0f;
-    return t > d * d * d ? std::cbrt(t) : t / (3.0f * d * d) + 4.0f / 29.0f;
+    return t > d * d * d ? cbrt_fast(t) : t / (3.0f * d * d) + 4.0f / 29.0f;  // cbrt_fast: ≤ 1 ulp
 }
 
 /// CIELAB (D65) with the Hunt adjustment of the paper: a, b scaled by 0.01·L.
-Vec3 xyz_to_hunt_lab(Vec3 c) {
+[[gnu::always_inline]] inline Vec3 xyz_to_hunt_lab(Vec3 c) {
     const float fx = lab_f(c.x / kWhite[0]), fy = lab_f(c.y / kWhite[1]), fz = lab_f(c.z / kWhite[2]);
     const float L = 116.0f * fy - 16.0f;
     return {L, 0.01f * L * 500.0f * (fx - fy), 0.01f * L * 200.0f * (fy - fz)};
@@ -162,7 +165,7 @@ Planes3 ycxcz_strip(Planes3 in) {
 }
 
 /// The colour pipeline's per-pixel error in [0,1], before the feature term.
-Plane colour_difference(const Planes3& r, const Planes3& t, float cmax) {
+SHADECHECK_VECTOR_CLONES Plane colour_difference(const Planes3& r, const Planes3& t, float cmax) {
     const float pccmax = float(F::pc) * cmax;
     Plane out(r[0].width, r[0].height);
     auto lab = [](const Planes3& p, std::size_t i) {
@@ -171,7 +174,7 @@ Plane colour_difference(const Planes3& r, const Planes3& t, float cmax) {
         return xyz_to_hunt_lab(rgb_to_xyz(rgb));
     };
     for (std::size_t i = 0; i < out.v.size(); ++i) {
-        float e = std::pow(hyab(lab(r, i), lab(t, i)), float(F::qc));
+        float e = pow_fast(hyab(lab(r, i), lab(t, i)), float(F::qc));
         e = e < pccmax ? e * float(F::pt) / pccmax
                        : float(F::pt) + (e - pccmax) / (cmax - pccmax) * (1.0f - float(F::pt));
         out.v[i] = e;
@@ -199,6 +202,16 @@ Features features(const Plane& y, const Kernels& k) {
     return out;
 }
 
+/// FLIP = Δc^(1 − Δf) with Δf = (max(|Δedge|, |Δpoint|)/√2)^qf, into `out`.
+SHADECHECK_VECTOR_CLONES void combine(const Plane& colour, const Features& fr, const Features& ft, float* out) {
+    static_assert(F::qf == 0.5, "the feature exponent is taken as a square root");
+    const float inv_sqrt2 = float(1.0 / std::sqrt(2.0));
+    for (std::size_t i = 0; i < colour.v.size(); ++i) {
+        const float df = std::max(std::abs(fr.edge.v[i] - ft.edge.v[i]), std::abs(fr.point.v[i] - ft.point.v[i]));
+        out[i] = pow_fast(colour.v[i], 1.0f - std::sqrt(inv_sqrt2 * df));
+    }
+}
+
 }  // namespace
 
 double flip_cmax() {
@@ -219,20 +232,14 @@ Plane flip_map(const RgbPlanes& reference, const RgbPlanes& test, double ppd) {
 
 Plane flip_map(const RgbRows& reference, const RgbRows& test, int width, int height, double ppd) {
     const Kernels k = kernels(ppd);
-    const float cmax = float(flip_cmax()), inv_sqrt2 = float(1.0 / std::sqrt(2.0));
+    const float cmax = float(flip_cmax());
     Plane error(width, height);
     // Strips of 128 rows: each is filtered on its own with a halo, in parallel.
     for_each_strip(error.height, 128, [&](int y0, int y1) {
         const Planes3 yr = ycxcz_strip(reference(y0, y1, k.halo)), yt = ycxcz_strip(test(y0, y1, k.halo));
         const Plane colour = colour_difference(csf_filter(yr, k), csf_filter(yt, k), cmax);
         const Features fr = features(yr[0], k), ft = features(yt[0], k);
-        float* out = &error.v[std::size_t(y0) * std::size_t(error.width)];
-        for (std::size_t i = 0; i < colour.v.size(); ++i) {
-            const float df = std::max(std::abs(fr.edge.v[i] - ft.edge.v[i]),
-                                      std::abs(fr.point.v[i] - ft.point.v[i]));
-            static_assert(F::qf == 0.5, "the feature exponent is taken as a square root");
-            out[i] = std::pow(colour.v[i], 1.0f - std::sqrt(inv_sqrt2 * df));
-        }
+        combine(colour, fr, ft, &error.v[std::size_t(y0) * std::size_t(error.width)]);
     });
     return error;
 }

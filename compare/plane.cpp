@@ -10,6 +10,8 @@
 #include <new>
 #include <sys/mman.h>
 
+#include "compare/vector_clones.h"
+
 namespace shadecheck::compare {
 
 void* allocate_plane_storage(std::size_t bytes) {
@@ -28,14 +30,7 @@ void* allocate_plane_storage(std::size_t bytes) {
 
 void free_plane_storage(void* p) noexcept { std::free(p); }
 
-// The filters are most of FLIP's and SSIM's time: build them for AVX2/FMA as
-// well, picked at load time (GCC function multiversioning), without requiring
-// AVX2 of the machine.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SHADECHECK_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define SHADECHECK_VECTOR_CLONES
-#endif
+// The filters are most of FLIP's and SSIM's time: built for AVX2/FMA as well.
 
 namespace {
 

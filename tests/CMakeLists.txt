@@ -63,6 +63,7 @@ catch_discover_tests(raytrace_tests)
 add_executable(compare_tests
   compare/metrics_test.cpp
   compare/perceptual_test.cpp
+  compare/fast_math_test.cpp
   compare/diagnostics_test.cpp
   compare/masks_gates_test.cpp
   compare/reports_test.cpp
