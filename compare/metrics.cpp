@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -47,40 +48,88 @@ struct Acc {
     }
 };
 
-/// Counts a pixel whose values are not all finite; returns true if it was.
-bool count_nonfinite(Acc& acc, const float* pa, const float* pb, int nc) {
-    bool bad_a = false, bad_b = false, nan_a = false, nan_b = false;
-    for (int c = 0; c < nc; ++c) {
-        bad_a |= !std::isfinite(pa[c]);
-        bad_b |= !std::isfinite(pb[c]);
-        nan_a |= std::isnan(pa[c]);
-        nan_b |= std::isnan(pb[c]);
+/// The distinct over-requests of every mask, so that each pixel is tested
+/// against each threshold once, whichever masks it belongs to.
+struct Requests {
+    std::vector<OverRequest> distinct;
+    std::vector<std::vector<std::size_t>> of_mask;  ///< index into `distinct` per mask request
+};
+
+Requests distinct_requests(const std::vector<MetricOptions>& options) {
+    Requests out;
+    for (const MetricOptions& o : options) {
+        out.of_mask.emplace_back();
+        for (const OverRequest& q : o.over) {
+            std::size_t i = 0;
+            while (i < out.distinct.size() && !(out.distinct[i].threshold == q.threshold &&
+                                                out.distinct[i].relative == q.relative))
+                ++i;
+            if (i == out.distinct.size()) out.distinct.push_back(q);
+            out.of_mask.back().push_back(i);
+        }
     }
-    acc.nonfinite_a += bad_a;
-    acc.nonfinite_b += bad_b;
-    acc.nan_a += nan_a;
-    acc.nan_b += nan_b;
-    return bad_a || bad_b;
+    return out;
 }
 
-void accumulate_pixel(Acc& acc, const float* pa, const float* pb, int nc, std::size_t p,
-                      const MetricOptions& o) {
-    ++acc.pixels;
-    std::uint64_t hit = 0;  // one bit per request (at most 64, checked by the caller)
-    for (int c = 0; c < nc; ++c) {
-        const double d = double(pb[c]) - double(pa[c]), e = std::abs(d);
-        const double r = e / std::max(std::abs(double(pa[c])), o.relative_floor);
-        acc.sum_abs += e;
-        acc.sum_signed += d;
-        acc.sum_sq += d * d;
-        acc.sum_rel += r;
-        acc.max_abs.offer(e, p, c, pa[c], pb[c]);
-        acc.max_rel.offer(r, p, c, pa[c], pb[c]);
-        for (std::size_t i = 0; i < o.over.size(); ++i)
-            if (e > o.over[i].threshold && (o.over[i].relative <= 0.0 || r > o.over[i].relative))
-                hit |= std::uint64_t(1) << i;
+enum Flag : std::uint8_t { nonfinite_a = 1, nonfinite_b = 2, nan_a = 4, nan_b = 8 };
+
+/// The differences of a block of pixels, computed once for every mask that
+/// shares a relative floor: per value d, e and r; per pixel its NaN/Inf flags
+/// and, per distinct request, whether a value exceeds it.
+struct BlockDifferences {
+    std::vector<double> d, e, r;
+    std::vector<std::uint8_t> flags, hit;
+
+    void compute(const Image& a, const Image& b, std::size_t p0, std::size_t p1, double floor,
+                 const std::vector<OverRequest>& requests) {
+        const std::size_t nc = a.channels.size(), nv = (p1 - p0) * nc, nq = requests.size();
+        const float* va = &a.pixels[p0 * nc];
+        const float* vb = &b.pixels[p0 * nc];
+        d.resize(nv), e.resize(nv), r.resize(nv);
+        for (std::size_t v = 0; v < nv; ++v) {  // NaN/Inf values give NaN/Inf here, never used
+            d[v] = double(vb[v]) - double(va[v]), e[v] = std::abs(d[v]);
+            r[v] = e[v] / std::max(std::abs(double(va[v])), floor);
+        }
+        flags.assign(p1 - p0, 0);
+        hit.assign((p1 - p0) * nq, 0);
+        for (std::size_t i = 0; i < p1 - p0; ++i)
+            for (std::size_t c = 0; c < nc; ++c) {
+                const std::size_t v = i * nc + c;
+                flags[i] |= (std::isfinite(va[v]) ? 0 : nonfinite_a) | (std::isfinite(vb[v]) ? 0 : nonfinite_b) |
+                            (std::isnan(va[v]) ? nan_a : 0) | (std::isnan(vb[v]) ? nan_b : 0);
+                for (std::size_t q = 0; q < nq; ++q)
+                    hit[i * nq + q] |= e[v] > requests[q].threshold &&
+                                       (requests[q].relative <= 0.0 || r[v] > requests[q].relative);
+            }
     }
-    for (std::size_t i = 0; i < o.over.size(); ++i) acc.over[i] += (hit >> i) & 1u;
+};
+
+/// Adds one block to one mask's accumulator, value by value in pixel and
+/// channel order: the same sums, in the same order, as a pass per mask.
+void accumulate(Acc& acc, const BlockDifferences& px, const Image& a, const Image& b, std::size_t p0,
+                std::size_t p1, const std::vector<std::uint8_t>& mask, const std::vector<std::size_t>& requests,
+                std::size_t nq) {
+    const std::size_t nc = a.channels.size();
+    for (std::size_t p = p0; p < p1; ++p) {
+        if (!mask[p]) continue;
+        const std::size_t i = p - p0;
+        const std::uint8_t f = px.flags[i];
+        ++acc.mask_pixels;
+        acc.nonfinite_a += (f & nonfinite_a) != 0, acc.nonfinite_b += (f & nonfinite_b) != 0;
+        acc.nan_a += (f & nan_a) != 0, acc.nan_b += (f & nan_b) != 0;
+        if (f & (nonfinite_a | nonfinite_b)) continue;
+        ++acc.pixels;
+        for (std::size_t c = 0; c < nc; ++c) {
+            const std::size_t v = i * nc + c;
+            acc.sum_abs += px.e[v];
+            acc.sum_signed += px.d[v];
+            acc.sum_sq += px.d[v] * px.d[v];
+            acc.sum_rel += px.r[v];
+            acc.max_abs.offer(px.e[v], p, int(c), a.pixels[p * nc + c], b.pixels[p * nc + c]);
+            acc.max_rel.offer(px.r[v], p, int(c), a.pixels[p * nc + c], b.pixels[p * nc + c]);
+        }
+        for (std::size_t k = 0; k < requests.size(); ++k) acc.over[k] += px.hit[i * nq + requests[k]];
+    }
 }
 
 WorstValue worst(const Position& pos, const Image& a) {
@@ -103,21 +152,27 @@ std::vector<PixelMetrics> pixel_metrics(const Image& a, const Image& b,
     const std::size_t nm = masks.size();
     if (options.size() != nm) throw std::invalid_argument("pixel_metrics: one MetricOptions per mask");
     std::vector<Acc> zero(nm);
+    for (std::size_t m = 0; m < nm; ++m) zero[m].over.assign(options[m].over.size(), 0);
+    // Masks sharing a relative floor share each block's differences (compare_images
+    // gives every mask the same floor); a mask with another floor gets its own.
+    std::vector<std::size_t> group(nm);  // index of the first mask with the same floor
     for (std::size_t m = 0; m < nm; ++m) {
-        if (options[m].over.size() > 64) throw std::invalid_argument("pixel_metrics: more than 64 thresholds");
-        zero[m].over.assign(options[m].over.size(), 0);
+        group[m] = m;
+        for (std::size_t k = 0; k < m && group[m] == m; ++k)
+            if (options[k].relative_floor == options[m].relative_floor) group[m] = k;
     }
+    const Requests requests = distinct_requests(options);
+    const std::size_t nq = requests.distinct.size();
     const std::vector<Acc> accs = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, a.pixel_count(), 4096), zero,
         [&](const tbb::blocked_range<std::size_t>& r, std::vector<Acc> part) {
-            for (std::size_t p = r.begin(); p < r.end(); ++p) {
-                const float* pa = &a.pixels[p * std::size_t(nc)];
-                const float* pb = &b.pixels[p * std::size_t(nc)];
-                for (std::size_t m = 0; m < nm; ++m) {
-                    if (!(*masks[m])[p]) continue;
-                    ++part[m].mask_pixels;
-                    if (!count_nonfinite(part[m], pa, pb, nc)) accumulate_pixel(part[m], pa, pb, nc, p, options[m]);
-                }
+            BlockDifferences px;
+            for (std::size_t g = 0; g < nm; ++g) {
+                if (group[g] != g) continue;
+                px.compute(a, b, r.begin(), r.end(), options[g].relative_floor, requests.distinct);
+                for (std::size_t m = g; m < nm; ++m)
+                    if (group[m] == g)
+                        accumulate(part[m], px, a, b, r.begin(), r.end(), *masks[m], requests.of_mask[m], nq);
             }
             return part;
         },
