@@ -1,6 +1,8 @@
 #include "compare/diagnostics.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -19,30 +21,43 @@ Gain least_squares_gain(const Image& a, const Image& b, const std::vector<std::u
                 return false;
         return true;
     };
-    double sab = 0, saa = 0;
-    std::size_t n = 0;
-    for (std::size_t p = 0; p < a.pixel_count(); ++p) {
-        if (!mask[p] || !finite_pixel(p)) continue;
+    // Parallel sums over the masked finite pixels: Σab, Σa², then Σ(b − g·a)².
+    struct Sums {
+        double sab = 0, saa = 0, sr = 0;
+        std::size_t n = 0;
+    };
+    auto sum = [&](auto&& add) {
+        return tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, a.pixel_count(), 4096), Sums{},
+            [&](const tbb::blocked_range<std::size_t>& r, Sums s) {
+                for (std::size_t p = r.begin(); p < r.end(); ++p)
+                    if (mask[p] && finite_pixel(p)) add(s, p);
+                return s;
+            },
+            [](Sums x, const Sums& y) {
+                x.sab += y.sab, x.saa += y.saa, x.sr += y.sr, x.n += y.n;
+                return x;
+            });
+    };
+    const Sums first = sum([&](Sums& s, std::size_t p) {
         for (std::size_t c = 0; c < nc; ++c) {
             const double va = a.pixels[p * nc + c], vb = b.pixels[p * nc + c];
-            sab += va * vb;
-            saa += va * va;
+            s.sab += va * vb;
+            s.saa += va * va;
         }
-        n += nc;
-    }
+        s.n += nc;
+    });
     Gain g;
-    if (saa <= 0.0) return g;
+    if (first.saa <= 0.0) return g;
     g.valid = true;
-    g.gain = sab / saa;
-    double sr = 0;
-    for (std::size_t p = 0; p < a.pixel_count(); ++p) {
-        if (!mask[p] || !finite_pixel(p)) continue;
+    g.gain = first.sab / first.saa;
+    const Sums residual = sum([&](Sums& s, std::size_t p) {
         for (std::size_t c = 0; c < nc; ++c) {
             const double r = double(b.pixels[p * nc + c]) - g.gain * double(a.pixels[p * nc + c]);
-            sr += r * r;
+            s.sr += r * r;
         }
-    }
-    g.rmse_after = std::sqrt(sr / double(n));
+    });
+    g.rmse_after = std::sqrt(residual.sr / double(first.n));
     return g;
 }
 
