@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -137,27 +139,54 @@ void error_maps(const Image& a, const Image& b, CompareResult& r) {
     });
 }
 
-/// Mean and max of a map over a mask; with `p95`, the 95th percentile from a
-/// 10000-bin histogram of [0,1] (maps in [0,1] only: resolution 1e-4).
-void map_stats(const Plane& map, const Mask& mask, std::optional<double>& mean,
-               std::optional<double>* max = nullptr, std::optional<double>* p95 = nullptr) {
-    constexpr int kBins = 10000;
-    std::vector<std::size_t> histogram(p95 ? kBins + 1 : 0);
+/// Mean, max and (with a histogram) 95th percentile of a map over one mask.
+struct MapStats {
     double sum = 0, top = -std::numeric_limits<double>::infinity();
     std::size_t n = 0;
-    for (std::size_t i = 0; i < map.v.size(); ++i) {
-        const float v = map.v[i];
-        if (!mask.in[i] || !std::isfinite(v)) continue;
-        sum += v, top = std::max(top, double(v)), ++n;
-        if (p95) ++histogram[std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins)];
-    }
-    if (n == 0) return;
-    mean = sum / double(n);
-    if (max) *max = top;
+    std::vector<std::size_t> histogram;
+};
+
+/// The stats of a map over every mask in one parallel pass; with `p95`, the
+/// 95th percentile from a 10000-bin histogram of [0,1] (maps in [0,1] only:
+/// resolution 1e-4).
+constexpr int kBins = 10000;
+std::vector<MapStats> map_stats(const Plane& map, const std::vector<Mask>& masks, bool p95) {
+    std::vector<MapStats> zero(masks.size());
+    for (auto& z : zero) z.histogram.assign(p95 ? kBins + 1 : 0, 0);
+    tbb::enumerable_thread_specific<std::vector<MapStats>> parts(zero);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, map.v.size(), std::size_t(1) << 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<MapStats>& part = parts.local();
+        for (std::size_t m = 0; m < masks.size(); ++m) {
+            MapStats& s = part[m];
+            const std::vector<std::uint8_t>& in = masks[m].in;
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                const float v = map.v[i];
+                if (!in[i] || !std::isfinite(v)) continue;
+                s.sum += v, s.top = std::max(s.top, double(v)), ++s.n;
+                if (p95) ++s.histogram[std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins)];
+            }
+        }
+    });
+    std::vector<MapStats> out = zero;
+    for (const auto& part : parts)
+        for (std::size_t m = 0; m < masks.size(); ++m) {
+            out[m].sum += part[m].sum, out[m].top = std::max(out[m].top, part[m].top), out[m].n += part[m].n;
+            for (std::size_t b = 0; b < out[m].histogram.size(); ++b) out[m].histogram[b] += part[m].histogram[b];
+        }
+    return out;
+}
+
+void set_stats(const MapStats& s, std::optional<double>& mean, std::optional<double>* max = nullptr,
+               std::optional<double>* p95 = nullptr) {
+    if (s.n == 0) return;
+    mean = s.sum / double(s.n);
+    if (max) *max = s.top;
     if (p95) {
         std::size_t seen = 0, bin = 0;
-        while (bin < histogram.size() && double(seen + histogram[bin]) < 0.95 * double(n)) seen += histogram[bin++];
-        *p95 = std::min(top, (double(bin) + 1.0) / kBins);
+        while (bin < s.histogram.size() && double(seen + s.histogram[bin]) < 0.95 * double(s.n))
+            seen += s.histogram[bin++];
+        *p95 = std::min(s.top, (double(bin) + 1.0) / kBins);
     }
 }
 
@@ -238,11 +267,13 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
         metric_options.push_back(std::move(mo));
     }
     std::vector<PixelMetrics> metrics = pixel_metrics(a, b, in, metric_options);
+    const std::vector<MapStats> ssim_stats = o.ssim ? map_stats(ssim, r.mask_images, false) : std::vector<MapStats>{};
+    const std::vector<MapStats> flip_stats = o.flip ? map_stats(r.flip, r.mask_images, true) : std::vector<MapStats>{};
     for (std::size_t i = 0; i < r.mask_images.size(); ++i) {
         const Mask& mask = r.mask_images[i];
         MaskResult m{mask.name, mask.description, std::move(metrics[i]), {}, {}, {}, {}};
-        if (o.ssim) map_stats(ssim, mask, m.ssim);
-        if (o.flip) map_stats(r.flip, mask, m.flip_mean, &m.flip_max, &m.flip_p95);
+        if (o.ssim) set_stats(ssim_stats[i], m.ssim);
+        if (o.flip) set_stats(flip_stats[i], m.flip_mean, &m.flip_max, &m.flip_p95);
         r.masks.push_back(std::move(m));
     }
     add_findings(a, b, r);
