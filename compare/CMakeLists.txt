@@ -33,7 +33,8 @@ target_link_libraries(shadecheck_compare
 # changes a value: nothing here reads errno after a math call or tests the
 # floating-point exception flags.
 target_compile_options(shadecheck_compare PRIVATE -fno-math-errno -fno-trapping-math)
-# No FMA contraction in FLIP's colour math (its AVX2 clone would have FMA):
-# L_ref − L_test contracted as fma(116, fy_ref, −(116·fy_test − 16)) rounds one
-# side only, and identical images would no longer differ by exactly 0.
-set_source_files_properties(flip.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# No FMA contraction: the AVX2 clones (vector_clones.h) then compute the same
+# values as the baseline build, so results do not depend on the machine; and
+# FLIP's L_ref − L_test is not contracted as fma(116, fy_ref, −(116·fy_test − 16)),
+# which rounds one side only (identical images must differ by exactly 0).
+target_compile_options(shadecheck_compare PRIVATE -ffp-contract=off)

@@ -9,21 +9,8 @@ float srgb_to_linear(float v) {
     return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
 
-float linear_to_srgb(float v) {
-    v = std::clamp(v, 0.0f, 1.0f);
-    return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-}
-
 float rec709_to_linear(float v) {
     return v < 0.081f ? v / 4.5f : std::pow((v + 0.099f) / 1.099f, 1.0f / 0.45f);
-}
-
-float aces_curve(float exposed) {
-    // Narkowicz's fit (x(ax+b))/(x(cx+d)+e) with a=2.51, b=0.03, c=2.43,
-    // d=0.59, e=0.14, applied to 0.6·x as HDR-FLIP does.
-    const float x = std::max(0.0f, exposed) * 0.6f;
-    const float y = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f);
-    return std::clamp(y, 0.0f, 1.0f);
 }
 
 float tone_map_aces(float linear, float ev) { return aces_curve(linear * std::exp2(ev)); }

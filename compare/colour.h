@@ -1,15 +1,23 @@
 #pragma once
 /// Colour conventions of the comparison: linear Rec.709/sRGB primaries, D65
 /// white, relative luminance Y = 0.2126 R + 0.7152 G + 0.0722 B.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
 
+#include "compare/fast_math.h"
+
 namespace shadecheck::compare {
 
-/// IEC 61966-2-1 sRGB: encoded [0,1] -> linear, and back (input clamped to [0,1]).
+/// IEC 61966-2-1 sRGB: encoded [0,1] -> linear, and back (input clamped to
+/// [0,1]). The encode is inline and vectorisable (the display luminance of
+/// every pixel): its power is pow_fast, within 1 ulp (fast_math.h).
 float srgb_to_linear(float v);
-float linear_to_srgb(float v);
+inline float linear_to_srgb(float v) {
+    v = std::clamp(v, 0.0f, 1.0f);
+    return v <= 0.0031308f ? 12.92f * v : 1.055f * pow_fast(v, 1.0f / 2.4f) - 0.055f;
+}
 /// ITU-R BT.709 OETF inverse: encoded -> linear.
 float rec709_to_linear(float v);
 
@@ -24,7 +32,13 @@ inline float luminance(float r, float g, float b) {
 /// display light. Fixed, not per-image: the same value always maps the same.
 float tone_map_aces(float linear, float ev);
 /// The same curve for a value already multiplied by 2^ev.
-float aces_curve(float exposed);
+inline float aces_curve(float exposed) {
+    // Narkowicz's fit (x(ax+b))/(x(cx+d)+e) with a=2.51, b=0.03, c=2.43,
+    // d=0.59, e=0.14, applied to 0.6·x as HDR-FLIP does.
+    const float x = std::max(0.0f, exposed) * 0.6f;
+    const float y = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f);
+    return std::clamp(y, 0.0f, 1.0f);
+}
 
 using Rgb8 = std::array<std::uint8_t, 3>;
 

@@ -15,6 +15,7 @@
 #include "compare/colour.h"
 #include "compare/error.h"
 #include "compare/ssim.h"
+#include "compare/vector_clones.h"
 
 namespace shadecheck::compare {
 
@@ -72,6 +73,20 @@ std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptio
     return masks;
 }
 
+/// Linear values to display light in place: LDR clamped to [0,1], HDR through
+/// the fixed tone map (colour.h); NaN and Inf become 0.
+SHADECHECK_VECTOR_CLONES void to_display(float* v, int n, bool ldr, float scale) {
+    for (int i = 0; i < n; ++i) {
+        const float x = std::isfinite(v[i]) ? v[i] : 0.0f;
+        v[i] = ldr ? std::clamp(x, 0.0f, 1.0f) : aces_curve(x * scale);
+    }
+}
+
+/// sRGB-encoded luminance of display light.
+SHADECHECK_VECTOR_CLONES void luma_row(const float* r, const float* g, const float* b, int n, float* out) {
+    for (int i = 0; i < n; ++i) out[i] = linear_to_srgb(luminance(r[i], g[i], b[i]));
+}
+
 /// How an input becomes linear display light in [0,1] for FLIP and SSIM: LDR
 /// files as decoded, HDR through the fixed tone map (colour.h).
 struct DisplayTransform {
@@ -91,32 +106,28 @@ struct DisplayTransform {
         for (int& c : ch)
             if (c < 0) c = grey;
     }
-    float value(std::size_t p, int k) const {
-        float v = img.pixels[p * img.channels.size() + std::size_t(ch[k])];
-        if (!std::isfinite(v)) v = 0.0f;
-        return ldr ? std::clamp(v, 0.0f, 1.0f) : aces_curve(v * scale);
-    }
     /// Rows [y0 − halo, y1 + halo), edge rows repeated: FLIP's strips, made
-    /// on demand so that no whole display image is ever held.
-    RgbPlanes rows(int y0, int y1, int halo) const {
+    /// on demand so that no whole display image is ever held. With `luma`,
+    /// also writes the sRGB-encoded luminance of rows [y0, y1) into it (the
+    /// plane SSIM and the shift estimate use), so that each display value is
+    /// computed once.
+    RgbPlanes rows(int y0, int y1, int halo, Plane* luma = nullptr) const {
         const int w = img.width, h = y1 - y0 + 2 * halo;
+        const std::size_t nc = img.channels.size();
         RgbPlanes out{Plane(w, h), Plane(w, h), Plane(w, h)};
         for (int y = 0; y < h; ++y) {
             const std::size_t src = std::size_t(std::clamp(y0 - halo + y, 0, img.height - 1)) * std::size_t(w);
             const std::size_t dst = std::size_t(y) * std::size_t(w);
-            for (int x = 0; x < w; ++x)
-                for (int k = 0; k < 3; ++k) out[std::size_t(k)].v[dst + std::size_t(x)] = value(src + std::size_t(x), k);
+            for (int k = 0; k < 3; ++k) {
+                float* row = &out[std::size_t(k)].v[dst];
+                for (int x = 0; x < w; ++x) row[x] = img.pixels[(src + std::size_t(x)) * nc + std::size_t(ch[k])];
+                to_display(row, w, ldr, scale);
+            }
+            if (luma && y >= halo && y < h - halo)
+                luma_row(&out[0].v[dst], &out[1].v[dst], &out[2].v[dst], w,
+                         &luma->v[std::size_t(y0 + y - halo) * std::size_t(w)]);
         }
         return out;
-    }
-    /// sRGB-encoded luminance of the display light: the plane SSIM and the
-    /// shift estimate use.
-    Plane luma() const {
-        Plane y(img.width, img.height);
-        tbb::parallel_for(std::size_t(0), y.v.size(), [&](std::size_t i) {
-            y.v[i] = linear_to_srgb(luminance(value(i, 0), value(i, 1), value(i, 2)));
-        });
-        return y;
     }
 };
 
@@ -247,12 +258,17 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
                                      "fit, FLIP's 0.6 pre-exposure), clamped to [0,1]",
                                      o.flip_exposure, o.flip_exposure);
     const DisplayTransform da(a, ldr, float(o.flip_exposure)), db(b, ldr, float(o.flip_exposure));
-    const Plane la = da.luma(), lb = db.luma();
+    // The display luminance of A and B: written by the strips FLIP asks for
+    // (each row once), or by strips of its own when FLIP is off.
+    Plane la(a.width, a.height), lb(a.width, a.height);
+    if (o.flip)
+        r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo, &la); },
+                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo, &lb); }, a.width,
+                          a.height, o.ppd);
+    else
+        for_each_strip(a.height, 128, [&](int y0, int y1) { da.rows(y0, y1, 0, &la), db.rows(y0, y1, 0, &lb); });
     Plane ssim;
     if (o.ssim) ssim = ssim_map(la, lb, 1.0);
-    if (o.flip)
-        r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo); },
-                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo); }, a.width, a.height, o.ppd);
     if (o.shift) r.shift = phase_correlation_shift(la, lb);
     error_maps(a, b, r);
     r.gain = least_squares_gain(a, b, r.region);

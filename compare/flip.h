@@ -38,7 +38,9 @@ Plane flip_map(const RgbPlanes& reference, const RgbPlanes& test,
 using RgbRows = std::function<RgbPlanes(int y0, int y1, int halo)>;
 
 /// The same map with the images supplied strip by strip, so that a caller
-/// deriving display RGB from another image never holds it whole.
+/// deriving display RGB from another image never holds it whole. Each is
+/// called once per strip (strips may run in parallel); the strips' rows
+/// [y0, y1) cover [0, height), each row once.
 Plane flip_map(const RgbRows& reference, const RgbRows& test, int width, int height,
                double ppd = FlipConstants::default_ppd);
 
