@@ -266,7 +266,10 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
                           [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo, &lb); }, a.width,
                           a.height, o.ppd);
     else
-        for_each_strip(a.height, 128, [&](int y0, int y1) { da.rows(y0, y1, 0, &la), db.rows(y0, y1, 0, &lb); });
+        for_each_strip(a.height, 128, [&](int y0, int y1) {
+            da.rows(y0, y1, 0, &la);
+            db.rows(y0, y1, 0, &lb);
+        });
     Plane ssim;
     if (o.ssim) ssim = ssim_map(la, lb, 1.0);
     if (o.shift) r.shift = phase_correlation_shift(la, lb);

@@ -61,3 +61,16 @@ TEST_CASE("shift: identical images show no shift and no finding") {
     CHECK(r.shift.dy == Approx(0.0).margin(0.01));
     CHECK(r.findings.empty());
 }
+
+TEST_CASE("shift and SSIM read the same display luminance with FLIP off (its strips write it otherwise)") {
+    const cmp::Image a = textured(128, 96), b = textured(128, 96, 0.5, 0.25);
+    cmp::CompareOptions no_flip;
+    no_flip.flip = false;
+    const cmp::CompareResult with = cmp::compare_images(a, b), without = cmp::compare_images(a, b, no_flip);
+    CHECK_FALSE(without.masks.front().flip_mean.has_value());
+    // The same planes: equal up to the order of the parallel sums of the SSIM mean.
+    CHECK(without.shift.dx == Approx(with.shift.dx).epsilon(1e-12));
+    CHECK(without.shift.dy == Approx(with.shift.dy).epsilon(1e-12));
+    CHECK(*without.masks.front().ssim == Approx(*with.masks.front().ssim).epsilon(1e-12));
+    CHECK(with.shift.dx == Approx(0.5).margin(0.1));
+}
