@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -69,6 +70,7 @@ int main() {
         const double c1 = cpu();
         r = cmp::compare_images(a, b);
         const double t2 = now();
+        fmt::print("  run {}: compare {:.3f} s wall, {:.3f} s CPU\n", run, t2 - t1, cpu() - c1);
         best_cpu = std::min(best_cpu, cpu() - c1);
         best_load = std::min(best_load, t1 - t0);
         best_compare = std::min(best_compare, t2 - t1);
@@ -78,7 +80,10 @@ int main() {
     fmt::print("  load both (OIIO, decode, SHA-256): {:.3f} s\n", best_load);
     fmt::print("  compare, every metric over {} masks (stats, SSIM, FLIP, gain, shift): {:.3f} s  (target < 1 s)\n",
                r.masks.size(), best_compare);
-    fmt::print("  compare CPU time (all threads): {:.3f} s; machine load average at exit: see uptime\n", best_cpu);
+    double load[3] = {-1, -1, -1};
+    ::getloadavg(load, 3);
+    fmt::print("  compare CPU time (all threads): {:.3f} s; load average at exit {:.2f} {:.2f} {:.2f} (1, 5, 15 min)\n",
+               best_cpu, load[0], load[1], load[2]);
     fmt::print("  check: gain {:.4f} (expect 1.02), shift dx {:+.3f} px (expect +0.3), FLIP mean {:.4f}\n",
                r.gain.gain, r.shift.dx, r.masks.front().flip_mean.value_or(-1));
     return 0;
