@@ -71,6 +71,8 @@ Requests distinct_requests(const std::vector<MetricOptions>& options) {
     return out;
 }
 
+constexpr std::size_t kBlock = 4096;  // pixels whose differences are held at once
+
 enum Flag : std::uint8_t { nonfinite_a = 1, nonfinite_b = 2, nan_a = 4, nan_b = 8 };
 
 /// The differences of a block of pixels, computed once for every mask that
@@ -164,15 +166,19 @@ std::vector<PixelMetrics> pixel_metrics(const Image& a, const Image& b,
     const Requests requests = distinct_requests(options);
     const std::size_t nq = requests.distinct.size();
     const std::vector<Acc> accs = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, a.pixel_count(), 4096), zero,
+        tbb::blocked_range<std::size_t>(0, a.pixel_count(), kBlock), zero,
         [&](const tbb::blocked_range<std::size_t>& r, std::vector<Acc> part) {
+            // TBB's ranges can be far larger than the grain: blocks of at most
+            // kBlock pixels keep the differences in cache.
             BlockDifferences px;
-            for (std::size_t g = 0; g < nm; ++g) {
-                if (group[g] != g) continue;
-                px.compute(a, b, r.begin(), r.end(), options[g].relative_floor, requests.distinct);
-                for (std::size_t m = g; m < nm; ++m)
-                    if (group[m] == g)
-                        accumulate(part[m], px, a, b, r.begin(), r.end(), *masks[m], requests.of_mask[m], nq);
+            for (std::size_t p0 = r.begin(); p0 < r.end(); p0 += kBlock) {
+                const std::size_t p1 = std::min(r.end(), p0 + kBlock);
+                for (std::size_t g = 0; g < nm; ++g) {
+                    if (group[g] != g) continue;
+                    px.compute(a, b, p0, p1, options[g].relative_floor, requests.distinct);
+                    for (std::size_t m = g; m < nm; ++m)
+                        if (group[m] == g) accumulate(part[m], px, a, b, p0, p1, *masks[m], requests.of_mask[m], nq);
+                }
             }
             return part;
         },
