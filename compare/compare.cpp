@@ -5,6 +5,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <chrono>
@@ -205,6 +206,35 @@ std::string direction(double d, const char* positive, const char* negative) {
     return fmt::format("{:.2f} px {}", std::abs(d), d >= 0 ? positive : negative);
 }
 
+/// Whether every value is equal, as std::minmax_element finds it (its max not
+/// above its min), and the value (its min). Without NaN that is "every value
+/// == the first", checked in parallel; with NaN, minmax_element's own
+/// order-dependent answer.
+bool is_uniform(const std::vector<float>& v, float& value) {
+    if (v.empty()) return false;
+    struct Scan {
+        bool nan = false, equal = true;
+    };
+    const float first = v.front();
+    const Scan scan = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, v.size(), std::size_t(1) << 16), Scan{},
+        [&](const tbb::blocked_range<std::size_t>& r, Scan s) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                s.nan |= std::isnan(v[i]);
+                s.equal &= v[i] == first;
+            }
+            return s;
+        },
+        [](Scan x, const Scan& y) { return Scan{x.nan || y.nan, x.equal && y.equal}; });
+    if (scan.nan) {
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        value = *lo;
+        return !(*hi > *lo);
+    }
+    value = first;
+    return scan.equal;
+}
+
 void add_findings(const Image& a, const Image& b, CompareResult& r) {
     const MaskResult& all = r.masks.front();
     const double rmse = all.metrics.rmse;
@@ -231,10 +261,10 @@ void add_findings(const Image& a, const Image& b, CompareResult& r) {
             "light, check that neither was rendered with a display transform baked in",
             a.info.path, a.info.transfer, b.info.path, b.info.transfer));
     for (const auto* img : {&a, &b}) {
-        auto [lo, hi] = std::minmax_element(img->pixels.begin(), img->pixels.end());
-        if (lo != img->pixels.end() && !(*hi > *lo))  // every value equal
+        float value = 0.0f;
+        if (is_uniform(img->pixels, value))
             r.warnings.push_back(fmt::format("{} is uniform (every value {:g}): an empty render?",
-                                             img == &a ? "A" : "B", *lo));
+                                             img == &a ? "A" : "B", value));
     }
 }
 

@@ -1,5 +1,8 @@
-// Global gain and sub-pixel shift: recovered and reported as findings.
+// Global gain, sub-pixel shift and the uniform-image warning: recovered and reported.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <limits>
 
 #include "compare/compare.h"
 #include "compare_test_images.h"
@@ -73,4 +76,39 @@ TEST_CASE("shift and SSIM read the same display luminance with FLIP off (its str
     CHECK(without.shift.dy == Approx(with.shift.dy).epsilon(1e-12));
     CHECK(*without.masks.front().ssim == Approx(*with.masks.front().ssim).epsilon(1e-12));
     CHECK(with.shift.dx == Approx(0.5).margin(0.1));
+}
+
+namespace {
+
+bool has_warning(const cmp::CompareResult& r, const std::string& text) {
+    for (const auto& w : r.warnings)
+        if (w.find(text) != std::string::npos) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("uniform: an image whose every value is equal is warned about, with the value") {
+    const cmp::Image flat = constant(40, 30, 0.25f), textured_b = textured(40, 30);
+    const cmp::CompareResult r = cmp::compare_images(flat, textured_b);
+    CHECK(has_warning(r, "A is uniform (every value 0.25)"));
+    CHECK_FALSE(has_warning(r, "B is uniform"));
+    cmp::Image one_off = flat;
+    one_off.pixels.back() = 0.2501f;  // the last value of the last parallel block
+    CHECK_FALSE(has_warning(cmp::compare_images(one_off, textured_b), "is uniform"));
+    cmp::Image signed_zeros = constant(40, 30, 0.0f);
+    for (std::size_t i = 0; i < signed_zeros.pixels.size(); i += 7) signed_zeros.pixels[i] = -0.0f;
+    CHECK(has_warning(cmp::compare_images(signed_zeros, textured_b), "A is uniform"));
+}
+
+TEST_CASE("uniform: with NaN the warning is std::minmax_element's answer, as before") {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (const std::size_t at : {std::size_t(0), std::size_t(1), std::size_t(1000), std::size_t(3599)}) {
+        INFO("NaN at value " << at);
+        cmp::Image a = constant(40, 30, 0.5f);
+        a.pixels[at] = nan;
+        const auto [lo, hi] = std::minmax_element(a.pixels.begin(), a.pixels.end());
+        const bool expected = !(*hi > *lo);
+        CHECK(has_warning(cmp::compare_images(a, textured(40, 30)), "A is uniform") == expected);
+    }
 }
