@@ -70,3 +70,20 @@ TEST_CASE("fast math: pow_fast keeps std::pow's special values 0^y = 0, x^0 = 1,
     CHECK(cmp::pow_fast(2.0f, 1.0f) == 2.0f);
     CHECK(cmp::pow_fast(8.0f, 1.0f / 3.0f) == Approx(2.0).epsilon(1e-7));
 }
+
+TEST_CASE("fast math: log2_fast within 2e-9 and exp2_fast within 1e-11 relative, as stated") {
+    const unsigned seed = 8;
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> mantissa(1.0, 2.0), z(-1000.0, 1000.0);
+    std::uniform_int_distribution<int> octave(-140, 140);
+    double log_worst = 0.0, exp_worst = 0.0;
+    for (int i = 0; i < 1'000'000; ++i) {
+        const double x = std::ldexp(mantissa(rng), octave(rng)), zi = z(rng);
+        log_worst = std::max(log_worst, std::abs(cmp::log2_fast(x) - std::log2(x)));
+        exp_worst = std::max(exp_worst, std::abs(cmp::exp2_fast(zi) / std::exp2(zi) - 1.0));
+    }
+    INFO("log2 " << log_worst << ", exp2 " << exp_worst);
+    CHECK(log_worst < 2e-9);
+    CHECK(exp_worst < 1e-11);
+}
