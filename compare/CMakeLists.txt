@@ -28,3 +28,13 @@ target_link_libraries(shadecheck_compare
   PUBLIC TBB::tbb
   PRIVATE OpenImageIO::OpenImageIO Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
           OpenSSL::Crypto shadecheck::warnings shadecheck::sanitizers)
+# The per-pixel loops (FLIP's colour math, the filters) vectorise only when
+# GCC may inline sqrt and evaluate both sides of a select. Neither flag
+# changes a value: nothing here reads errno after a math call or tests the
+# floating-point exception flags.
+target_compile_options(shadecheck_compare PRIVATE -fno-math-errno -fno-trapping-math)
+# No FMA contraction: the AVX2 clones (vector_clones.h) then compute the same
+# values as the baseline build, so results do not depend on the machine; and
+# FLIP's L_ref − L_test is not contracted as fma(116, fy_ref, −(116·fy_test − 16)),
+# which rounds one side only (identical images must differ by exactly 0).
+target_compile_options(shadecheck_compare PRIVATE -ffp-contract=off)

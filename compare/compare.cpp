@@ -2,16 +2,21 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <tuple>
 
 #include "compare/colour.h"
 #include "compare/error.h"
 #include "compare/ssim.h"
+#include "compare/vector_clones.h"
 
 namespace shadecheck::compare {
 
@@ -33,18 +38,17 @@ void require_size(std::size_t n, const CompareResult& r, const char* what) {
 /// "all", then interior/silhouette/background (and lit/shadowed) when object ids exist.
 std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptions& o, CompareResult& r) {
     const std::size_t n = a.pixel_count();
-    std::vector<std::uint8_t> base(n, 1);
-    if (o.user_mask) {
-        require_size(o.user_mask->size(), r, "--mask");
-        base = *o.user_mask;
-    }
+    if (o.user_mask) require_size(o.user_mask->size(), r, "--mask");
     const std::vector<float>* ids = nullptr;
     const std::vector<float>* shadow = a.shadow ? &*a.shadow : b.shadow ? &*b.shadow : nullptr;
     if (o.object_id) ids = &*o.object_id, r.mask_source = o.object_id_source;
     else if (a.object_id) ids = &*a.object_id, r.mask_source = "objectId channel of A";
     else if (b.object_id) ids = &*b.object_id, r.mask_source = "objectId channel of B";
     else r.mask_source = "no object ids (no objectId channel in A or B, no --object-id)";
-    std::vector<Mask> masks{{"all", o.user_mask ? "pixels in --mask" : "every pixel", base}};
+    // Masks are moved, never copied: each copy of a 2048² mask is 4 MB of fresh pages.
+    std::vector<Mask> masks;
+    masks.push_back({"all", o.user_mask ? "pixels in --mask" : "every pixel",
+                     o.user_mask ? *o.user_mask : std::vector<std::uint8_t>(n, 1)});
     if (!ids) {
         if (o.ignore_edges > 0)
             throw Error(ErrorKind::io, "--ignore-edges needs object ids: " + r.mask_source);
@@ -54,20 +58,34 @@ std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptio
     std::vector<Mask> regions = masks_from_object_id(*ids, a.width, a.height);
     if (shadow) {
         std::vector<Mask> s = masks_from_shadow(*shadow, regions[0]);
-        regions.insert(regions.end(), s.begin(), s.end());
+        regions.insert(regions.end(), std::make_move_iterator(s.begin()), std::make_move_iterator(s.end()));
     }
     const auto near = o.ignore_edges > 0 ? dilate(regions[1].in, a.width, a.height, o.ignore_edges)
                                           : std::vector<std::uint8_t>{};
     for (auto& m : regions) {
-        if (o.user_mask) m.in = intersect(m.in, base);
+        if (o.user_mask) m.in = intersect(m.in, *o.user_mask);
         if (o.ignore_edges > 0 && m.name != "silhouette") m.in = subtract(m.in, near);
     }
     if (o.ignore_edges > 0) {
         masks[0].in = subtract(masks[0].in, near);
         masks[0].description += fmt::format(", less pixels within {} px of a silhouette", o.ignore_edges);
     }
-    masks.insert(masks.end(), regions.begin(), regions.end());
+    masks.insert(masks.end(), std::make_move_iterator(regions.begin()), std::make_move_iterator(regions.end()));
     return masks;
+}
+
+/// Linear values to display light in place: LDR clamped to [0,1], HDR through
+/// the fixed tone map (colour.h); NaN and Inf become 0.
+SHADECHECK_VECTOR_CLONES void to_display(float* v, int n, bool ldr, float scale) {
+    for (int i = 0; i < n; ++i) {
+        const float x = std::isfinite(v[i]) ? v[i] : 0.0f;
+        v[i] = ldr ? std::clamp(x, 0.0f, 1.0f) : aces_curve(x * scale);
+    }
+}
+
+/// sRGB-encoded luminance of display light.
+SHADECHECK_VECTOR_CLONES void luma_row(const float* r, const float* g, const float* b, int n, float* out) {
+    for (int i = 0; i < n; ++i) out[i] = linear_to_srgb(luminance(r[i], g[i], b[i]));
 }
 
 /// How an input becomes linear display light in [0,1] for FLIP and SSIM: LDR
@@ -89,32 +107,28 @@ struct DisplayTransform {
         for (int& c : ch)
             if (c < 0) c = grey;
     }
-    float value(std::size_t p, int k) const {
-        float v = img.pixels[p * img.channels.size() + std::size_t(ch[k])];
-        if (!std::isfinite(v)) v = 0.0f;
-        return ldr ? std::clamp(v, 0.0f, 1.0f) : aces_curve(v * scale);
-    }
     /// Rows [y0 − halo, y1 + halo), edge rows repeated: FLIP's strips, made
-    /// on demand so that no whole display image is ever held.
-    RgbPlanes rows(int y0, int y1, int halo) const {
+    /// on demand so that no whole display image is ever held. With `luma`,
+    /// also writes the sRGB-encoded luminance of rows [y0, y1) into it (the
+    /// plane SSIM and the shift estimate use), so that each display value is
+    /// computed once.
+    RgbPlanes rows(int y0, int y1, int halo, Plane* luma = nullptr) const {
         const int w = img.width, h = y1 - y0 + 2 * halo;
+        const std::size_t nc = img.channels.size();
         RgbPlanes out{Plane(w, h), Plane(w, h), Plane(w, h)};
         for (int y = 0; y < h; ++y) {
             const std::size_t src = std::size_t(std::clamp(y0 - halo + y, 0, img.height - 1)) * std::size_t(w);
             const std::size_t dst = std::size_t(y) * std::size_t(w);
-            for (int x = 0; x < w; ++x)
-                for (int k = 0; k < 3; ++k) out[std::size_t(k)].v[dst + std::size_t(x)] = value(src + std::size_t(x), k);
+            for (int k = 0; k < 3; ++k) {
+                float* row = &out[std::size_t(k)].v[dst];
+                for (int x = 0; x < w; ++x) row[x] = img.pixels[(src + std::size_t(x)) * nc + std::size_t(ch[k])];
+                to_display(row, w, ldr, scale);
+            }
+            if (luma && y >= halo && y < h - halo)
+                luma_row(&out[0].v[dst], &out[1].v[dst], &out[2].v[dst], w,
+                         &luma->v[std::size_t(y0 + y - halo) * std::size_t(w)]);
         }
         return out;
-    }
-    /// sRGB-encoded luminance of the display light: the plane SSIM and the
-    /// shift estimate use.
-    Plane luma() const {
-        Plane y(img.width, img.height);
-        tbb::parallel_for(std::size_t(0), y.v.size(), [&](std::size_t i) {
-            y.v[i] = linear_to_srgb(luminance(value(i, 0), value(i, 1), value(i, 2)));
-        });
-        return y;
     }
 };
 
@@ -137,32 +151,88 @@ void error_maps(const Image& a, const Image& b, CompareResult& r) {
     });
 }
 
-/// Mean and max of a map over a mask; with `p95`, the 95th percentile from a
-/// 10000-bin histogram of [0,1] (maps in [0,1] only: resolution 1e-4).
-void map_stats(const Plane& map, const Mask& mask, std::optional<double>& mean,
-               std::optional<double>* max = nullptr, std::optional<double>* p95 = nullptr) {
-    constexpr int kBins = 10000;
-    std::vector<std::size_t> histogram(p95 ? kBins + 1 : 0);
+/// Mean, max and (with a histogram) 95th percentile of a map over one mask.
+struct MapStats {
     double sum = 0, top = -std::numeric_limits<double>::infinity();
     std::size_t n = 0;
-    for (std::size_t i = 0; i < map.v.size(); ++i) {
-        const float v = map.v[i];
-        if (!mask.in[i] || !std::isfinite(v)) continue;
-        sum += v, top = std::max(top, double(v)), ++n;
-        if (p95) ++histogram[std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins)];
-    }
-    if (n == 0) return;
-    mean = sum / double(n);
-    if (max) *max = top;
+    std::vector<std::size_t> histogram;
+};
+
+/// The stats of a map over every mask in one parallel pass; with `p95`, the
+/// 95th percentile from a 10000-bin histogram of [0,1] (maps in [0,1] only:
+/// resolution 1e-4).
+constexpr int kBins = 10000;
+std::vector<MapStats> map_stats(const Plane& map, const std::vector<Mask>& masks, bool p95) {
+    std::vector<MapStats> zero(masks.size());
+    for (auto& z : zero) z.histogram.assign(p95 ? kBins + 1 : 0, 0);
+    tbb::enumerable_thread_specific<std::vector<MapStats>> parts(zero);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, map.v.size(), std::size_t(1) << 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<MapStats>& part = parts.local();
+        for (std::size_t m = 0; m < masks.size(); ++m) {
+            MapStats& s = part[m];
+            const std::vector<std::uint8_t>& in = masks[m].in;
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                const float v = map.v[i];
+                if (!in[i] || !std::isfinite(v)) continue;
+                s.sum += v, s.top = std::max(s.top, double(v)), ++s.n;
+                if (p95) ++s.histogram[std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins)];
+            }
+        }
+    });
+    std::vector<MapStats> out = zero;
+    for (const auto& part : parts)
+        for (std::size_t m = 0; m < masks.size(); ++m) {
+            out[m].sum += part[m].sum, out[m].top = std::max(out[m].top, part[m].top), out[m].n += part[m].n;
+            for (std::size_t b = 0; b < out[m].histogram.size(); ++b) out[m].histogram[b] += part[m].histogram[b];
+        }
+    return out;
+}
+
+void set_stats(const MapStats& s, std::optional<double>& mean, std::optional<double>* max = nullptr,
+               std::optional<double>* p95 = nullptr) {
+    if (s.n == 0) return;
+    mean = s.sum / double(s.n);
+    if (max) *max = s.top;
     if (p95) {
         std::size_t seen = 0, bin = 0;
-        while (bin < histogram.size() && double(seen + histogram[bin]) < 0.95 * double(n)) seen += histogram[bin++];
-        *p95 = std::min(top, (double(bin) + 1.0) / kBins);
+        while (bin < s.histogram.size() && double(seen + s.histogram[bin]) < 0.95 * double(s.n))
+            seen += s.histogram[bin++];
+        *p95 = std::min(s.top, (double(bin) + 1.0) / kBins);
     }
 }
 
 std::string direction(double d, const char* positive, const char* negative) {
     return fmt::format("{:.2f} px {}", std::abs(d), d >= 0 ? positive : negative);
+}
+
+/// Whether every value is equal, as std::minmax_element finds it (its max not
+/// above its min), and the value (its min). Without NaN that is "every value
+/// == the first", checked in parallel; with NaN, minmax_element's own
+/// order-dependent answer.
+bool is_uniform(const std::vector<float>& v, float& value) {
+    if (v.empty()) return false;
+    struct Scan {
+        bool nan = false, equal = true;
+    };
+    const float first = v.front();
+    const Scan scan = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, v.size(), std::size_t(1) << 16), Scan{},
+        [&](const tbb::blocked_range<std::size_t>& r, Scan s) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                s.nan |= std::isnan(v[i]);
+                s.equal &= v[i] == first;
+            }
+            return s;
+        },
+        [](Scan x, const Scan& y) { return Scan{x.nan || y.nan, x.equal && y.equal}; });
+    if (scan.nan) {
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        value = *lo;
+        return !(*hi > *lo);
+    }
+    value = first;
+    return scan.equal;
 }
 
 void add_findings(const Image& a, const Image& b, CompareResult& r) {
@@ -191,10 +261,10 @@ void add_findings(const Image& a, const Image& b, CompareResult& r) {
             "light, check that neither was rendered with a display transform baked in",
             a.info.path, a.info.transfer, b.info.path, b.info.transfer));
     for (const auto* img : {&a, &b}) {
-        auto [lo, hi] = std::minmax_element(img->pixels.begin(), img->pixels.end());
-        if (lo != img->pixels.end() && !(*hi > *lo))  // every value equal
+        float value = 0.0f;
+        if (is_uniform(img->pixels, value))
             r.warnings.push_back(fmt::format("{} is uniform (every value {:g}): an empty render?",
-                                             img == &a ? "A" : "B", *lo));
+                                             img == &a ? "A" : "B", value));
     }
 }
 
@@ -218,12 +288,20 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
                                      "fit, FLIP's 0.6 pre-exposure), clamped to [0,1]",
                                      o.flip_exposure, o.flip_exposure);
     const DisplayTransform da(a, ldr, float(o.flip_exposure)), db(b, ldr, float(o.flip_exposure));
-    const Plane la = da.luma(), lb = db.luma();
+    // The display luminance of A and B: written by the strips FLIP asks for
+    // (each row once), or by strips of its own when FLIP is off.
+    Plane la(a.width, a.height), lb(a.width, a.height);
+    if (o.flip)
+        r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo, &la); },
+                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo, &lb); }, a.width,
+                          a.height, o.ppd);
+    else
+        for_each_strip(a.height, 128, [&](int y0, int y1) {
+            da.rows(y0, y1, 0, &la);
+            db.rows(y0, y1, 0, &lb);
+        });
     Plane ssim;
     if (o.ssim) ssim = ssim_map(la, lb, 1.0);
-    if (o.flip)
-        r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo); },
-                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo); }, a.width, a.height, o.ppd);
     if (o.shift) r.shift = phase_correlation_shift(la, lb);
     error_maps(a, b, r);
     r.gain = least_squares_gain(a, b, r.region);
@@ -238,11 +316,13 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
         metric_options.push_back(std::move(mo));
     }
     std::vector<PixelMetrics> metrics = pixel_metrics(a, b, in, metric_options);
+    const std::vector<MapStats> ssim_stats = o.ssim ? map_stats(ssim, r.mask_images, false) : std::vector<MapStats>{};
+    const std::vector<MapStats> flip_stats = o.flip ? map_stats(r.flip, r.mask_images, true) : std::vector<MapStats>{};
     for (std::size_t i = 0; i < r.mask_images.size(); ++i) {
         const Mask& mask = r.mask_images[i];
         MaskResult m{mask.name, mask.description, std::move(metrics[i]), {}, {}, {}, {}};
-        if (o.ssim) map_stats(ssim, mask, m.ssim);
-        if (o.flip) map_stats(r.flip, mask, m.flip_mean, &m.flip_max, &m.flip_p95);
+        if (o.ssim) set_stats(ssim_stats[i], m.ssim);
+        if (o.flip) set_stats(flip_stats[i], m.flip_mean, &m.flip_max, &m.flip_p95);
         r.masks.push_back(std::move(m));
     }
     add_findings(a, b, r);
