@@ -35,8 +35,13 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# The last line counts the skipped tests (each says why above; a test skips
+# only with SHADECHECK_ALLOW_SKIP=1, otherwise a missing renderer fails it).
 test: build
-	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+	@cd $(BUILD_DIR) && status=0; \
+	  ctest --output-on-failure -j $(JOBS) --output-junit ctest-junit.xml || status=$$?; \
+	  skipped=$$(grep -o 'skipped="[0-9]*"' ctest-junit.xml 2>/dev/null | head -n 1 | tr -dc 0-9); \
+	  echo "shadecheck: $${skipped:-unknown} tests skipped"; exit $$status
 
 # Only the shadecheck command is needed (not the tests or benchmarks). Exit 2
 # (a comparison failed) fails make; report/index.html says where and why.
