@@ -53,6 +53,9 @@ void write_reports(const CompareArgs& a, const cmp::CompareResult& r, const cmp:
     if (!a.maps.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(a.maps, ec);
+        if (ec)
+            throw cmp::Error(cmp::ErrorKind::io, fmt::format("{}: cannot create the --maps folder: {}",
+                                                             a.maps, ec.message()));
         cmp::write_error_maps(r, a.maps, scale);
     }
     if (!a.junit.empty()) cmp::write_junit(a.junit, "shadecheck.compare", {cmp::junit_case(r, "compare", a.name)});

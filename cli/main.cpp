@@ -2,6 +2,7 @@
 // POV-Ray and Blender. Parse, dispatch, map errors to exit codes.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -32,6 +33,12 @@ int main(int argc, char** argv) {
             if (sub->parsed()) return run();
     } catch (const shadecheck::Error& e) {
         std::cerr << "shadecheck: error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::filesystem::filesystem_error& e) {
+        // A folder or file the system refused (permissions, a full disk, a
+        // path through a file): bad I/O, not a bug.
+        std::cerr << "shadecheck: error: " << e.path1().string() << ": " << e.code().message()
+                  << "\n";
         return 1;
     } catch (const std::exception& e) {
         std::cerr << "shadecheck: internal error: " << e.what() << "\n";

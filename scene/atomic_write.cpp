@@ -45,4 +45,12 @@ void write_text_atomically(const std::filesystem::path& target, std::string_view
     });
 }
 
+void create_output_folder(const std::filesystem::path& dir, std::string_view what) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec)
+        throw Error(dir.string() + ": cannot create the " + std::string(what) +
+                    " folder: " + ec.message());
+}
+
 }  // namespace shadecheck

@@ -18,4 +18,8 @@ void write_atomically(const std::filesystem::path& target,
 /// full, not writable) is a shadecheck::Error naming the file.
 void write_text_atomically(const std::filesystem::path& target, std::string_view text);
 
+/// Creates folder `dir` (and its parents) for output; a failure is a
+/// shadecheck::Error "DIR: cannot create the WHAT folder: WHY".
+void create_output_folder(const std::filesystem::path& dir, std::string_view what);
+
 }  // namespace shadecheck

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "scene/atomic_write.h"
 #include "scene/error.h"
 #include "validate/context.h"
 
@@ -63,7 +64,7 @@ Json merge_results(const std::vector<fs::path>& dirs, const fs::path& out, const
     if (dirs.empty()) throw Error("merge: expected at least one shard folder");
     std::vector<Json> docs;
     for (const fs::path& d : dirs) docs.push_back(read_results(d));
-    fs::create_directories(out);
+    create_output_folder(out, "output");
     std::vector<Json> items;
     std::set<std::size_t> seen;
     double seconds = 0;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <thread>
 
+#include "scene/atomic_write.h"
 #include "scene/error.h"
 #include "validate/context.h"
 
@@ -123,7 +124,7 @@ Json run_validate(const ValidateOptions& o) {
     for (const std::string& r : o.renderers)
         if (r != "native" && r != "povray" && r != "blender")
             throw Error(fmt::format("--renderers: expected native, povray or blender, got '{}'", r));
-    fs::create_directories(o.out);
+    create_output_folder(o.out, "output");
     const fs::path cache_root = o.cache_dir.empty() ? default_cache_dir(o.out) : o.cache_dir;
     Context c(o, ReferenceCache(cache_root, o.use_cache));
     probe_renderers(c, o);

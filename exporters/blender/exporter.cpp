@@ -208,11 +208,7 @@ Export export_scene(const scene::Scene& s, const ExportOptions& options) {
 }
 
 ExportFiles write_export(const Export& e, const std::filesystem::path& dir) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec)
-        throw Error(
-            fmt::format("{}: cannot create the export folder: {}", dir.string(), ec.message()));
+    create_output_folder(dir, "export");
     ExportFiles files{
         dir / (e.name + ".json"), dir / "driver.py", dir / (e.name + ".fidelity.json"), {}};
     write_text_atomically(files.data, e.data_json);

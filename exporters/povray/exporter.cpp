@@ -70,11 +70,7 @@ std::vector<std::string> render_settings(const Export& e, const std::string& out
 }
 
 ExportFiles write_export(const Export& e, const std::filesystem::path& dir) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec)
-        throw Error(
-            fmt::format("{}: cannot create the export folder: {}", dir.string(), ec.message()));
+    create_output_folder(dir, "export");
     ExportFiles files{dir / (e.name + ".pov"), dir / (e.name + ".ini"),
                       dir / (e.name + ".fidelity.json")};
     write_text_atomically(files.pov, e.pov);

@@ -101,6 +101,24 @@ TEST_CASE("cli: a missing scene file and an unwritable output folder are one-lin
     CHECK(!fs::exists(out));
 }
 
+TEST_CASE("cli: an output folder that cannot be created is a one-line error (exit 1), for every command") {
+    // A path through a regular file: no user, root included, can create it.
+    const fs::path file = scratch() / "a-file";
+    std::ofstream(file) << "x";
+    const std::string bad = (file / "out").string();
+    const std::string scene = "'" + scene_path("ambient-only.json") + "'";
+    for (const std::string& args :
+         {"validate " + scene + " --renderers native --no-cache --out '" + bad + "'",
+          "export povray " + scene + " -o '" + bad + "'", "export blender " + scene + " -o '" + bad + "'"}) {
+        INFO(args);
+        const Result r = run(args);
+        CHECK(r.exit_code == 1);
+        CHECK_THAT(r.err, Catch::Contains(bad + ": cannot create the"));
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
+    CHECK(!fs::exists(file / "out"));
+}
+
 TEST_CASE("cli: an unknown option value is refused before any work") {
     const Result r = run("render '" + scene_path("ambient-only.json") + "' -o x.exr --shading glossy");
     CHECK(r.exit_code != 0);
