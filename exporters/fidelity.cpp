@@ -95,4 +95,15 @@ FidelityTable fidelity_from_json(const std::string& text, const std::string& lab
     }
 }
 
+TermsUsed terms_used(const scene::Scene& s) {
+    TermsUsed t;
+    for (const scene::Material& m : s.materials) {
+        t.ambient |= m.ka > 0 && (s.ambient > 0).any();
+        t.diffuse |= m.kd > 0 && !s.lights.empty();
+        t.phong |= m.ks > 0 && m.highlight == scene::Highlight::phong && !s.lights.empty();
+        t.blinn |= m.ks > 0 && m.highlight == scene::Highlight::blinn && !s.lights.empty();
+    }
+    return t;
+}
+
 }  // namespace shadecheck::exporters

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/scene.h"
+
 namespace shadecheck::exporters {
 
 enum class Fidelity { exact, approximate, unsupported };
@@ -51,6 +53,14 @@ struct FidelityTable {
 /// "entries": [{"feature", "subject", "status", "why", "bound": {"value",
 /// "kind"}}]}`, pretty-printed.
 std::string to_json(const FidelityTable& table, const std::string& scene_name);
+
+/// The reflection terms a scene's materials contribute (so rows for them are
+/// written): ambient where ka > 0 under a non-black ambient light; diffuse and
+/// the highlights only with a light.
+struct TermsUsed {
+    bool ambient = false, diffuse = false, phong = false, blinn = false;
+};
+TermsUsed terms_used(const scene::Scene& s);
 
 /// Reads what to_json wrote. Throws Error naming `label` on malformed input.
 FidelityTable fidelity_from_json(const std::string& text, const std::string& label);

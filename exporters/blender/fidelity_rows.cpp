@@ -37,13 +37,7 @@ void camera_rows(const scene::Scene& s, FidelityTable& t) {
 }
 
 void material_rows(const scene::Scene& s, FidelityTable& t) {
-    bool ambient = false, diffuse = false, phong = false, blinn = false;
-    for (const scene::Material& m : s.materials) {
-        ambient |= m.ka > 0 && (s.ambient > 0).any();
-        diffuse |= m.kd > 0 && !s.lights.empty();
-        phong |= m.ks > 0 && m.highlight == scene::Highlight::phong && !s.lights.empty();
-        blinn |= m.ks > 0 && m.highlight == scene::Highlight::blinn && !s.lights.empty();
-    }
+    const auto [ambient, diffuse, phong, blinn] = terms_used(s);
     if (ambient)
         t.add({"ambient", "", Fidelity::exact,
                "Emission closure Ia*ka*Od gated by Is Camera Ray, sample_as_light off, in the "

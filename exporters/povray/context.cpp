@@ -33,13 +33,7 @@ void camera_entries(Context& c) {
 
 void material_entries(Context& c) {
     const scene::Scene& s = c.scene;
-    bool ambient = false, diffuse = false, phong = false, blinn = false;
-    for (const scene::Material& m : s.materials) {
-        ambient |= m.ka > 0 && (s.ambient > 0).any();
-        diffuse |= m.kd > 0 && !s.lights.empty();
-        phong |= m.ks > 0 && m.highlight == scene::Highlight::phong && !s.lights.empty();
-        blinn |= m.ks > 0 && m.highlight == scene::Highlight::blinn && !s.lights.empty();
-    }
+    const auto [ambient, diffuse, phong, blinn] = terms_used(s);
     if (ambient)
         c.table.add({"ambient", "", Fidelity::exact,
                      "finish ambient ka x global ambient_light Ia x pigment Od", std::nullopt});
