@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
     } catch (const std::filesystem::filesystem_error& e) {
         // A folder or file the system refused (permissions, a full disk, a
         // path through a file): bad I/O, not a bug.
-        std::cerr << "shadecheck: error: " << e.path1().string() << ": " << e.code().message()
+        std::cerr << "shadecheck: error: "
+                  << (e.path1().empty() ? std::string(e.what())
+                                        : e.path1().string() + ": " + e.code().message())
                   << "\n";
         return 1;
     } catch (const std::exception& e) {

@@ -148,7 +148,7 @@ SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst,
         parallel_chunks(std::uint32_t(0), n_tri, kTermGrain, [&](std::uint32_t t) {
             if (!sides(t)) return;
             evaluate_terms(m_world, m_world.material(inst, t), centroid(mesh, t),
-                           seen_side(m_world, mesh, t) * face_normal(mesh, t), &out.front[S * t]);
+                           seen_side(m_world, mesh, t) * inst.face_normals[t], &out.front[S * t]);
         });
     } else if (inst.shading == scene::Shading::gouraud) {
         out.per_corner = !mesh.has_vertex_normals() || !mesh.material_ids.empty();
@@ -162,7 +162,7 @@ SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst,
                 const auto& tri = mesh.triangles[t];
                 const scene::Material& material = m_world.material(inst, t);
                 for (std::size_t c = 0; c < 3; ++c) {
-                    const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]] : face_normal(mesh, t);
+                    const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]] : inst.face_normals[t];
                     const std::size_t k = S * (3 * std::size_t(t) + c);
                     if (side & kFront)
                         evaluate_terms(m_world, material, mesh.positions[tri[c]], N, &out.front[k]);

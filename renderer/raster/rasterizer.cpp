@@ -251,23 +251,13 @@ void draw_sphere(const CameraModel& camera, const SphereInstance& s, const int b
 
 namespace {
 
-/// Rows [row0, row0 + rows) of a W-wide image, cleared: no surface, depth +∞.
-void clear_rows(VisibilityBuffer& vb, int W, int row0, int rows, bool depth_only) {
-    vb.width = W;
-    vb.height = rows;
-    vb.row0 = row0;
-    const std::size_t pixels = std::size_t(W) * std::size_t(rows);
-    if (!depth_only) vb.hits.assign(pixels, SurfaceHit{});
-    vb.depth.assign(pixels, std::numeric_limits<double>::infinity());
-}
-
 /// Streamed (`done` set): each band is drawn into its own buffer, handed to
 /// `done` and dropped; the returned buffer is empty. Otherwise the whole image.
 VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, RasterStats* stats,
                                  bool depth_only, const BlockDone& done) {
     const int W = camera.width(), H = camera.height();
     VisibilityBuffer vb;
-    if (!done) clear_rows(vb, W, 0, H, depth_only);
+    if (!done) vb.clear(W, 0, H, depth_only);
 
     const std::vector<ScreenTriangle> tris = set_up_all(world, camera);
     // Bin triangles by band of rows (counting sort keeps submission order).
@@ -291,7 +281,7 @@ VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, 
     parallel_chunks(0, bands, 1, [&](int b) {
         const int row0 = b * kBandRows, row1 = std::min(H, row0 + kBandRows);
         VisibilityBuffer band;
-        if (done) clear_rows(band, W, row0, row1 - row0, depth_only);
+        if (done) band.clear(W, row0, row1 - row0, depth_only);
         VisibilityBuffer& target = done ? band : vb;
         std::size_t local = 0;
         for (std::uint32_t k = offsets[std::size_t(b)]; k < offsets[std::size_t(b) + 1]; ++k)

@@ -8,6 +8,7 @@
 /// impostors over their screen bounds that write their true depth. Rows are
 /// processed in bands in parallel; no per-pixel allocation.
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "renderer/surface_shader.h"
@@ -22,6 +23,17 @@ struct VisibilityBuffer {
     int row0 = 0;                  ///< image row of the buffer's first row
     std::vector<SurfaceHit> hits;  ///< row-major, top row first (empty when depth only)
     std::vector<double> depth;     ///< view depth of the nearest surface, +∞ where none
+
+    /// Holds rows [row0, row0 + rows) of a `width`-wide image, cleared: no
+    /// surface, depth +∞ (`hits` left empty when `depth_only`).
+    void clear(int width_, int row0_, int rows, bool depth_only = false) {
+        width = width_;
+        height = rows;
+        row0 = row0_;
+        const std::size_t pixels = std::size_t(width) * std::size_t(rows);
+        if (!depth_only) hits.assign(pixels, SurfaceHit{});
+        depth.assign(pixels, std::numeric_limits<double>::infinity());
+    }
 
     /// The element of image pixel (i, j), j in [row0, row0 + height).
     std::size_t index(int i, int j) const {

@@ -30,20 +30,12 @@ void trace_tile(const CameraModel& camera, const Bvh& bvh, int x0, int x1, int y
     }
 }
 
-void clear_rows(raster::VisibilityBuffer& vb, int width, int row0, int rows) {
-    vb.width = width;
-    vb.height = rows;
-    vb.row0 = row0;
-    vb.hits.assign(std::size_t(width) * std::size_t(rows), SurfaceHit{});
-    vb.depth.assign(vb.hits.size(), std::numeric_limits<double>::infinity());
-}
-
 }  // namespace
 
 raster::VisibilityBuffer trace_primary(const World& world, const Bvh& bvh) {
     const CameraModel& camera = world.camera();
     raster::VisibilityBuffer vb;
-    clear_rows(vb, camera.width(), 0, camera.height());
+    vb.clear(camera.width(), 0, camera.height());
     const int tiles_x = (vb.width + kTile - 1) / kTile;
     const int tiles_y = (vb.height + kTile - 1) / kTile;
     parallel_chunks(0, tiles_x * tiles_y, kPixelGrain / (kTile * kTile), [&](int tile) {
@@ -60,7 +52,7 @@ void trace_streamed(const World& world, const Bvh& bvh, const raster::BlockDone&
     parallel_chunks(0, (H + kTile - 1) / kTile, 1, [&](int band) {
         const int y0 = band * kTile, y1 = std::min(y0 + kTile, H);
         raster::VisibilityBuffer vb;
-        clear_rows(vb, W, y0, y1 - y0);
+        vb.clear(W, y0, y1 - y0);
         for (int x0 = 0; x0 < W; x0 += kTile) trace_tile(camera, bvh, x0, std::min(x0 + kTile, W), y0, y1, vb);
         done(vb, 0, W, y0, y1);
     });

@@ -98,6 +98,22 @@ scene::Scene centres_scene(const std::vector<Dot>& dots) {
                                         materials, objects));
 }
 
+/// A plane and a sphere under a point light (inverse square) and a sun, with
+/// ambient and a highlight of kind `highlight`: every term at once.
+scene::Scene busy_scene(const std::string& name, const std::string& highlight) {
+    return test::make_scene(R"({"format": "shadecheck-scene/1", "name": ")" + name + R"(",
+      "image": {"width": 48, "height": 32},
+      "camera": {"type": "perspective", "position": [0, 2, 4], "look_at": [0, 0, 0],
+                 "up": [0, 1, 0], "fov_y_deg": 40},
+      "ambient": [0.1, 0.1, 0.1],
+      "lights": [{"type": "point", "position": [1, 2, 1], "intensity": [2, 2, 2],
+                  "attenuation": {"model": "inverse_square"}},
+                 {"type": "directional", "direction": [-1, -1, 0], "intensity": [0.4, 0.4, 0.4]}],
+      "materials": {"m": {"ka": 0.5, "kd": 0.6, "ks": 0.4, "m": 11, "highlight": ")" + highlight + R"("}},
+      "objects": [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "size": 6, "material": "m"},
+                  {"shape": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "m"}]})");
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -117,17 +133,7 @@ TEST_CASE(
     const std::vector<Dot> dots = {{3, 2, {1, 0, 0}}, {20, 5, {0, 1, 0}}, {11, 13, {0, 0, 1}}};
     scenes.push_back(centres_scene(dots));
     // Determinism: the same multi-light specular scene twice, each built from scratch.
-    const scene::Scene busy = test::make_scene(R"({"format": "shadecheck-scene/1", "name": "busy",
-      "image": {"width": 48, "height": 32},
-      "camera": {"type": "perspective", "position": [0, 2, 4], "look_at": [0, 0, 0],
-                 "up": [0, 1, 0], "fov_y_deg": 40},
-      "ambient": [0.1, 0.1, 0.1],
-      "lights": [{"type": "point", "position": [1, 2, 1], "intensity": [2, 2, 2],
-                  "attenuation": {"model": "inverse_square"}},
-                 {"type": "directional", "direction": [-1, -1, 0], "intensity": [0.4, 0.4, 0.4]}],
-      "materials": {"m": {"ka": 0.5, "kd": 0.6, "ks": 0.4, "m": 11}},
-      "objects": [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "size": 6, "material": "m"},
-                  {"shape": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "m"}]})");
+    const scene::Scene busy = busy_scene("busy", "phong");
     scenes.push_back(busy);
     scenes.push_back(busy);
     // Rendered once for all sections (Catch enters the test case once per section);
@@ -225,17 +231,7 @@ TEST_CASE(
     "blender fact: two Blender processes render a multi-light specular scene to "
     "bit-identical images") {
     test::require_blender();
-    const scene::Scene s = test::make_scene(R"({"format": "shadecheck-scene/1", "name": "busy2",
-      "image": {"width": 48, "height": 32},
-      "camera": {"type": "perspective", "position": [0, 2, 4], "look_at": [0, 0, 0],
-                 "up": [0, 1, 0], "fov_y_deg": 40},
-      "ambient": [0.1, 0.1, 0.1],
-      "lights": [{"type": "point", "position": [1, 2, 1], "intensity": [2, 2, 2],
-                  "attenuation": {"model": "inverse_square"}},
-                 {"type": "directional", "direction": [-1, -1, 0], "intensity": [0.4, 0.4, 0.4]}],
-      "materials": {"m": {"ka": 0.5, "kd": 0.6, "ks": 0.4, "m": 11, "highlight": "blinn"}},
-      "objects": [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "size": 6, "material": "m"},
-                  {"shape": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "m"}]})");
+    const scene::Scene s = busy_scene("busy2", "blinn");
     const auto e = exporters::blender::export_scene(s);
     const auto a = reference::render_blender(e, test::blender_test_options());
     const auto b = reference::render_blender(e, test::blender_test_options());
