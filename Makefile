@@ -4,9 +4,12 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-# Everything shadecheck needs from Debian 12, in one list.
+# Everything shadecheck needs from Debian 12, in one list. openimageio-tools is
+# needed to configure: Debian's OpenImageIO CMake package imports iconvert,
+# idiff, ... as targets and fails when those files are missing (apt-get with
+# --no-install-recommends leaves them out).
 PACKAGES := cmake ninja-build g++ pkg-config \
-  libopenimageio-dev libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
+  libopenimageio-dev openimageio-tools libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
   libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium
 
 .PHONY: all deps configure build test validate bench clean dev-test format
