@@ -25,9 +25,29 @@ bool any_shadowed_light(const scene::Scene& scene) {
     return false;
 }
 
-/// Shades pixels [x0, x1) × [y0, y1) of `vb` into `out`.
+/// Shades pixels [x0, x1) × [y0, y1) of `vb` into `out`: background
+/// pixels directly, Phong mesh pixels in batches (SurfaceShader::shade_batch,
+/// the same values), the rest one at a time.
 void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb, int x0, int x1,
                  int y0, int y1, Render& out) {
+    const auto write = [&out](std::size_t p, const PixelSample& s) {
+        for (int c = 0; c < 3; ++c) {
+            out.rgb[3 * p + std::size_t(c)] = float(s.rgb[c]);
+            out.normal[3 * p + std::size_t(c)] = float(s.normal[c]);
+        }
+        out.depth[p] = s.object_id ? float(s.depth) : kBackgroundDepth;
+        out.object_id[p] = float(s.object_id);
+    };
+    constexpr int kBatch = SurfaceShader::kBatch;
+    const SurfaceHit* batch[kBatch];
+    std::size_t pixel[kBatch];
+    PixelSample samples[kBatch];
+    int queued = 0, batch_mesh = -1;
+    const auto flush = [&] {
+        shader.shade_batch(batch_mesh, batch, queued, samples);
+        for (int k = 0; k < queued; ++k) write(pixel[k], samples[k]);
+        queued = 0;
+    };
     const Color& background = shader.background();
     for (int j = y0; j < y1; ++j) {
         for (int i = x0; i < x1; ++i) {
@@ -42,15 +62,18 @@ void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb
                 out.object_id[p] = 0.0f;
                 continue;
             }
-            const PixelSample s = shader.shade(hit, i, j);
-            for (int c = 0; c < 3; ++c) {
-                out.rgb[3 * p + std::size_t(c)] = float(s.rgb[c]);
-                out.normal[3 * p + std::size_t(c)] = float(s.normal[c]);
+            if (const int m = shader.batch_mesh(hit.primitive); m >= 0) {
+                if (m != batch_mesh && queued) flush();
+                batch_mesh = m;
+                batch[queued] = &hit;
+                pixel[queued++] = p;
+                if (queued == kBatch) flush();
+                continue;
             }
-            out.depth[p] = s.object_id ? float(s.depth) : kBackgroundDepth;
-            out.object_id[p] = float(s.object_id);
+            write(p, shader.shade(hit, i, j));
         }
     }
+    if (queued) flush();
 }
 
 /// Whether shading needs the whole visibility buffer first: flat and Gouraud

@@ -129,8 +129,13 @@ SurfaceShader::SurfaceShader(const World& world, const ShadowOracle* shadows,
             });
     }
     m_terms.reserve(meshes.size());
-    for (std::size_t k = 0; k < meshes.size(); ++k)
+    for (std::size_t k = 0; k < meshes.size(); ++k) {
         m_terms.push_back(precompute(meshes[k], needed[k]));
+        const MeshInstance& m = meshes[k];
+        if (m.shading == scene::Shading::phong && m.mesh.material_ids.empty())
+            m_batch.push_back({m.first_primitive,
+                               m.first_primitive + std::uint32_t(m.mesh.triangle_count()), int(k)});
+    }
 }
 
 SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst,

@@ -55,6 +55,17 @@ public:
   /// The colour shade() gives a pixel that hits nothing.
   const Color& background() const { return m_world.scene().background; }
 
+  /// The batch path (shade_batch.cpp): the largest batch shade_batch takes.
+  static constexpr int kBatch = 64;
+  /// The index (into World::meshes()) of the mesh holding triangle
+  /// `primitive` when shade_batch serves it (a Phong mesh with one material),
+  /// else −1 (spheres, flat and Gouraud meshes, per-face materials).
+  int batch_mesh(std::uint32_t primitive) const;
+  /// The samples shade() gives for `n` ≤ kBatch hits on triangles of mesh
+  /// `mesh` (batch_mesh() of each), bit for bit, computed a step at a time
+  /// over the whole batch.
+  void shade_batch(int mesh, const SurfaceHit* const* hits, int n, PixelSample* out) const;
+
 private:
     /// Ambient and per-light direct terms, stride 1 + lights, for faces
     /// (flat) or vertices / triangle corners (Gouraud), front and back side.
@@ -75,8 +86,15 @@ private:
                      const Term& term) const;
     Color finish(const Color& I, double depth) const;
 
+    /// Primitives [first, end) of a mesh that shade_batch serves.
+    struct BatchRange {
+        std::uint32_t first, end;
+        int mesh;
+    };
+
     const World& m_world;
     const ShadowOracle* m_shadows;
+    std::vector<BatchRange> m_batch;
     std::size_t m_stride;
     std::vector<MeshTerms> m_terms;  ///< per World::meshes() entry
 };

@@ -151,25 +151,40 @@ std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, 
     for (int j = j0; j <= j1; ++j) {
         const std::int64_t py = std::int64_t(j) * kSubpixel + kSubpixel / 2;
         const std::int64_t px0 = std::int64_t(t.x0) * kSubpixel + kSubpixel / 2;
-        std::int64_t E[3];
-        for (int k = 0; k < 3; ++k) E[k] = B[k] * (py - t.y[k]) + A[k] * (px0 - t.x[k]);
-        for (int i = t.x0; i <= t.x1; ++i) {
-            if (E[0] >= bias[0] && E[1] >= bias[1] && E[2] >= bias[2]) {
-                ++fragments;
-                const double dx = i + 0.5 - t.ref_x, dy = j + 0.5 - t.ref_y;
-                const auto plane = [&](int a) {
-                    return t.plane[a][0] + t.plane[a][1] * dx + t.plane[a][2] * dy;
-                };
-                const double q2 = plane(2);
-                const double z = orthographic ? q2 : 1.0 / q2;
-                const std::size_t p = vb.index(i, j);
-                if (z < vb.depth[p] && z > 0) {  // the weights only for a fragment that is kept
-                    vb.depth[p] = z;
-                    const double w = orthographic ? 1.0 : z;
-                    if (!vb.hits.empty()) vb.hits[p] = {t.primitive, plane(0) * w, plane(1) * w, 0};
-                }
+        // The row's covered pixels, from each edge's value at x0 and its step
+        // per pixel: one interval, exactly the centres the per-pixel test
+        // E_k ≥ bias_k would accept (E_k is linear in i), found without
+        // testing each pixel.
+        std::int64_t first = t.x0, last = t.x1;
+        for (int k = 0; k < 3 && first <= last; ++k) {
+            const std::int64_t E = B[k] * (py - t.y[k]) + A[k] * (px0 - t.x[k]);
+            const std::int64_t step = A[k] * kSubpixel;
+            if (step > 0) {  // E + n·step ≥ bias from n = ⌈(bias − E)/step⌉ on
+                if (const std::int64_t need = bias[k] - E; need > 0)
+                    first = std::max(first, t.x0 + (need + step - 1) / step);
+            } else if (step < 0) {  // up to n = ⌊(E − bias)/−step⌋
+                const std::int64_t room = E - bias[k];
+                last = room < 0 ? first - 1 : std::min(last, t.x0 + room / -step);
+            } else if (E < bias[k]) {
+                last = first - 1;
             }
-            for (int k = 0; k < 3; ++k) E[k] += A[k] * kSubpixel;
+        }
+        if (first > last) continue;
+        fragments += std::size_t(last - first + 1);
+        const double dy = j + 0.5 - t.ref_y;
+        for (int i = int(first); i <= int(last); ++i) {
+            const double dx = i + 0.5 - t.ref_x;
+            const auto plane = [&](int a) {
+                return t.plane[a][0] + t.plane[a][1] * dx + t.plane[a][2] * dy;
+            };
+            const double q2 = plane(2);
+            const double z = orthographic ? q2 : 1.0 / q2;
+            const std::size_t p = vb.index(i, j);
+            if (z < vb.depth[p] && z > 0) {  // the weights only for a fragment that is kept
+                vb.depth[p] = z;
+                const double w = orthographic ? 1.0 : z;
+                if (!vb.hits.empty()) vb.hits[p] = {t.primitive, plane(0) * w, plane(1) * w, 0};
+            }
         }
     }
     return fragments;
