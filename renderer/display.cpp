@@ -26,7 +26,7 @@ double srgb_encode(double v) {
     return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
 }
 
-std::vector<std::uint8_t> to_display_srgb8(const std::vector<float>& rgb, Display display) {
+std::vector<std::uint8_t> to_display_srgb8(std::span<const float> rgb, Display display) {
     float peak = 0;
     for (float v : rgb)
         if (std::isfinite(v)) peak = std::max(peak, v);

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <span>
 #include <vector>
 
 namespace shadecheck::renderer {
@@ -21,6 +22,6 @@ double srgb_encode(double linear);
 
 /// Linear RGB (3 floats per pixel) → 8-bit sRGB through a display transform.
 /// Non-finite values show as magenta so that they are seen, not hidden.
-std::vector<std::uint8_t> to_display_srgb8(const std::vector<float>& rgb, Display display);
+std::vector<std::uint8_t> to_display_srgb8(std::span<const float> rgb, Display display);
 
 }  // namespace shadecheck::renderer

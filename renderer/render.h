@@ -1,7 +1,11 @@
 #pragma once
 /// Rendering a scene with the native renderer: one call, any method.
+#include <memory>
+#include <new>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "renderer/raster/shadow_map.h"
@@ -18,13 +22,39 @@ struct RenderOptions {
     raster::ShadowMapSettings shadow_map;  ///< for --shadows map
 };
 
+/// std::allocator, except that resize() leaves new elements uninitialised
+/// (value-initialisation is skipped; an explicit value is still written).
+/// A render writes every element of its planes, so zeroing them first would
+/// only cost a pass over 32 bytes a pixel before the render can start.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = UninitializedAllocator<U>;
+    };
+    UninitializedAllocator() = default;
+    template <class U>
+    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
+/// One plane of a render: floats, row-major.
+using Plane = std::vector<float, UninitializedAllocator<float>>;
+
 /// A finished render: linear RGB and AOVs, row-major with row 0 at the top.
 struct Render {
     int width = 0, height = 0;
-    std::vector<float> rgb;        ///< 3 per pixel, linear, scene-referred
-    std::vector<float> depth;      ///< view-axis depth; kBackgroundDepth where nothing was hit
-    std::vector<float> normal;     ///< 3 per pixel, world-space shading normal facing the viewer
-    std::vector<float> object_id;  ///< object index + 1; 0 for background
+    Plane rgb;        ///< 3 per pixel, linear, scene-referred
+    Plane depth;      ///< view-axis depth; kBackgroundDepth where nothing was hit
+    Plane normal;     ///< 3 per pixel, world-space shading normal facing the viewer
+    Plane object_id;  ///< object index + 1; 0 for background
     scene::Method method = scene::Method::raster;
     scene::Shading shading = scene::Shading::phong;  ///< the mode requested
     scene::ShadowMode shadows = scene::ShadowMode::ray;

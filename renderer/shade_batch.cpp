@@ -45,12 +45,6 @@ void normalize(Planes& v, int n) {
 
 }  // namespace
 
-int SurfaceShader::batch_mesh(std::uint32_t primitive) const {
-    for (const BatchRange& r : m_batch)
-        if (primitive >= r.first && primitive < r.end) return r.mesh;
-    return -1;
-}
-
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
@@ -181,11 +175,12 @@ void SurfaceShader::shade_batch(int mesh_index, const SurfaceHit* const* hits, i
     }
 
     const auto object_id = std::uint32_t(inst.object + 1);
+    const bool cue = scene.depth_cue.has_value();  // finish() is the identity without one
     for (int q = 0; q < n; ++q) {
         const Vec3 p(P.x[q], P.y[q], P.z[q]);
         const double depth = camera.view_depth(p);
-        out[q] = {finish(Color(I[0][q], I[1][q], I[2][q]), depth), depth,
-                  Vec3(N.x[q], N.y[q], N.z[q]), object_id};
+        const Color rgb(I[0][q], I[1][q], I[2][q]);
+        out[q] = {cue ? finish(rgb, depth) : rgb, depth, Vec3(N.x[q], N.y[q], N.z[q]), object_id};
     }
 }
 

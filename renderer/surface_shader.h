@@ -60,7 +60,11 @@ public:
   /// The index (into World::meshes()) of the mesh holding triangle
   /// `primitive` when shade_batch serves it (a Phong mesh with one material),
   /// else −1 (spheres, flat and Gouraud meshes, per-face materials).
-  int batch_mesh(std::uint32_t primitive) const;
+  int batch_mesh(std::uint32_t primitive) const {
+      for (const BatchRange& r : m_batch)
+          if (primitive >= r.first && primitive < r.end) return r.mesh;
+      return -1;
+  }
   /// The samples shade() gives for `n` ≤ kBatch hits on triangles of mesh
   /// `mesh` (batch_mesh() of each), bit for bit, computed a step at a time
   /// over the whole batch.

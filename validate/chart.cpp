@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "compare/png_writer.h"
 #include "scene/loader.h"
@@ -56,13 +57,13 @@ scene::Scene at_level(const scene::Scene& base, const std::string& name, int lev
     return s;
 }
 
-double rmse(const std::vector<float>& a, const std::vector<float>& b) {
+double rmse(std::span<const float> a, std::span<const float> b) {
     double sum = 0;
     for (std::size_t k = 0; k < a.size(); ++k) sum += double(a[k] - b[k]) * double(a[k] - b[k]);
     return std::sqrt(sum / double(std::max<std::size_t>(1, a.size())));
 }
 
-double max_abs(const std::vector<float>& a, const std::vector<float>& b) {
+double max_abs(std::span<const float> a, std::span<const float> b) {
     double m = 0;
     for (std::size_t k = 0; k < a.size(); ++k) m = std::max(m, std::abs(double(a[k]) - double(b[k])));
     return m;

@@ -68,7 +68,8 @@ Tolerance tolerance_from_fidelity(const exporters::FidelityTable& table) {
 }
 
 compare::Image to_image(const renderer::Render& r) {
-    return compare::make_image(r.width, r.height, {"R", "G", "B"}, r.rgb);
+    return compare::make_image(r.width, r.height, {"R", "G", "B"},
+                               std::vector<float>(r.rgb.begin(), r.rgb.end()));
 }
 
 compare::Image to_image(const reference::LinearImage& r) {
@@ -95,7 +96,7 @@ std::vector<std::uint32_t> shadow_signature(const scene::Scene& s) {
 
 std::vector<float> edge_ids(const renderer::Render& r, const std::vector<std::uint32_t>* shadowed) {
     const int W = r.width, H = r.height;
-    std::vector<float> ids = r.object_id;
+    std::vector<float> ids(r.object_id.begin(), r.object_id.end());
     for (int j = 0; j < H; ++j)
         for (int i = 0; i < W; ++i) {
             const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);

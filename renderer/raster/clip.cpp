@@ -36,6 +36,16 @@ ClipVolume clip_volume(const CameraModel& camera) {
     return {camera.near(), camera.half_width(), camera.half_height(), camera.orthographic()};
 }
 
+bool inside_volume(const Vec3& a, const Vec3& b, const Vec3& c, const ClipVolume& vol) {
+    const double gw = vol.guard * vol.half_w, gh = vol.guard * vol.half_h;
+    for (const Vec3* p : {&a, &b, &c}) {
+        const double sx = vol.orthographic ? gw : gw * p->z();
+        const double sy = vol.orthographic ? gh : gh * p->z();
+        if (!(p->z() >= vol.near && std::abs(p->x()) <= sx && std::abs(p->y()) <= sy)) return false;
+    }
+    return true;
+}
+
 ClipPolygon clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
                           const ClipVolume& vol) {
     ClipPolygon poly;
@@ -44,15 +54,7 @@ ClipPolygon clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVe
     poly.v[2] = c;
     poly.count = 3;
     const double gw = vol.guard * vol.half_w, gh = vol.guard * vol.half_h;
-    // Fast path: everything inside.
-    bool inside = true;
-    for (int i = 0; i < 3 && inside; ++i) {
-        const Vec3& p = poly.v[i].p;
-        const double sx = vol.orthographic ? gw : gw * p.z();
-        const double sy = vol.orthographic ? gh : gh * p.z();
-        inside = p.z() >= vol.near && std::abs(p.x()) <= sx && std::abs(p.y()) <= sy;
-    }
-    if (inside) return poly;
+    if (inside_volume(a.p, b.p, c.p, vol)) return poly;  // the fast path: nothing to cut
     clip_against(poly, {Vec3(0, 0, 1), -vol.near});
     if (vol.orthographic) {
         clip_against(poly, {Vec3(-1, 0, 0), gw});

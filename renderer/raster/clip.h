@@ -30,6 +30,10 @@ struct ClipVolume {
 
 ClipVolume clip_volume(const CameraModel& camera);
 
+/// Whether the points a, b, c all lie inside the volume (then clip_triangle
+/// returns the triangle unchanged).
+bool inside_volume(const Vec3& a, const Vec3& b, const Vec3& c, const ClipVolume& volume);
+
 /// Clips triangle (a, b, c) to the volume; returns the polygon (count 0 when
 /// nothing is inside, 3 when nothing was cut).
 ClipPolygon clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,

@@ -37,6 +37,15 @@ struct ScreenTriangle {
     int x0, x1, y0, y1;  ///< inclusive pixel bounds, clamped to the image
 };
 
+/// std::llround (half away from zero), inline. Exact for |x| < 2^52: the
+/// fraction x − trunc(x) of a double is representable. set_up() rounds only
+/// finite positions inside the guard band (|x| < 2^29 in fixed point).
+std::int64_t round_half_away(double x) {
+    const auto t = std::int64_t(x);
+    const double f = x - double(t);
+    return t + std::int64_t(f >= 0.5) - std::int64_t(f <= -0.5);
+}
+
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
     return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
@@ -53,8 +62,8 @@ bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, i
                        (r[2].x() - r[0].x()) * (r[1].y() - r[0].y());
     if (den == 0 || !std::isfinite(den)) return false;
     for (int k = 0; k < 3; ++k) {
-        t.x[k] = std::llround(r[k].x() * kSubpixel);
-        t.y[k] = std::llround(r[k].y() * kSubpixel);
+        t.x[k] = round_half_away(r[k].x() * kSubpixel);
+        t.y[k] = round_half_away(r[k].y() * kSubpixel);
     }
     const std::int64_t area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
     if (area == 0) return false;
@@ -76,21 +85,44 @@ bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, i
     return t.x0 <= t.x1 && t.y0 <= t.y1;
 }
 
+/// A mesh vertex in camera space, with its raster position and the w (1/z,
+/// or 1 for orthographic) it is interpolated with: what set-up needs of it,
+/// computed once per vertex instead of once per triangle using it.
+struct CameraVertex {
+    Vec3 pc;
+    Vec2 raster;
+    double w;
+};
+
 /// Clips and projects one world triangle; appends 0 or more screen triangles.
-void set_up_triangle(const CameraModel& camera, const ClipVolume& volume, const Vec3 pc[3],
+void set_up_triangle(const CameraModel& camera, const ClipVolume& volume, const CameraVertex* cv[3],
                      std::uint32_t primitive, std::vector<ScreenTriangle>& out) {
-    const ClipPolygon poly = clip_triangle({pc[0], Vec3(1, 0, 0)}, {pc[1], Vec3(0, 1, 0)},
-                                           {pc[2], Vec3(0, 0, 1)}, volume);
+    const bool orthographic = camera.orthographic();
+    Vec2 r[3];
+    double attr[3][3];
+    if (inside_volume(cv[0]->pc, cv[1]->pc, cv[2]->pc, volume)) {
+        // Nothing to clip: the vertices' own values, the weights (1, 0, 0),
+        // (0, 1, 0), (0, 0, 1) (the same numbers as the general path below).
+        for (int i = 0; i < 3; ++i) {
+            r[i] = cv[i]->raster;
+            attr[i][0] = (i == 1 ? 1.0 : 0.0) * cv[i]->w;
+            attr[i][1] = (i == 2 ? 1.0 : 0.0) * cv[i]->w;
+            attr[i][2] = orthographic ? cv[i]->pc.z() : cv[i]->w;
+        }
+        ScreenTriangle t;
+        if (set_up(r, attr, primitive, camera.width(), camera.height(), t)) out.push_back(t);
+        return;
+    }
+    const ClipPolygon poly = clip_triangle({cv[0]->pc, Vec3(1, 0, 0)}, {cv[1]->pc, Vec3(0, 1, 0)},
+                                           {cv[2]->pc, Vec3(0, 0, 1)}, volume);
     for (int k = 1; k + 1 < poly.count; ++k) {
         const ClipVertex* v[3] = {&poly.v[0], &poly.v[k], &poly.v[k + 1]};
-        Vec2 r[3];
-        double attr[3][3];
         for (int i = 0; i < 3; ++i) {
             r[i] = camera.raster_from_camera(v[i]->p);
-            const double w = camera.orthographic() ? 1.0 : 1.0 / v[i]->p.z();
+            const double w = orthographic ? 1.0 : 1.0 / v[i]->p.z();
             attr[i][0] = v[i]->b.y() * w;
             attr[i][1] = v[i]->b.z() * w;
-            attr[i][2] = camera.orthographic() ? v[i]->p.z() : w;
+            attr[i][2] = orthographic ? v[i]->p.z() : w;
         }
         ScreenTriangle t;
         if (set_up(r, attr, primitive, camera.width(), camera.height(), t)) out.push_back(t);
@@ -102,19 +134,21 @@ std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& ca
     struct Task {
         const MeshInstance* mesh;
         std::uint32_t begin, end;
-        const std::vector<Vec3>* pc;
+        const std::vector<CameraVertex>* cv;
     };
-    std::vector<std::vector<Vec3>> camera_positions(world.meshes().size());
+    std::vector<std::vector<CameraVertex>> camera_vertices(world.meshes().size());
     std::vector<Task> tasks;
     for (std::size_t m = 0; m < world.meshes().size(); ++m) {
         const auto& mesh = world.meshes()[m];
-        auto& pc = camera_positions[m];
-        pc.resize(mesh.mesh.positions.size());
-        parallel_chunks(std::size_t(0), pc.size(), kItemGrain, [&](std::size_t i) {
-            pc[i] = camera.camera_from_world(mesh.mesh.positions[i]);
+        auto& cv = camera_vertices[m];
+        cv.resize(mesh.mesh.positions.size());
+        parallel_chunks(std::size_t(0), cv.size(), kItemGrain, [&](std::size_t i) {
+            const Vec3 pc = camera.camera_from_world(mesh.mesh.positions[i]);
+            // Used only when the vertex is inside the clip volume (z ≥ near > 0).
+            cv[i] = {pc, camera.raster_from_camera(pc), camera.orthographic() ? 1.0 : 1.0 / pc.z()};
         });
         for (std::uint32_t b = 0; b < mesh.mesh.triangle_count(); b += kChunk)
-            tasks.push_back({&mesh, b, std::min<std::uint32_t>(b + kChunk, std::uint32_t(mesh.mesh.triangle_count())), &pc});
+            tasks.push_back({&mesh, b, std::min<std::uint32_t>(b + kChunk, std::uint32_t(mesh.mesh.triangle_count())), &cv});
     }
     std::vector<std::vector<ScreenTriangle>> per_task(tasks.size());
     parallel_chunks(std::size_t(0), tasks.size(), std::size_t(1), [&](std::size_t k) {
@@ -122,8 +156,8 @@ std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& ca
         per_task[k].reserve(task.end - task.begin);
         for (std::uint32_t t = task.begin; t < task.end; ++t) {
             const auto& tri = task.mesh->mesh.triangles[t];
-            const Vec3 pc[3] = {(*task.pc)[tri[0]], (*task.pc)[tri[1]], (*task.pc)[tri[2]]};
-            set_up_triangle(camera, volume, pc, task.mesh->first_primitive + t, per_task[k]);
+            const CameraVertex* cv[3] = {&(*task.cv)[tri[0]], &(*task.cv)[tri[1]], &(*task.cv)[tri[2]]};
+            set_up_triangle(camera, volume, cv, task.mesh->first_primitive + t, per_task[k]);
         }
     });
     std::vector<ScreenTriangle> all;
