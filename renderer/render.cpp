@@ -30,13 +30,19 @@ bool any_shadowed_light(const scene::Scene& scene) {
 /// the same values), the rest one at a time.
 void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb, int x0, int x1,
                  int y0, int y1, Render& out) {
-    const auto write = [&out](std::size_t p, const PixelSample& s) {
-        for (int c = 0; c < 3; ++c) {
-            out.rgb[3 * p + std::size_t(c)] = float(s.rgb[c]);
-            out.normal[3 * p + std::size_t(c)] = float(s.normal[c]);
+    // Raw pointers: stores through them cannot move the planes' own pointers,
+    // so they stay in registers.
+    float* const rgb = out.rgb.data();
+    float* const normal = out.normal.data();
+    float* const depth = out.depth.data();
+    float* const object_id = out.object_id.data();
+    const auto write = [&](std::size_t p, const PixelSample& s) {
+        for (std::size_t c = 0; c < 3; ++c) {
+            rgb[3 * p + c] = float(s.rgb[int(c)]);
+            normal[3 * p + c] = float(s.normal[int(c)]);
         }
-        out.depth[p] = s.object_id ? float(s.depth) : kBackgroundDepth;
-        out.object_id[p] = float(s.object_id);
+        depth[p] = s.object_id ? float(s.depth) : kBackgroundDepth;
+        object_id[p] = float(s.object_id);
     };
     constexpr int kBatch = SurfaceShader::kBatch;
     const SurfaceHit* batch[kBatch];
@@ -49,28 +55,37 @@ void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb
         queued = 0;
     };
     const Color& background = shader.background();
+    const float bg[3] = {float(background[0]), float(background[1]), float(background[2])};
     for (int j = y0; j < y1; ++j) {
-        for (int i = x0; i < x1; ++i) {
-            const std::size_t p = std::size_t(j) * std::size_t(out.width) + std::size_t(i);
-            const SurfaceHit& hit = vb.hits[vb.index(i, j)];
-            if (hit.primitive == kNoPrimitive) {  // what shade() returns, without the call
-                for (int c = 0; c < 3; ++c) {
-                    out.rgb[3 * p + std::size_t(c)] = float(background[c]);
-                    out.normal[3 * p + std::size_t(c)] = 0.0f;
-                }
-                out.depth[p] = kBackgroundDepth;
-                out.object_id[p] = 0.0f;
+        const SurfaceHit* const row = &vb.hits[vb.index(0, j)];
+        const std::size_t row_start = std::size_t(j) * std::size_t(out.width);
+        for (int i = x0; i < x1;) {
+            if (row[i].primitive == kNoPrimitive) {
+                // A run of background pixels: what shade() returns for a miss,
+                // written plane by plane without a call.
+                int end = i + 1;
+                while (end < x1 && row[end].primitive == kNoPrimitive) ++end;
+                const std::size_t p0 = row_start + std::size_t(i), p1 = row_start + std::size_t(end);
+                for (std::size_t p = p0; p < p1; ++p)
+                    for (std::size_t c = 0; c < 3; ++c) rgb[3 * p + c] = bg[c];
+                std::fill(normal + 3 * p0, normal + 3 * p1, 0.0f);
+                std::fill(depth + p0, depth + p1, kBackgroundDepth);
+                std::fill(object_id + p0, object_id + p1, 0.0f);
+                i = end;
                 continue;
             }
+            const std::size_t p = row_start + std::size_t(i);
+            const SurfaceHit& hit = row[i];
             if (const int m = shader.batch_mesh(hit.primitive); m >= 0) {
                 if (m != batch_mesh && queued) flush();
                 batch_mesh = m;
                 batch[queued] = &hit;
                 pixel[queued++] = p;
                 if (queued == kBatch) flush();
-                continue;
+            } else {
+                write(p, shader.shade(hit, i, j));
             }
-            write(p, shader.shade(hit, i, j));
+            ++i;
         }
     }
     if (queued) flush();
