@@ -5,7 +5,12 @@
 ///
 /// spec = max(R·V,0)^m with R = 2N(N·L) − L (Phong) or max(N·H,0)^m with
 /// H = (L+V)/|L+V| (Blinn); spec = 0 where N·L ≤ 0. Every rendering method
-/// (flat, Gouraud, Phong; raster and ray tracing) calls these functions.
+/// (flat, Gouraud, Phong; raster and ray tracing) calls these functions, but
+/// for one mirror of them: Phong mesh pixels are shaded in batches by
+/// SurfaceShader::shade_batch (shade_batch.cpp), which performs these
+/// functions' operations in their order over a batch, and is held to them
+/// bit for bit by tests/renderer/shade_batch_test.cpp. A change here must be
+/// made there too; that test fails until it is.
 #include <span>
 
 #include "scene/scene.h"

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <limits>
 #include <optional>
 
 #include "renderer/parallel.h"
@@ -58,13 +59,15 @@ void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb
     const float bg[3] = {float(background[0]), float(background[1]), float(background[2])};
     for (int j = y0; j < y1; ++j) {
         const SurfaceHit* const row = &vb.hits[vb.index(0, j)];
+        const double* const row_depth = &vb.depth[vb.index(0, j)];
+        constexpr double kNone = std::numeric_limits<double>::infinity();  // no hit there
         const std::size_t row_start = std::size_t(j) * std::size_t(out.width);
         for (int i = x0; i < x1;) {
-            if (row[i].primitive == kNoPrimitive) {
+            if (row_depth[i] == kNone) {
                 // A run of background pixels: what shade() returns for a miss,
                 // written plane by plane without a call.
                 int end = i + 1;
-                while (end < x1 && row[end].primitive == kNoPrimitive) ++end;
+                while (end < x1 && row_depth[end] == kNone) ++end;
                 const std::size_t p0 = row_start + std::size_t(i), p1 = row_start + std::size_t(end);
                 for (std::size_t p = p0; p < p1; ++p)
                     for (std::size_t c = 0; c < 3; ++c) rgb[3 * p + c] = bg[c];

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/task_arena.h>
+
 #include "renderer/parallel.h"
 #include "renderer/raster/clip.h"
 
@@ -327,10 +329,18 @@ VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, 
     }
 
     std::atomic<std::size_t> fragments{0};
+    // Streamed: one band buffer per thread, reused band after band (a band's
+    // body runs start to end on one thread: nothing in it waits on TBB).
+    std::vector<VisibilityBuffer> scratch(done ? std::size_t(tbb::this_task_arena::max_concurrency()) : 0);
     parallel_chunks(0, bands, 1, [&](int b) {
         const int row0 = b * kBandRows, row1 = std::min(H, row0 + kBandRows);
-        VisibilityBuffer band;
-        if (done) band.clear(W, row0, row1 - row0, depth_only);
+        VisibilityBuffer own;
+        const int slot = tbb::this_task_arena::current_thread_index();
+        VisibilityBuffer& band = slot >= 0 && std::size_t(slot) < scratch.size() ? scratch[std::size_t(slot)] : own;
+        if (done) {
+            if (depth_only) band.clear(W, row0, row1 - row0, true);
+            else band.clear_depth(W, row0, row1 - row0);
+        }
         VisibilityBuffer& target = done ? band : vb;
         std::size_t local = 0;
         for (std::uint32_t k = offsets[std::size_t(b)]; k < offsets[std::size_t(b) + 1]; ++k)

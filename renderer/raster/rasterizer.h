@@ -17,7 +17,8 @@
 namespace shadecheck::renderer::raster {
 
 /// Rows [row0, row0 + height) of an image `width` pixels wide: the whole
-/// image (row0 = 0), or one band of rows when visibility is streamed.
+/// image (row0 = 0), or one band of rows when visibility is streamed. A
+/// pixel has a hit exactly where its depth is finite.
 struct VisibilityBuffer {
     int width = 0, height = 0;
     int row0 = 0;                  ///< image row of the buffer's first row
@@ -32,6 +33,18 @@ struct VisibilityBuffer {
         row0 = row0_;
         const std::size_t pixels = std::size_t(width) * std::size_t(rows);
         if (!depth_only) hits.assign(pixels, SurfaceHit{});
+        depth.assign(pixels, std::numeric_limits<double>::infinity());
+    }
+
+    /// As clear(), but `hits` keeps what it holds (it is only grown): for a
+    /// reader that takes a pixel's hit only where its depth is finite, as
+    /// shade_block does. Refilling a band then writes 8 bytes a pixel, not 40.
+    void clear_depth(int width_, int row0_, int rows) {
+        width = width_;
+        height = rows;
+        row0 = row0_;
+        const std::size_t pixels = std::size_t(width) * std::size_t(rows);
+        if (hits.size() < pixels) hits.resize(pixels);
         depth.assign(pixels, std::numeric_limits<double>::infinity());
     }
 
