@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "renderer/parallel.h"
