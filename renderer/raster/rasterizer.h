@@ -28,29 +28,32 @@ struct VisibilityBuffer {
     /// Holds rows [row0, row0 + rows) of a `width`-wide image, cleared: no
     /// surface, depth +∞ (`hits` left empty when `depth_only`).
     void clear(int width_, int row0_, int rows, bool depth_only = false) {
-        width = width_;
-        height = rows;
-        row0 = row0_;
-        const std::size_t pixels = std::size_t(width) * std::size_t(rows);
+        const std::size_t pixels = set_rows(width_, row0_, rows);
         if (!depth_only) hits.assign(pixels, SurfaceHit{});
-        depth.assign(pixels, std::numeric_limits<double>::infinity());
     }
 
     /// As clear(), but `hits` keeps what it holds (it is only grown): for a
     /// reader that takes a pixel's hit only where its depth is finite, as
     /// shade_block does. Refilling a band then writes 8 bytes a pixel, not 40.
     void clear_depth(int width_, int row0_, int rows) {
-        width = width_;
-        height = rows;
-        row0 = row0_;
-        const std::size_t pixels = std::size_t(width) * std::size_t(rows);
+        const std::size_t pixels = set_rows(width_, row0_, rows);
         if (hits.size() < pixels) hits.resize(pixels);
-        depth.assign(pixels, std::numeric_limits<double>::infinity());
     }
 
     /// The element of image pixel (i, j), j in [row0, row0 + height).
     std::size_t index(int i, int j) const {
         return std::size_t(j - row0) * std::size_t(width) + std::size_t(i);
+    }
+
+private:
+    /// Sets the rows held and fills `depth` with +∞; returns the pixel count.
+    std::size_t set_rows(int width_, int row0_, int rows) {
+        width = width_;
+        height = rows;
+        row0 = row0_;
+        const std::size_t pixels = std::size_t(width) * std::size_t(rows);
+        depth.assign(pixels, std::numeric_limits<double>::infinity());
+        return pixels;
     }
 };
 
