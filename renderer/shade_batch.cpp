@@ -60,7 +60,6 @@ void SurfaceShader::shade_batch(int mesh_index, const SurfaceHit* const* hits, i
     // P and the raw interpolated normal, as interpolate(): ((b0·a + b1·b) + b2·c).
     const bool smooth = mesh.has_vertex_normals();
     Planes P, N, G, V;
-    alignas(64) double side[kB];
     for (int q = 0; q < n; ++q) {
         const std::uint32_t t = hits[q]->primitive - inst.first_primitive;
         const double b1 = hits[q]->b1, b2 = hits[q]->b2, b0 = 1.0 - b1 - b2;
@@ -94,16 +93,16 @@ void SurfaceShader::shade_batch(int mesh_index, const SurfaceHit* const* hits, i
     // zero or not finite (unit_or_zero gave zero).
     alignas(64) bool lit[kB];
     for (int q = 0; q < n; ++q) {
-        side[q] = dot3(G.x[q], G.y[q], G.z[q], V.x[q], V.y[q], V.z[q]) < 0 ? -1.0 : 1.0;
-        G.x[q] = side[q] * G.x[q], G.y[q] = side[q] * G.y[q], G.z[q] = side[q] * G.z[q];
+        const double side = dot3(G.x[q], G.y[q], G.z[q], V.x[q], V.y[q], V.z[q]) < 0 ? -1.0 : 1.0;
+        G.x[q] = side * G.x[q], G.y[q] = side * G.y[q], G.z[q] = side * G.z[q];
         const double len = std::sqrt(dot3(N.x[q], N.y[q], N.z[q], N.x[q], N.y[q], N.z[q]));
         const bool unit = len > 0 && std::isfinite(len);
         const double ux = unit ? N.x[q] / len : 0.0, uy = unit ? N.y[q] / len : 0.0,
                      uz = unit ? N.z[q] / len : 0.0;
         const bool use_n = ux != 0 || uy != 0 || uz != 0;
-        N.x[q] = use_n ? side[q] * ux : G.x[q];
-        N.y[q] = use_n ? side[q] * uy : G.y[q];
-        N.z[q] = use_n ? side[q] * uz : G.z[q];
+        N.x[q] = use_n ? side * ux : G.x[q];
+        N.y[q] = use_n ? side * uy : G.y[q];
+        N.z[q] = use_n ? side * uz : G.z[q];
         // usable(N): a unit normal (|N| ≈ 1) or a face normal, unit or zero,
         // so "finite and non-zero length" is "not the zero vector".
         lit[q] = N.x[q] != 0 || N.y[q] != 0 || N.z[q] != 0;

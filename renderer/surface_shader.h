@@ -16,6 +16,7 @@
 /// is not flipped pixel by pixel, so a silhouette triangle whose vertex
 /// normals turn away from the eye keeps a continuous shading (POV-Ray flips
 /// per pixel instead; the difference is confined to silhouette pixels).
+#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -60,10 +61,12 @@ public:
   /// The index (into World::meshes()) of the mesh holding triangle
   /// `primitive` when shade_batch serves it (a Phong mesh with one material),
   /// else −1 (spheres, flat and Gouraud meshes, per-face materials).
+  /// Asked once per pixel: a binary search over the served meshes' ranges
+  /// (in primitive order, as World numbers them).
   int batch_mesh(std::uint32_t primitive) const {
-      for (const BatchRange& r : m_batch)
-          if (primitive >= r.first && primitive < r.end) return r.mesh;
-      return -1;
+      const auto r = std::upper_bound(m_batch.begin(), m_batch.end(), primitive,
+                                      [](std::uint32_t p, const BatchRange& b) { return p < b.end; });
+      return r != m_batch.end() && primitive >= r->first ? r->mesh : -1;
   }
   /// The samples shade() gives for `n` ≤ kBatch hits on triangles of mesh
   /// `mesh` (batch_mesh() of each), bit for bit, computed a step at a time
