@@ -21,7 +21,7 @@ struct ValidateArgs {
     std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
     int jobs = 0, max_height = 0;
     double timeout = 600;
-    bool no_cache = false, no_chart = false, no_atlas = false, quiet = false;
+    bool no_cache = false, no_chart = false, no_atlas = false, quiet = false, keep_exr = false;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -55,6 +55,7 @@ int run_validate(const ValidateArgs& a) {
     o.max_height = a.max_height;
     o.chart = !a.no_chart;
     o.atlas = !a.no_atlas;
+    o.keep_exr = a.keep_exr;
     // Progress only on a terminal: one rewritten line.
     const bool tty = ::isatty(STDOUT_FILENO) && !a.quiet;
     if (tty)
@@ -100,6 +101,8 @@ Run add_validate_command(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-chart", args->no_chart, "Skip the speed-against-accuracy study");
     cmd->add_flag("--no-atlas", args->no_atlas, "Skip the failure atlas");
+    cmd->add_flag("--keep-exr", args->keep_exr,
+                  "Also write every render as 32-bit float EXR (OUT/scenes/NAME/RENDER.exr)");
     cmd->add_option("--scenes-dir", args->scenes_dir, "Folder of the built-in suite")
         ->capture_default_str();
     cmd->add_flag("-q,--quiet", args->quiet, "Print only warnings and errors");

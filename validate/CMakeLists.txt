@@ -5,6 +5,8 @@ add_library(shadecheck_validate STATIC
   renderers.cpp
   cache.cpp
   compare_step.cpp
+  gate_plan.cpp
+  gouraud_check.cpp
   scene_job.cpp
   chart.cpp
   atlas.cpp

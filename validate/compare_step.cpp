@@ -18,9 +18,6 @@ namespace {
 /// internal silhouette inside one object (as the POV-Ray agreement tests do).
 constexpr float kCreaseCosine = 0.8f;
 
-/// Tight threshold for exact features: single-precision arithmetic on both sides.
-constexpr double kExact = 2e-5;
-
 bool crease(const renderer::Render& r, std::size_t p, std::size_t q) {
     if (r.object_id[p] == 0 || r.object_id[q] == 0) return false;
     float dot = 0;
@@ -28,44 +25,19 @@ bool crease(const renderer::Render& r, std::size_t p, std::size_t q) {
     return dot < kCreaseCosine;
 }
 
-compare::GateSet gates_for(const Tolerance& t) {
+/// Compare's own gate on "all": the plan's exact thresholds, counted and
+/// reported but never failing (the plan's regions decide); NaN and Inf fail.
+compare::GateSet reporting_gates(const GatePlan& plan) {
     compare::Gate all;
-    all.fail = all.warn = t.abs;
-    all.fail_relative = all.warn_relative = t.rel;
-    all.fail_percent = t.edge_percent;
-    all.warn_percent = t.edge_percent / 2;
-    compare::Gate interior = all;
-    interior.fail_percent = t.interior_percent;
-    interior.warn_percent = t.interior_percent / 2;
+    all.fail = all.warn = plan.regions.front().abs;
+    all.fail_relative = all.warn_relative = plan.regions.front().rel;
+    all.fail_percent = all.warn_percent = 100.0;
     compare::GateSet g;
     g.masks["all"] = all;
-    g.masks["interior"] = interior;
     return g;
 }
 
 }  // namespace
-
-Tolerance tolerance_from_fidelity(const exporters::FidelityTable& table) {
-    Tolerance t;
-    // Single precision on both sides: 2e-5 absolute, and for values above 1
-    // (a gate's value exceeds only when it is over both) 2e-5 relative.
-    t.abs = kExact;
-    t.rel = kExact;
-    bool approximate = false;
-    for (const auto& e : table.entries) {
-        if (e.status == exporters::Fidelity::unsupported) continue;
-        approximate |= e.status == exporters::Fidelity::approximate;
-        if (!e.bound) continue;
-        (e.bound->kind == exporters::BoundKind::absolute ? t.abs : t.rel) += e.bound->value;
-    }
-    // A relative bound is a maximum found by sampling (the POV-Ray fade fit: 1025
-    // distances) and meets the output quantisation on top: 1% of it as margin.
-    t.rel *= 1.01;
-    t.edge_percent = approximate ? 2.0 : 0.5;
-    t.source = approximate ? "fidelity: approximate (declared bounds summed)"
-                           : "fidelity: exact (2e-5 absolute and relative, plus the stated residuals)";
-    return t;
-}
 
 compare::Image to_image(const renderer::Render& r) {
     return compare::make_image(r.width, r.height, {"R", "G", "B"},
@@ -128,18 +100,22 @@ Json skipped_comparison(const std::string& id, const std::string& a, const std::
 
 Json compare_record(Context& c, const std::string& id, const std::string& a_name,
                     const compare::Image& a, const std::string& b_name, const compare::Image& b,
-                    const std::vector<float>& ids, const Tolerance& t, bool gating,
-                    const std::string& rel_dir) {
+                    const std::vector<float>& ids, const GatePlan& plan, bool gating,
+                    const std::string& rel_dir, const std::vector<std::uint8_t>* only) {
     Json rec = {{"id", id}, {"a", a_name}, {"b", b_name}, {"gating", gating}};
-    rec["tolerance"] = {{"abs", t.abs}, {"rel", t.rel}, {"edge_percent", t.edge_percent},
-                        {"interior_percent", t.interior_percent},
-                        {"source", t.source}};
+    const GateRegion& exact = plan.regions.front();
+    rec["tolerance"] = {{"abs", exact.abs},
+                        {"rel", exact.rel},
+                        {"band_percent", plan.band_percent},
+                        {"interior_percent", plan.interior_percent},
+                        {"source", plan.source}};
     try {
         compare::CompareOptions o;
         o.object_id = ids;
         o.object_id_source = "native raytrace object ids, with shadow edges and creases as edges";
-        const compare::GateSet gates = gates_for(t);
-        const compare::CompareResult r = compare::compare_images(a, b, o, gates);
+        if (only) o.user_mask = *only;
+        const compare::CompareResult r = compare::compare_images(a, b, o, reporting_gates(plan));
+        const PlanOutcome outcome = evaluate_plan(plan, a, b, only);
         const fs::path dir = c.options.out / rel_dir;
         fs::create_directories(dir);
         const double scale = compare::default_scale(r);
@@ -147,24 +123,18 @@ Json compare_record(Context& c, const std::string& id, const std::string& a_name
         rec["maps"] = {{"abs", rel_dir + "/abs.png"}, {"signed", rel_dir + "/signed.png"}};
         if (!r.flip.v.empty()) rec["maps"]["flip"] = rel_dir + "/flip.png";
         rec["map_scale"] = scale;
-        const std::string verdict = compare::to_string(r.evaluation.verdict);
+        // NaN or Inf anywhere fails whatever the regions say.
+        compare::Verdict measured = outcome.verdict;
+        std::string reason = outcome.reason;
+        for (const auto& check : r.evaluation.checks)
+            if (check.test == "nonfinite" && check.outcome == compare::Verdict::fail)
+                measured = compare::Verdict::fail, reason = check.message;
+        const std::string verdict = compare::to_string(measured);
         rec["verdict"] = gating ? verdict : "INFO";
         rec["measured_verdict"] = verdict;
-        std::string reason;
-        for (const auto& check : r.evaluation.checks)
-            if (check.outcome != compare::Verdict::pass) {
-                reason = check.message;
-                if (check.outcome == r.evaluation.verdict) break;
-            }
-        const compare::MaskResult* interior = compare::find_mask(r, "interior");
-        const compare::MaskResult* all = compare::find_mask(r, "all");
-        if (reason.empty() && all)
-            reason = fmt::format("max |B-A| {:.3g} (interior {:.3g}) within {:.3g}{}",
-                                 all->metrics.max_abs.error,
-                                 interior ? interior->metrics.max_abs.error : 0.0, t.abs,
-                                 t.rel > 0 ? fmt::format(" or {:.3g} relative", t.rel) : "");
         if (!gating) reason = "informational (not gated): " + reason;
         rec["reason"] = reason;
+        rec["gates"] = plan_json(plan, outcome);
         rec["metrics"] = Json::parse(compare::to_json(r));
     } catch (const std::exception& e) {
         rec["verdict"] = "ERROR";

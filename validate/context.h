@@ -12,6 +12,7 @@
 #include "compare/reports.h"
 #include "renderer/render.h"
 #include "validate/cache.h"
+#include "validate/gate_plan.h"
 #include "validate/renderers.h"
 #include "validate/validate.h"
 
@@ -54,19 +55,6 @@ struct ReferenceOutcome {
 };
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s);
 
-/// The thresholds of one comparison and where they came from.
-struct Tolerance {
-    double abs = 2e-5;          ///< a value exceeds when |B − A| > abs …
-    double rel = 0;             ///< … and (if > 0) |B − A| / max(|A|, 0.01) > rel
-    double edge_percent = 0.5;  ///< edge pixels (silhouette mask) allowed to exceed, % of the image
-    double interior_percent = 0;  ///< interior pixels allowed to exceed, % of the interior
-    std::string source;         ///< "fidelity: exact", "method agreement", …
-};
-
-/// Tight for exact rows, the declared bounds for approximate ones (absolute
-/// and relative bounds summed, conservative).
-Tolerance tolerance_from_fidelity(const exporters::FidelityTable& table);
-
 /// A linear RGB image as the comparison sees it.
 compare::Image to_image(const renderer::Render& r);
 compare::Image to_image(const reference::LinearImage& r);
@@ -86,12 +74,13 @@ std::vector<std::uint32_t> shadow_signature(const scene::Scene& s);
 /// Writes the clamp-display sRGB preview; returns its path relative to OUT.
 std::string write_preview(const Context& c, const compare::Image& image, const std::string& rel);
 
-/// Compares B against A with the tolerance's gates, writes the error maps
-/// under OUT/`rel_dir`, and returns the comparison's record.
+/// Compares B against A: per-region gates from `plan` (gate_plan.h), the
+/// metrics of compare's masks (from `ids`), error maps under OUT/`rel_dir`;
+/// returns the comparison's record. With `only`, just those pixels count.
 Json compare_record(Context& c, const std::string& id, const std::string& a_name,
                     const compare::Image& a, const std::string& b_name, const compare::Image& b,
-                    const std::vector<float>& ids, const Tolerance& t, bool gating,
-                    const std::string& rel_dir);
+                    const std::vector<float>& ids, const GatePlan& plan, bool gating,
+                    const std::string& rel_dir, const std::vector<std::uint8_t>* only = nullptr);
 Json skipped_comparison(const std::string& id, const std::string& a, const std::string& b,
                         const std::string& verdict, const std::string& reason);
 

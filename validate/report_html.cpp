@@ -174,11 +174,21 @@ std::string comparisons_table(const Json& scene) {
                 over = num(o.value("percent", Json())) + "% &gt; " + num(o.value("threshold", Json()));
                 break;
             }
+        // One line per region: its thresholds, its pixels over them, its worst error.
         std::string tol = "–";
-        if (c.contains("tolerance"))
-            tol = fmt::format("{} abs{}, edges {}%<br><small>{}</small>", num(c["tolerance"]["abs"]),
-                              c["tolerance"]["rel"].get<double>() > 0 ? " / " + num(c["tolerance"]["rel"]) + " rel" : "",
-                              num(c["tolerance"]["edge_percent"]), html_escape(c["tolerance"].value("source", "")));
+        if (c.contains("gates")) {
+            tol.clear();
+            for (const Json& g : c["gates"]["regions"]) {
+                if (g.value("pixels", 0) == 0 && g.value("band_pixels", 0) == 0) continue;
+                tol += fmt::format("{}{}: &le; {} abs / {} rel, {} of {} over, max {}", tol.empty() ? "" : "<br>",
+                                   html_escape(g.value("name", "")), num(g["abs"]), num(g["rel"]), num(g["over"]),
+                                   num(g["pixels"]), num(g["max_abs"]));
+            }
+            const Json& band = c["gates"]["band"];
+            tol += fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>", num(band["over"]),
+                               num(band["pixels"]), num(band["cap_percent"]),
+                               html_escape(c["gates"].value("source", "")));
+        }
         std::string maps;
         if (c.contains("maps"))
             for (const char* k : {"abs", "signed", "flip"})

@@ -23,21 +23,27 @@ std::string short_verdict(const std::string& v) {
 }
 
 /// The verdict of a renderer on a scene: its comparison against native
-/// raytrace (for native: the worst of its method comparisons).
+/// raytrace (for native: the worst of its method comparisons and of the
+/// closed-form Gouraud check). "pass*": passed, but a feature of the scene
+/// was not checked by this renderer (Gouraud compared as Phong).
 std::string renderer_cell(const Json& scene, const std::string& renderer) {
     std::string worst;
+    bool partial = false;
     auto rank = [](const std::string& v) {
         return v == "ERROR" ? 5 : v == "FAILURE" ? 4 : v == "WARNING" ? 2 : v == "PASS" ? 1 : v == "SKIPPED" ? 3 : 0;
     };
     for (const Json& c : scene.value("comparisons", Json::array())) {
         const std::string id = c.value("id", "");
-        const bool mine = renderer == "native" ? id.rfind("native.raytrace--native", 0) == 0
+        const bool mine = renderer == "native" ? id.rfind("native.raytrace--native", 0) == 0 ||
+                                                     id == "native.raytrace--closed-form.gouraud"
                                                : id == "native.raytrace--" + renderer;
         if (!mine) continue;
         const std::string v = c.value("verdict", "");
         if (rank(v) > rank(worst)) worst = v;
+        partial |= !c.value("not_checked", Json::array()).empty();
     }
-    return short_verdict(worst);
+    const std::string cell = short_verdict(worst);
+    return partial && (worst == "PASS" || worst == "WARNING") ? cell + "*" : cell;
 }
 
 }  // namespace
@@ -55,9 +61,14 @@ std::string summary_table(const Json& results) {
     for (const auto& r : refs) s += fmt::format(" {:>8}", r);
     s += "  verdict\n";
     std::map<std::string, int> counts;
+    bool starred = false;
     for (const Json& scene : results.value("scenes", Json::array())) {
         s += fmt::format("{:<34}", scene.value("name", "?").substr(0, 34));
-        for (const auto& r : refs) s += fmt::format(" {:>8}", renderer_cell(scene, r));
+        for (const auto& r : refs) {
+            const std::string cell = renderer_cell(scene, r);
+            starred |= cell.back() == '*';
+            s += fmt::format(" {:>8}", cell);
+        }
         const std::string v = scene.value("verdict", "");
         counts[v]++;
         s += "  " + short_verdict(v);
@@ -79,6 +90,9 @@ std::string summary_table(const Json& results) {
             s += "  " + short_verdict(v) + "\n";
         }
     s += header_notes;
+    if (starred)
+        s += "pass*: passed, but Gouraud was not checked by that renderer (it has none: compared as Phong;\n"
+             "       the native column's closed-form Gouraud check covers it)\n";
     s += fmt::format("{} pass, {} fail, {} error, {} skipped", counts["PASS"] + counts["WARNING"],
                      counts["FAILURE"], counts["ERROR"], counts["SKIPPED"]);
     const Json run = results.value("run", Json::object());

@@ -5,11 +5,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "compare/sha256.h"
+#include "reference/linear_image.h"
+#include "renderer/image_io.h"
 #include "scene/error.h"
 #include "scene/loader.h"
 #include "validate/context.h"
+#include "validate/gouraud_check.h"
 
 namespace shadecheck::validate {
 
@@ -21,13 +25,21 @@ namespace {
 /// pixels agree to float rounding (tests/renderer/methods_agree_test.cpp),
 /// except where a pixel center lies on an edge shared by two triangles of one
 /// mesh and the methods pick different triangles (flat shading shows it):
-/// 0.05% of the interior.
-Tolerance method_tolerance() { return {1e-5, 1e-5, 1.0, 0.05, "method agreement (raster = raytrace)"}; }
+/// 0.05% of the interior. On the edge band a pixel center near a silhouette
+/// may see another object: 5% of the band (measured on the built-in suite at
+/// full size: none).
+GatePlan method_plan(const SubjectMaps& m) {
+    return plan_uniform(1e-5, 1e-5, 0.05, 5.0, m, "method agreement (raster = raytrace)");
+}
 
 /// Shadow maps against shadow rays: a declared approximation. Texel-sized
-/// offsets of the shadow boundary (edge pixels) and bias-sized light leaks.
-/// Texel-sized shadow boundary offsets reach interior pixels too: 0.5% of them.
-Tolerance shadow_map_tolerance() { return {1e-3, 0, 3.0, 0.5, "shadow map vs shadow rays (approximate)"}; }
+/// offsets of the shadow boundary (edge band pixels) and bias-sized light
+/// leaks; texel-sized boundary offsets reach interior pixels too: 0.5% of them.
+/// The band: 5% of it (measured on the built-in suite at full size: at most
+/// 0.5%, shadow-overlapping-lights).
+GatePlan shadow_map_plan(const SubjectMaps& m) {
+    return plan_uniform(1e-3, 0, 0.5, 5.0, m, "shadow map vs shadow rays (approximate)");
+}
 
 bool casts_shadows(const scene::Scene& s) {
     if (s.render.shadows == scene::ShadowMode::none) return false;
@@ -149,6 +161,235 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
     return out;
 }
 
+namespace {
+
+/// One scene's run: its steps share the renders made so far and the records.
+struct SceneRun {
+    SceneRun(Context& context, const scene::Scene& scene)
+        : c(context), s(scene), dir("scenes/" + scene.name) {}
+    Context& c;
+    const scene::Scene& s;
+    std::string dir;  ///< "scenes/NAME", relative to OUT
+    Json renders = Json::array(), comparisons = Json::array();
+    std::vector<std::pair<std::string, renderer::Render>> natives;
+    const renderer::Render* raytrace = nullptr;  ///< natives' "native.raytrace", when it rendered
+    std::string raytrace_error;                  ///< why it did not
+    std::vector<float> ids;                      ///< object ids with edges marked
+    SubjectMaps subjects;
+    std::vector<int> reached;  ///< lights whose reach is in subjects.reach
+
+    void keep_exr(const renderer::Render& r, const std::string& id) const;
+    void keep_exr(const reference::LinearImage& r, const std::string& id) const;
+    void native_renders();
+    void native_comparisons();
+    void reference_comparison(ReferenceState& r, std::optional<renderer::Render>& as_phong,
+                              std::vector<std::pair<std::string, ReferenceRender>>& refs);
+    void gouraud_comparison();
+    const SubjectMaps& subjects_for(const std::vector<const exporters::FidelityTable*>& tables);
+    Json verdict() const;
+};
+
+void SceneRun::keep_exr(const renderer::Render& r, const std::string& id) const {
+    if (!c.options.keep_exr) return;
+    fs::create_directories(c.options.out / dir);
+    renderer::write_exr(r, s.name, c.options.out / dir / (id + ".exr"));
+}
+
+void SceneRun::keep_exr(const reference::LinearImage& r, const std::string& id) const {
+    if (!c.options.keep_exr) return;
+    fs::create_directories(c.options.out / dir);
+    reference::write_linear_exr(r, c.options.out / dir / (id + ".exr"));
+}
+
+void SceneRun::native_renders() {
+    for (const Variant& v : native_variants(s)) {
+        c.progress(fmt::format("{}: {}", s.name, v.id));
+        Json r = {{"id", v.id}, {"renderer", "native"},
+                  {"method", scene::to_string(*v.options.method)},
+                  {"shading", scene::to_string(v.options.shading.value_or(s.render.shading))},
+                  {"shadows", scene::to_string(*v.options.shadows)}};
+        try {
+            renderer::Render out = renderer::render(s, v.options);
+            r["status"] = "ok";
+            r["seconds"] = out.seconds;
+            r["image"] = write_preview(c, to_image(out), dir + "/" + v.id + ".png");
+            keep_exr(out, v.id);
+            Json choices = Json::array();
+            for (const auto& ch : out.choices) choices.push_back(ch.shape + ": " + scene::to_string(ch.used));
+            r["shading_used"] = choices;
+            r["warnings"] = out.warnings;
+            natives.emplace_back(v.id, std::move(out));
+        } catch (const std::exception& e) {
+            r["status"] = "error";
+            r["reason"] = e.what();
+            if (v.id == "native.raytrace") raytrace_error = fmt::format("native.raytrace failed: {}", e.what());
+            else
+                comparisons.push_back(skipped_comparison("native.raytrace--" + v.id, "native.raytrace", v.id,
+                                                         "ERROR", fmt::format("{} failed: {}", v.id, e.what())));
+        }
+        renders.push_back(r);
+    }
+    if (!natives.empty() && natives[0].first == "native.raytrace") raytrace = &natives[0].second;
+    if (!raytrace) return;
+    std::vector<std::uint32_t> shadowed;
+    if (casts_shadows(s)) shadowed = shadow_signature(s);
+    ids = edge_ids(*raytrace, shadowed.empty() ? nullptr : &shadowed);
+    subjects.width = s.image.width, subjects.height = s.image.height;
+    subjects.object_id.assign(raytrace->object_id.begin(), raytrace->object_id.end());
+    for (compare::Mask& m : compare::masks_from_object_id(ids, s.image.width, s.image.height))
+        if (m.name == "silhouette") subjects.band = std::move(m.in);
+}
+
+const SubjectMaps& SceneRun::subjects_for(const std::vector<const exporters::FidelityTable*>& tables) {
+    std::vector<int> missing;
+    for (const int k : lights_named(tables))
+        if (std::find(reached.begin(), reached.end(), k) == reached.end()) missing.push_back(k);
+    if (!missing.empty()) {
+        const std::vector<std::uint32_t> bits = light_reach(s, missing);
+        if (subjects.reach.empty()) subjects.reach.assign(bits.size(), 0);
+        for (std::size_t p = 0; p < bits.size(); ++p) subjects.reach[p] |= bits[p];
+        reached.insert(reached.end(), missing.begin(), missing.end());
+    }
+    return subjects;
+}
+
+void SceneRun::native_comparisons() {
+    for (std::size_t i = 0; raytrace && i < natives.size(); ++i) {
+        const auto& [id, img] = natives[i];
+        if (id == "native.raytrace") continue;
+        const GatePlan plan = id == "native.raster-map" ? shadow_map_plan(subjects) : method_plan(subjects);
+        comparisons.push_back(compare_record(c, "native.raytrace--" + id, "native.raytrace", to_image(*raytrace),
+                                             id, to_image(img), ids, plan, true, dir + "/native.raytrace--" + id));
+    }
+    if (!raytrace)
+        for (std::size_t i = 0; i < natives.size(); ++i)
+            comparisons.push_back(skipped_comparison("native.raytrace--" + natives[i].first, "native.raytrace",
+                                                     natives[i].first, "ERROR", raytrace_error));
+}
+
+void SceneRun::gouraud_comparison() {
+    if (!raytrace || !has_gouraud(s)) return;
+    const std::string id = "closed-form.gouraud", cid = "native.raytrace--" + id;
+    // The check has no shadows: compare with a native render that has none either.
+    const renderer::Render* a = raytrace;
+    std::string a_id = "native.raytrace";
+    std::optional<renderer::Render> unshadowed;
+    try {
+        if (casts_shadows(s)) {
+            renderer::RenderOptions ro;
+            ro.method = scene::Method::raytrace, ro.shadows = scene::ShadowMode::none;
+            unshadowed = renderer::render(s, ro);
+            a = &*unshadowed, a_id = "native.raytrace-unshadowed";
+            renders.push_back({{"id", a_id}, {"renderer", "native"}, {"method", "raytrace"},
+                               {"shading", scene::to_string(s.render.shading)}, {"shadows", "none"},
+                               {"status", "ok"}, {"seconds", unshadowed->seconds},
+                               {"image", write_preview(c, to_image(*unshadowed), dir + "/" + a_id + ".png")}});
+        }
+        const GouraudReference g = gouraud_closed_form(s, *a);
+        renders.push_back({{"id", id}, {"renderer", "closed-form"}, {"method", "raytrace visibility"},
+                           {"shading", "gouraud (from its definition)"}, {"status", "ok"},
+                           {"pixels", g.pixels},
+                           {"image", write_preview(c, g.image, dir + "/" + id + ".png")}});
+        GatePlan plan = plan_uniform(2e-5, 2e-5, 0, kBandPercentFidelity, subjects,
+                                     "closed-form Gouraud (2e-5 absolute and relative on the Gouraud meshes' pixels)");
+        Json rec = compare_record(c, cid, a_id, to_image(*a), id, g.image, ids, plan, true, dir + "/" + cid,
+                                  &g.covered);
+        rec["reason"] = fmt::format("Gouraud meshes ({} pixels): ", g.pixels) + rec.value("reason", "");
+        comparisons.push_back(rec);
+    } catch (const std::exception& e) {
+        comparisons.push_back(skipped_comparison(cid, a_id, id, "ERROR",
+                                                 std::string("closed-form Gouraud failed: ") + e.what()));
+    }
+}
+
+void SceneRun::reference_comparison(ReferenceState& r, std::optional<renderer::Render>& as_phong,
+                                    std::vector<std::pair<std::string, ReferenceRender>>& refs) {
+    const std::string id = r.ref->name();
+    ReferenceOutcome o = reference_render(c, r, s);
+    Json rr = {{"id", id}, {"renderer", id}, {"status", o.status}};
+    if (!o.reason.empty()) rr["reason"] = o.reason;
+    if (!o.cache.empty()) rr["cache"] = o.cache;
+    if (!o.fidelity.entries.empty()) rr["fidelity"] = fidelity_json(o.fidelity, s.name);
+    if (o.render) {
+        rr["version"] = o.render->version;
+        rr["seconds"] = o.render->seconds;
+        rr["render_seconds"] = o.render->render_seconds;
+        rr["image"] = write_preview(c, to_image(o.render->image), dir + "/" + id + ".png");
+        keep_exr(o.render->image, id);
+        Json terms = Json::array();
+        for (std::size_t k = 0; k < o.render->terms.size(); ++k)
+            terms.push_back({{"name", o.render->terms[k].name},
+                             {"image", write_preview(c, to_image(o.render->terms[k].image),
+                                                     fmt::format("{}/{}.term-{}.png", dir, id, k))}});
+        rr["terms"] = terms;
+    }
+    renders.push_back(rr);
+    const std::string cid = "native.raytrace--" + id;
+    if (!o.render) {
+        comparisons.push_back(skipped_comparison(cid, "native.raytrace", id,
+                                                 o.status == "error" ? "ERROR" : "SKIPPED", o.reason));
+        return;
+    }
+    if (!raytrace) {
+        comparisons.push_back(skipped_comparison(
+            cid, "native.raytrace", id, c.native ? "ERROR" : "SKIPPED",
+            c.native ? "no native raytrace render to compare with: " + raytrace_error
+                     : "native is not in --renderers: nothing to compare with"));
+        return;
+    }
+    if (o.render->image.width != s.image.width || o.render->image.height != s.image.height) {
+        comparisons.push_back(skipped_comparison(
+            cid, "native.raytrace", id, "ERROR",
+            fmt::format("{} image is {}x{}, expected {}x{}", r.ref->label(), o.render->image.width,
+                        o.render->image.height, s.image.width, s.image.height)));
+        return;
+    }
+    // A = native (the subject; fidelity bounds are relative to native values), B = the reference.
+    const renderer::Render* a = raytrace;
+    std::string a_id = "native.raytrace", note;
+    if (o.gouraud_as_phong) {
+        if (!as_phong) {
+            renderer::RenderOptions ro;
+            ro.method = scene::Method::raytrace;
+            ro.shadows = raytrace->shadows;
+            as_phong = renderer::render(gouraud_as_phong(s), ro);
+            Json nr = {{"id", "native.raytrace-as-phong"}, {"renderer", "native"}, {"method", "raytrace"},
+                       {"shading", "phong (Gouraud meshes as Phong)"}, {"status", "ok"},
+                       {"seconds", as_phong->seconds},
+                       {"image", write_preview(c, to_image(*as_phong), dir + "/native.raytrace-as-phong.png")}};
+            renders.insert(renders.begin() + std::ptrdiff_t(natives.size()), nr);
+        }
+        a = &*as_phong;
+        a_id = "native.raytrace-as-phong";
+        note = fmt::format("Gouraud not checked by {} (it has no Gouraud: {}); its meshes are compared as Phong: ",
+                           r.ref->label(), o.gouraud_reason);
+    }
+    const std::vector<const exporters::FidelityTable*> tables = {&o.fidelity};
+    const GatePlan plan = plan_from_fidelity(tables, subjects_for(tables), "fidelity: " + id);
+    Json rec = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image), ids, plan, true,
+                              dir + "/" + cid);
+    if (!note.empty()) {
+        rec["reason"] = note + rec.value("reason", "");
+        rec["not_checked"] = Json::array({"shading.gouraud"});
+    }
+    comparisons.push_back(rec);
+    refs.emplace_back(id, std::move(*o.render));
+}
+
+Json SceneRun::verdict() const {
+    int failed = 0, errored = 0, passed = 0, skipped = 0;
+    for (const Json& cmp : comparisons) {
+        if (!cmp.value("gating", true)) continue;
+        const std::string v = cmp.value("verdict", "");
+        failed += v == "FAILURE", errored += v == "ERROR", skipped += v == "SKIPPED";
+        passed += v == "PASS" || v == "WARNING";
+    }
+    return {{"verdict", errored ? "ERROR" : failed ? "FAILURE" : passed ? "PASS" : "SKIPPED"},
+            {"reason", fmt::format("{} passed, {} failed, {} errors, {} skipped", passed, failed, errored, skipped)}};
+}
+
+}  // namespace
+
 Json run_scene(Context& c, const fs::path& file) {
     Json rec = {{"name", file.stem().string()}, {"file", file.filename().string()}};
     scene::Scene s;
@@ -166,141 +407,30 @@ Json run_scene(Context& c, const fs::path& file) {
     rec["validates"] = s.validates;
     rec["width"] = s.image.width, rec["height"] = s.image.height;
     rec["scene_sha256"] = compare::sha256_file(file);
-    const std::string dir = "scenes/" + s.name;
-    Json renders = Json::array(), comparisons = Json::array();
-
-    // Native renders: the subject.
-    std::vector<std::pair<std::string, renderer::Render>> natives;
-    std::vector<std::uint32_t> shadowed;
+    SceneRun run(c, s);
     if (c.native) {
-        for (const Variant& v : native_variants(s)) {
-            c.progress(fmt::format("{}: {}", s.name, v.id));
-            Json r = {{"id", v.id}, {"renderer", "native"},
-                      {"method", scene::to_string(*v.options.method)},
-                      {"shading", scene::to_string(v.options.shading.value_or(s.render.shading))},
-                      {"shadows", scene::to_string(*v.options.shadows)}};
-            try {
-                renderer::Render out = renderer::render(s, v.options);
-                r["status"] = "ok";
-                r["seconds"] = out.seconds;
-                r["image"] = write_preview(c, to_image(out), dir + "/" + v.id + ".png");
-                Json choices = Json::array();
-                for (const auto& ch : out.choices) choices.push_back(ch.shape + ": " + scene::to_string(ch.used));
-                r["shading_used"] = choices;
-                r["warnings"] = out.warnings;
-                natives.emplace_back(v.id, std::move(out));
-            } catch (const std::exception& e) {
-                r["status"] = "error";
-                r["reason"] = e.what();
-            }
-            renders.push_back(r);
-        }
-        if (casts_shadows(s) && !natives.empty() && natives[0].first == "native.raytrace") {
-            shadowed = shadow_signature(s);
-        }
+        run.native_renders();
+        run.native_comparisons();
+        run.gouraud_comparison();
     }
-    const renderer::Render* reference_native =
-        !natives.empty() && natives[0].first == "native.raytrace" ? &natives[0].second : nullptr;
-    const std::vector<float> ids =
-        reference_native ? edge_ids(*reference_native, shadowed.empty() ? nullptr : &shadowed)
-                         : std::vector<float>();
-
-    // Native methods against each other.
-    for (std::size_t i = 1; reference_native && i < natives.size(); ++i) {
-        const auto& [id, img] = natives[i];
-        const Tolerance t = id == "native.raster-map" ? shadow_map_tolerance() : method_tolerance();
-        comparisons.push_back(compare_record(c, "native.raytrace--" + id, "native.raytrace",
-                                             to_image(*reference_native), id, to_image(img), ids, t,
-                                             true, dir + "/native.raytrace--" + id));
-    }
-
-    // References, each against native raytrace, then pairwise.
+    // References, each against native raytrace, then pairwise (informational).
     std::vector<std::pair<std::string, ReferenceRender>> refs;
     std::optional<renderer::Render> as_phong;
-    for (ReferenceState& r : c.references) {
-        const std::string id = r.ref->name();
-        ReferenceOutcome o = reference_render(c, r, s);
-        Json rr = {{"id", id}, {"renderer", id}, {"status", o.status}};
-        if (!o.reason.empty()) rr["reason"] = o.reason;
-        if (!o.cache.empty()) rr["cache"] = o.cache;
-        if (!o.fidelity.entries.empty()) rr["fidelity"] = fidelity_json(o.fidelity, s.name);
-        if (o.render) {
-            rr["version"] = o.render->version;
-            rr["seconds"] = o.render->seconds;
-            rr["render_seconds"] = o.render->render_seconds;
-            rr["image"] = write_preview(c, to_image(o.render->image), dir + "/" + id + ".png");
-            Json terms = Json::array();
-            for (std::size_t k = 0; k < o.render->terms.size(); ++k)
-                terms.push_back({{"name", o.render->terms[k].name},
-                                 {"image", write_preview(c, to_image(o.render->terms[k].image),
-                                                         fmt::format("{}/{}.term-{}.png", dir, id, k))}});
-            rr["terms"] = terms;
-        }
-        renders.push_back(rr);
-        const std::string cid = "native.raytrace--" + id;
-        if (!o.render) {
-            comparisons.push_back(skipped_comparison(cid, "native.raytrace", id,
-                                                     o.status == "error" ? "ERROR" : "SKIPPED", o.reason));
-        } else if (!reference_native) {
-            comparisons.push_back(skipped_comparison(cid, "native.raytrace", id, "SKIPPED",
-                                                     "no native raytrace render to compare with"));
-        } else if (o.render->image.width != s.image.width || o.render->image.height != s.image.height) {
-            comparisons.push_back(skipped_comparison(
-                cid, "native.raytrace", id, "ERROR",
-                fmt::format("{} image is {}x{}, expected {}x{}", r.ref->label(), o.render->image.width,
-                            o.render->image.height, s.image.width, s.image.height)));
-        } else {
-            // A = native (the subject; fidelity bounds are relative to native values), B = the reference.
-            const renderer::Render* a = reference_native;
-            std::string a_id = "native.raytrace", note;
-            if (o.gouraud_as_phong) {
-                if (!as_phong) {
-                    renderer::RenderOptions ro;
-                    ro.method = scene::Method::raytrace;
-                    ro.shadows = natives[0].second.shadows;
-                    as_phong = renderer::render(gouraud_as_phong(s), ro);
-                    Json nr = {{"id", "native.raytrace-as-phong"}, {"renderer", "native"}, {"method", "raytrace"},
-                               {"shading", "phong (Gouraud meshes as Phong)"}, {"status", "ok"},
-                               {"seconds", as_phong->seconds},
-                               {"image", write_preview(c, to_image(*as_phong), dir + "/native.raytrace-as-phong.png")}};
-                    renders.insert(renders.begin() + std::ptrdiff_t(natives.size()), nr);
-                }
-                a = &*as_phong;
-                a_id = "native.raytrace-as-phong";
-                note = fmt::format("Gouraud is unsupported in {} ({}); its meshes are compared as Phong: ", r.ref->label(),
-                                   o.gouraud_reason.substr(0, 160));
-            }
-            Json rec_cmp = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image), ids,
-                                          tolerance_from_fidelity(o.fidelity), true, dir + "/" + cid);
-            if (!note.empty()) rec_cmp["reason"] = note + rec_cmp.value("reason", "");
-            comparisons.push_back(rec_cmp);
-            refs.emplace_back(id, std::move(*o.render));
-        }
-    }
+    for (ReferenceState& r : c.references) run.reference_comparison(r, as_phong, refs);
     for (std::size_t i = 0; i < refs.size(); ++i)
         for (std::size_t j = i + 1; j < refs.size(); ++j) {
-            Tolerance t = tolerance_from_fidelity(refs[i].second.fidelity);
-            const Tolerance u = tolerance_from_fidelity(refs[j].second.fidelity);
-            t.abs += u.abs, t.rel += u.rel, t.edge_percent = std::max(t.edge_percent, u.edge_percent);
-            t.source = "both references' bounds summed";
+            const std::vector<const exporters::FidelityTable*> tables = {&refs[i].second.fidelity,
+                                                                         &refs[j].second.fidelity};
+            const GatePlan plan =
+                plan_from_fidelity(tables, run.subjects_for(tables), "both references' bounds, per pixel");
             const std::string cid = refs[i].first + "--" + refs[j].first;
-            comparisons.push_back(compare_record(c, cid, refs[i].first, to_image(refs[i].second.image),
-                                                 refs[j].first, to_image(refs[j].second.image), ids, t,
-                                                 false, dir + "/" + cid));
+            run.comparisons.push_back(compare_record(c, cid, refs[i].first, to_image(refs[i].second.image),
+                                                     refs[j].first, to_image(refs[j].second.image), run.ids,
+                                                     plan, false, run.dir + "/" + cid));
         }
-
-    // Verdicts: the scene fails when any gating comparison fails or errors.
-    int failed = 0, errored = 0, passed = 0, skipped = 0;
-    for (const Json& cmp : comparisons) {
-        if (!cmp.value("gating", true)) continue;
-        const std::string v = cmp.value("verdict", "");
-        failed += v == "FAILURE", errored += v == "ERROR", skipped += v == "SKIPPED";
-        passed += v == "PASS" || v == "WARNING";
-    }
-    rec["renders"] = renders;
-    rec["comparisons"] = comparisons;
-    rec["verdict"] = errored ? "ERROR" : failed ? "FAILURE" : passed ? "PASS" : "SKIPPED";
-    rec["reason"] = fmt::format("{} passed, {} failed, {} errors, {} skipped", passed, failed, errored, skipped);
+    rec["renders"] = run.renders;
+    rec["comparisons"] = run.comparisons;
+    rec.update(run.verdict());
     return rec;
 }
 

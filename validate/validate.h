@@ -41,6 +41,9 @@ struct ValidateOptions {
     /// Scale every scene to this image height (keeping the aspect ratio); 0 keeps
     /// the scene's size. Tests use it to stay small.
     int max_height = 0;
+    /// Also write every render of every scene as 32-bit float OpenEXR
+    /// (OUT/scenes/NAME/RENDER.exr), so that a report can be re-measured.
+    bool keep_exr = false;
     bool chart = true;  ///< the speed-against-accuracy study (built-in suite only by default)
     bool atlas = true;  ///< the failure atlas (built-in suite only by default)
     std::filesystem::path atlas_dir;  ///< empty: SCENES_DIR/atlas

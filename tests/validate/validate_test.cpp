@@ -45,7 +45,14 @@ TEST_CASE("validate: results.json carries every metric and verdict, and each ren
             CHECK(!c["reason"].get<std::string>().empty());
             compared.insert(c["id"].get<std::string>());
             if (c["verdict"] == "SKIPPED" || c["verdict"] == "ERROR") continue;
-            for (const char* k : {"abs", "rel", "edge_percent", "interior_percent", "source"}) CHECK(c["tolerance"].contains(k));
+            for (const char* k : {"abs", "rel", "band_percent", "interior_percent", "source"}) CHECK(c["tolerance"].contains(k));
+            // Gates per region: every region says its thresholds, its pixels and its worst error.
+            REQUIRE(c.contains("gates"));
+            CHECK(c["gates"]["regions"][0]["name"] == "exact");
+            for (const Json& g : c["gates"]["regions"])
+                for (const char* k : {"name", "abs", "rel", "pixels", "over", "band_pixels", "band_over", "max_abs",
+                                      "max_relative", "verdict"})
+                    CHECK(g.contains(k));
             std::set<std::string> masks;
             for (const Json& m : c["metrics"]["masks"]) {
                 masks.insert(m["name"].get<std::string>());
@@ -67,12 +74,19 @@ TEST_CASE("validate: results.json carries every metric and verdict, and each ren
     for (const Json& c : tg["comparisons"])
         if (c["id"] == "native.raytrace--povray") {
             CHECK(c["a"] == "native.raytrace-as-phong");
-            CHECK_THAT(c["reason"].get<std::string>(), Catch::Contains("Gouraud is unsupported in POV-Ray"));
+            CHECK_THAT(c["reason"].get<std::string>(), Catch::StartsWith("Gouraud not checked by POV-Ray"));
+            CHECK(c["not_checked"] == Json::array({"shading.gouraud"}));
+        } else if (c["id"] == "native.raytrace--closed-form.gouraud") {
+            // ... and checked by the closed form instead.
+            CHECK(c["verdict"] == "PASS");
+            CHECK(c["gates"]["regions"][0]["pixels"].get<int>() > 50);
         }
     // The summary has one row per scene and the verdict.
     const std::string summary = test::slurp(dir / "out" / "summary.txt");
     for (const auto& n : kSuite) CHECK_THAT(summary, Catch::Contains(n));
     CHECK_THAT(summary, Catch::Contains("-> PASS"));
+    // The Gouraud row against POV-Ray is never a plain pass.
+    CHECK_THAT(summary, Catch::Contains("pass*") && Catch::Contains("Gouraud was not checked by that renderer"));
 }
 
 TEST_CASE("validate: junit.xml parses as JUnit, with one testcase per comparison and skips as <skipped>") {

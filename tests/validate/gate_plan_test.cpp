@@ -1,0 +1,236 @@
+// Gates per region (validate/gate_plan.h): a bound applies only where its
+// subject is, bounds are never summed across objects, the edge band is
+// counted apart with a cap; and the closed-form Gouraud check
+// (validate/gouraud_check.h) agrees with native Gouraud and sees a wrong one.
+#include <catch2/catch.hpp>
+
+#include "compare/masks.h"
+#include "exporters/blender/exporter.h"
+#include "renderer/render.h"
+#include "scene/loader.h"
+#include "validate/gate_plan.h"
+#include "validate/gouraud_check.h"
+
+using namespace shadecheck;
+using namespace shadecheck::validate;
+
+namespace {
+
+/// A W x H image whose left half is object 1 and right half object 2, no band.
+SubjectMaps halves(int W, int H) {
+    SubjectMaps m;
+    m.width = W, m.height = H;
+    m.object_id.resize(std::size_t(W) * std::size_t(H));
+    for (int j = 0; j < H; ++j)
+        for (int i = 0; i < W; ++i) m.object_id[std::size_t(j * W + i)] = i < W / 2 ? 1.0f : 2.0f;
+    m.band.assign(m.object_id.size(), 0);
+    return m;
+}
+
+compare::Image grey(int W, int H, float v) {
+    return compare::make_image(W, H, {"R", "G", "B"},
+                               std::vector<float>(std::size_t(3 * W * H), v));
+}
+
+/// Adds `delta` to every value of object `id`'s pixels.
+compare::Image shifted(const compare::Image& a, const SubjectMaps& m, int id, float delta) {
+    compare::Image b = a;
+    for (std::size_t p = 0; p < m.object_id.size(); ++p)
+        if (int(m.object_id[p]) == id)
+            for (int c = 0; c < 3; ++c) b.pixels[3 * p + std::size_t(c)] += delta;
+    return b;
+}
+
+exporters::FidelityTable table_with(std::vector<exporters::FidelityEntry> rows) {
+    exporters::FidelityTable t;
+    t.renderer = "test";
+    t.entries = std::move(rows);
+    return t;
+}
+
+exporters::FidelityEntry approx(const std::string& subject, double bound,
+                                exporters::BoundKind kind = exporters::BoundKind::absolute) {
+    return {"shape.sphere", subject, exporters::Fidelity::approximate, "test row",
+            exporters::Bound{bound, kind}};
+}
+
+}  // namespace
+
+TEST_CASE("gates per region: an object's bound applies only to its own pixels") {
+    const SubjectMaps m = halves(16, 8);
+    const auto t = table_with({approx("objects[0]", 0.05)});
+    const GatePlan plan = plan_from_fidelity({&t}, m, "test");
+    REQUIRE(plan.regions.size() == 2);
+    const compare::Image a = grey(16, 8, 0.5f);
+    // Within the sphere's bound on the sphere: pass.
+    CHECK(evaluate_plan(plan, a, shifted(a, m, 1, 0.04f)).verdict == compare::Verdict::pass);
+    // The same error on the exactly rendered floor: fail, naming the exact region.
+    const PlanOutcome floor = evaluate_plan(plan, a, shifted(a, m, 2, 0.04f));
+    CHECK(floor.verdict == compare::Verdict::fail);
+    CHECK_THAT(floor.reason, Catch::StartsWith("exact: 64 of 64 pixels"));
+    // Beyond the bound on the sphere: fail, naming the sphere's region.
+    const PlanOutcome sphere = evaluate_plan(plan, a, shifted(a, m, 1, 0.06f));
+    CHECK(sphere.verdict == compare::Verdict::fail);
+    CHECK_THAT(sphere.reason, Catch::StartsWith("objects[0]: 64 of 64"));
+}
+
+TEST_CASE("gates per region: two objects' bounds are never summed") {
+    const SubjectMaps m = halves(16, 8);
+    const auto t = table_with({approx("objects[0]", 0.03), approx("objects[1]", 0.03)});
+    const GatePlan plan = plan_from_fidelity({&t}, m, "test");
+    const compare::Image a = grey(16, 8, 0.5f);
+    // 0.05 is within the sum (0.06) but beyond each object's own 0.03.
+    CHECK(evaluate_plan(plan, a, shifted(a, m, 2, 0.05f)).verdict == compare::Verdict::fail);
+    CHECK(evaluate_plan(plan, a, shifted(a, m, 2, 0.025f)).verdict == compare::Verdict::pass);
+}
+
+TEST_CASE("gates per region: a light's bound applies only where the light reaches") {
+    SubjectMaps m = halves(16, 8);
+    m.reach.assign(m.object_id.size(), 0);
+    for (std::size_t p = 0; p < m.reach.size(); ++p)
+        if (int(m.object_id[p]) == 2) m.reach[p] = 1u << 1;  // light 1 reaches the right half
+    const auto t = table_with({approx("lights[1]", 0.1, exporters::BoundKind::relative)});
+    CHECK(lights_named({&t}) == std::vector<int>{1});
+    const GatePlan plan = plan_from_fidelity({&t}, m, "test");
+    const compare::Image a = grey(16, 8, 0.5f);
+    // 8% relative is within the light's 10% where it reaches, and fails elsewhere.
+    CHECK(evaluate_plan(plan, a, shifted(a, m, 2, 0.04f)).verdict == compare::Verdict::pass);
+    CHECK(evaluate_plan(plan, a, shifted(a, m, 1, 0.04f)).verdict == compare::Verdict::fail);
+}
+
+TEST_CASE(
+    "gates per region: scene-wide residuals apply everywhere, exact rows without bounds add "
+    "nothing") {
+    const SubjectMaps m = halves(16, 8);
+    auto t = table_with({{"output.precision", "", exporters::Fidelity::exact, "quantisation",
+                          exporters::Bound{1e-3, exporters::BoundKind::absolute}},
+                         {"diffuse", "", exporters::Fidelity::exact, "exact", std::nullopt}});
+    const GatePlan plan = plan_from_fidelity({&t}, m, "test");
+    REQUIRE(plan.regions.size() == 1);
+    CHECK(plan.regions[0].abs == Approx(1e-3 + 2e-5));
+    const compare::Image a = grey(16, 8, 0.5f);
+    CHECK(evaluate_plan(plan, a, shifted(a, m, 2, 9e-4f)).verdict == compare::Verdict::pass);
+    CHECK(evaluate_plan(plan, a, shifted(a, m, 2, 2e-3f)).verdict == compare::Verdict::fail);
+}
+
+TEST_CASE("gates per region: the edge band is counted apart, up to its cap") {
+    SubjectMaps m = halves(16, 8);
+    for (int j = 0; j < 8; ++j)
+        m.band[std::size_t(j * 16 + 7)] = m.band[std::size_t(j * 16 + 8)] = 1;  // 16 band pixels
+    const GatePlan plan = plan_uniform(1e-5, 1e-5, 0, 25.0, m, "test");
+    const compare::Image a = grey(16, 8, 0.5f);
+    compare::Image b = a;
+    for (int j = 0; j < 3; ++j)
+        b.pixels[3 * std::size_t(j * 16 + 7)] += 0.5f;  // 3 of 16 band pixels: under 25%
+    PlanOutcome o = evaluate_plan(plan, a, b);
+    CHECK(o.verdict == compare::Verdict::warn);  // over half the cap
+    CHECK(o.band_pixels == 16);
+    CHECK(o.band_over == 3);
+    for (int j = 3; j < 5; ++j)
+        b.pixels[3 * std::size_t(j * 16 + 7)] += 0.5f;  // 5 of 16: over the cap
+    o = evaluate_plan(plan, a, b);
+    CHECK(o.verdict == compare::Verdict::fail);
+    CHECK_THAT(o.reason, Catch::StartsWith("edge band: 5 of 16"));
+    // A band pixel never counts in its region's interior.
+    CHECK(o.regions[0].over == 0);
+}
+
+TEST_CASE("gates per region: NaN in B is over everywhere") {
+    const SubjectMaps m = halves(4, 2);
+    const GatePlan plan = plan_uniform(1e-5, 1e-5, 0, 25.0, m, "test");
+    const compare::Image a = grey(4, 2, 0.5f);
+    compare::Image b = a;
+    b.pixels[0] = std::numeric_limits<float>::quiet_NaN();
+    CHECK(evaluate_plan(plan, a, b).verdict == compare::Verdict::fail);
+}
+
+TEST_CASE("gates per region: Blender's floor 15% too dark beside a tessellated sphere fails") {
+    // The case that passed when bounds were summed over the image: the sphere
+    // is approximate in Blender, the plane exact.
+    scene::Scene s =
+        scene::load_scene(std::string(SHADECHECK_SCENES) + "/shadow-sphere-on-plane.json");
+    s.image.width = 96, s.image.height = 72;
+    const auto e = exporters::blender::export_scene(s);
+    renderer::RenderOptions o;
+    o.method = scene::Method::raytrace;
+    const renderer::Render native = renderer::render(s, o);
+    SubjectMaps m;
+    m.width = s.image.width, m.height = s.image.height;
+    m.object_id.assign(native.object_id.begin(), native.object_id.end());
+    for (compare::Mask& mask : compare::masks_from_object_id(m.object_id, m.width, m.height))
+        if (mask.name == "silhouette") m.band = std::move(mask.in);
+    const GatePlan plan = plan_from_fidelity({&e.fidelity}, m, "blender");
+    bool sphere_region = false;
+    for (const GateRegion& g : plan.regions) sphere_region |= g.name.find("objects[") == 0;
+    CHECK(sphere_region);
+    const compare::Image a =
+        compare::make_image(m.width, m.height, {"R", "G", "B"},
+                            std::vector<float>(native.rgb.begin(), native.rgb.end()));
+    CHECK(evaluate_plan(plan, a, a).verdict == compare::Verdict::pass);
+    // The floor: the object whose id covers most pixels.
+    std::map<int, int> count;
+    for (float id : m.object_id) ++count[int(id)];
+    count.erase(0);
+    const int floor = std::max_element(count.begin(), count.end(), [](auto x, auto y) {
+                          return x.second < y.second;
+                      })->first;
+    compare::Image b = a;
+    for (std::size_t p = 0; p < m.object_id.size(); ++p)
+        if (int(m.object_id[p]) == floor)
+            for (int c = 0; c < 3; ++c) b.pixels[3 * p + std::size_t(c)] *= 0.85f;
+    const PlanOutcome out = evaluate_plan(plan, a, b);
+    CHECK(out.verdict == compare::Verdict::fail);
+    CHECK_THAT(out.reason, Catch::StartsWith("exact:"));
+}
+
+TEST_CASE("closed-form Gouraud: equals native Gouraud on the Gouraud scenes' meshes") {
+    for (const char* name : {"tessellated-sphere-gouraud", "teapot-gouraud"}) {
+        INFO(name);
+        scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json");
+        s.image.width = 128, s.image.height = 96;
+        REQUIRE(has_gouraud(s));
+        renderer::RenderOptions o;
+        o.method = scene::Method::raytrace;
+        o.shadows = scene::ShadowMode::none;
+        const renderer::Render native = renderer::render(s, o);
+        const GouraudReference g = gouraud_closed_form(s, native);
+        CHECK(g.pixels > 1000);
+        double worst = 0;
+        for (std::size_t p = 0; p < g.covered.size(); ++p)
+            if (g.covered[p])
+                for (int c = 0; c < 3; ++c)
+                    worst = std::max(worst, double(std::abs(g.image.pixels[3 * p + std::size_t(c)] -
+                                                            native.rgb[3 * p + std::size_t(c)])));
+        CHECK(worst <= 2e-5);
+    }
+}
+
+TEST_CASE(
+    "closed-form Gouraud: differs from Phong shading of the same mesh, so it sees shading mode "
+    "bugs") {
+    scene::Scene s =
+        scene::load_scene(std::string(SHADECHECK_SCENES) + "/tessellated-sphere-gouraud.json");
+    s.image.width = 128, s.image.height = 96;
+    renderer::RenderOptions o;
+    o.method = scene::Method::raytrace;
+    o.shadows = scene::ShadowMode::none;
+    o.shading = scene::Shading::phong;
+    for (auto& obj : s.objects) obj.shading.reset();
+    scene::Scene g_scene = s;
+    g_scene.render.shading = scene::Shading::gouraud;
+    const renderer::Render phong = renderer::render(s, o);
+    const GouraudReference g = gouraud_closed_form(g_scene, phong);
+    REQUIRE(g.pixels > 1000);
+    double worst = 0;
+    for (std::size_t p = 0; p < g.covered.size(); ++p)
+        if (g.covered[p])
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, double(std::abs(g.image.pixels[3 * p + std::size_t(c)] -
+                                                        phong.rgb[3 * p + std::size_t(c)])));
+    CHECK(worst > 1e-3);
+}
+
+TEST_CASE("closed-form Gouraud: a scene without Gouraud meshes has nothing to check") {
+    const scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/phong-m3.json");
+    CHECK_FALSE(has_gouraud(s));
+}
