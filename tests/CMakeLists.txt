@@ -126,6 +126,7 @@ add_executable(validate_tests
   validate/cache_test.cpp
   validate/atlas_test.cpp
   validate/gate_plan_test.cpp
+  validate/planted_native_test.cpp
 )
 target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)

@@ -95,7 +95,8 @@ std::string write_preview(const Context& c, const compare::Image& image, const s
 
 Json skipped_comparison(const std::string& id, const std::string& a, const std::string& b,
                         const std::string& verdict, const std::string& reason) {
-    return Json{{"id", id}, {"a", a}, {"b", b}, {"gating", true}, {"verdict", verdict}, {"reason", reason}};
+    return Json{{"id", id},           {"a", a},          {"b", b}, {"gating", true},
+                {"verdict", verdict}, {"reason", reason}};
 }
 
 Json compare_record(Context& c, const std::string& id, const std::string& a_name,

@@ -43,7 +43,8 @@ GatePlan shadow_map_plan(const SubjectMaps& m) {
 
 bool casts_shadows(const scene::Scene& s) {
     if (s.render.shadows == scene::ShadowMode::none) return false;
-    return std::any_of(s.lights.begin(), s.lights.end(), [](const scene::Light& l) { return l.shadows; });
+    return std::any_of(s.lights.begin(), s.lights.end(),
+                       [](const scene::Light& l) { return l.shadows; });
 }
 
 struct Variant {
@@ -85,7 +86,8 @@ Json fidelity_json(const exporters::FidelityTable& t, const std::string& scene) 
 /// reference without Gouraud renders).
 scene::Scene gouraud_as_phong(scene::Scene s) {
     for (scene::Object& o : s.objects)
-        if (!scene::is_analytic(o.shape) && o.shading.value_or(s.render.shading) == scene::Shading::gouraud)
+        if (!scene::is_analytic(o.shape) &&
+            o.shading.value_or(s.render.shading) == scene::Shading::gouraud)
             o.shading = scene::Shading::phong;
     return s;
 }
@@ -115,9 +117,9 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
         out.fidelity = p.fidelity;
         const auto unsupported = p.fidelity.with(exporters::Fidelity::unsupported);
         out.gouraud_as_phong =
-            !unsupported.empty() && std::all_of(unsupported.begin(), unsupported.end(), [](const auto* e) {
-                return e->feature == "shading.gouraud";
-            });
+            !unsupported.empty() &&
+            std::all_of(unsupported.begin(), unsupported.end(),
+                        [](const auto* e) { return e->feature == "shading.gouraud"; });
         if (!unsupported.empty() && !out.gouraud_as_phong) {
             out.status = "skipped";
             out.reason = "unsupported in " + r.ref->label() + ": " +
@@ -132,9 +134,14 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
         }
         // The export's fidelity table is hashed with its content: a cached render
         // is only used with the table it was judged by.
-        const std::string hashed = p.content + "\n--fidelity--\n" + exporters::to_json(p.fidelity, s.name);
-        const CacheKeyInputs key{r.ref->name(), r.version, r.ref->settings(), s.name,
-                                 r.ref->exporter_version(), compare::sha256_bytes(hashed)};
+        const std::string hashed =
+            p.content + "\n--fidelity--\n" + exporters::to_json(p.fidelity, s.name);
+        const CacheKeyInputs key{r.ref->name(),
+                                 r.version,
+                                 r.ref->settings(),
+                                 s.name,
+                                 r.ref->exporter_version(),
+                                 compare::sha256_bytes(hashed)};
         CacheLookup hit = c.cache.find(key);
         out.cache = hit.state;
         if (hit.state.rfind("corrupted", 0) == 0)
@@ -178,6 +185,11 @@ struct SceneRun {
     SubjectMaps subjects;
     std::vector<int> reached;  ///< lights whose reach is in subjects.reach
 
+    /// The renderer under validation (options.native_render, else renderer::render).
+    renderer::Render native(const scene::Scene& scene, const renderer::RenderOptions& o) const {
+        return c.options.native_render ? c.options.native_render(scene, o)
+                                       : renderer::render(scene, o);
+    }
     void keep_exr(const renderer::Render& r, const std::string& id) const;
     void keep_exr(const reference::LinearImage& r, const std::string& id) const;
     void native_renders();
@@ -204,28 +216,32 @@ void SceneRun::keep_exr(const reference::LinearImage& r, const std::string& id) 
 void SceneRun::native_renders() {
     for (const Variant& v : native_variants(s)) {
         c.progress(fmt::format("{}: {}", s.name, v.id));
-        Json r = {{"id", v.id}, {"renderer", "native"},
+        Json r = {{"id", v.id},
+                  {"renderer", "native"},
                   {"method", scene::to_string(*v.options.method)},
                   {"shading", scene::to_string(v.options.shading.value_or(s.render.shading))},
                   {"shadows", scene::to_string(*v.options.shadows)}};
         try {
-            renderer::Render out = renderer::render(s, v.options);
+            renderer::Render out = native(s, v.options);
             r["status"] = "ok";
             r["seconds"] = out.seconds;
             r["image"] = write_preview(c, to_image(out), dir + "/" + v.id + ".png");
             keep_exr(out, v.id);
             Json choices = Json::array();
-            for (const auto& ch : out.choices) choices.push_back(ch.shape + ": " + scene::to_string(ch.used));
+            for (const auto& ch : out.choices)
+                choices.push_back(ch.shape + ": " + scene::to_string(ch.used));
             r["shading_used"] = choices;
             r["warnings"] = out.warnings;
             natives.emplace_back(v.id, std::move(out));
         } catch (const std::exception& e) {
             r["status"] = "error";
             r["reason"] = e.what();
-            if (v.id == "native.raytrace") raytrace_error = fmt::format("native.raytrace failed: {}", e.what());
+            if (v.id == "native.raytrace")
+                raytrace_error = fmt::format("native.raytrace failed: {}", e.what());
             else
-                comparisons.push_back(skipped_comparison("native.raytrace--" + v.id, "native.raytrace", v.id,
-                                                         "ERROR", fmt::format("{} failed: {}", v.id, e.what())));
+                comparisons.push_back(
+                    skipped_comparison("native.raytrace--" + v.id, "native.raytrace", v.id, "ERROR",
+                                       fmt::format("{} failed: {}", v.id, e.what())));
         }
         renders.push_back(r);
     }
@@ -240,7 +256,8 @@ void SceneRun::native_renders() {
         if (m.name == "silhouette") subjects.band = std::move(m.in);
 }
 
-const SubjectMaps& SceneRun::subjects_for(const std::vector<const exporters::FidelityTable*>& tables) {
+const SubjectMaps& SceneRun::subjects_for(
+    const std::vector<const exporters::FidelityTable*>& tables) {
     std::vector<int> missing;
     for (const int k : lights_named(tables))
         if (std::find(reached.begin(), reached.end(), k) == reached.end()) missing.push_back(k);
@@ -257,14 +274,17 @@ void SceneRun::native_comparisons() {
     for (std::size_t i = 0; raytrace && i < natives.size(); ++i) {
         const auto& [id, img] = natives[i];
         if (id == "native.raytrace") continue;
-        const GatePlan plan = id == "native.raster-map" ? shadow_map_plan(subjects) : method_plan(subjects);
-        comparisons.push_back(compare_record(c, "native.raytrace--" + id, "native.raytrace", to_image(*raytrace),
-                                             id, to_image(img), ids, plan, true, dir + "/native.raytrace--" + id));
+        const GatePlan plan =
+            id == "native.raster-map" ? shadow_map_plan(subjects) : method_plan(subjects);
+        comparisons.push_back(compare_record(c, "native.raytrace--" + id, "native.raytrace",
+                                             to_image(*raytrace), id, to_image(img), ids, plan,
+                                             true, dir + "/native.raytrace--" + id));
     }
     if (!raytrace)
         for (std::size_t i = 0; i < natives.size(); ++i)
-            comparisons.push_back(skipped_comparison("native.raytrace--" + natives[i].first, "native.raytrace",
-                                                     natives[i].first, "ERROR", raytrace_error));
+            comparisons.push_back(skipped_comparison("native.raytrace--" + natives[i].first,
+                                                     "native.raytrace", natives[i].first, "ERROR",
+                                                     raytrace_error));
 }
 
 void SceneRun::gouraud_comparison() {
@@ -278,27 +298,37 @@ void SceneRun::gouraud_comparison() {
         if (casts_shadows(s)) {
             renderer::RenderOptions ro;
             ro.method = scene::Method::raytrace, ro.shadows = scene::ShadowMode::none;
-            unshadowed = renderer::render(s, ro);
+            unshadowed = native(s, ro);
             a = &*unshadowed, a_id = "native.raytrace-unshadowed";
-            renders.push_back({{"id", a_id}, {"renderer", "native"}, {"method", "raytrace"},
-                               {"shading", scene::to_string(s.render.shading)}, {"shadows", "none"},
-                               {"status", "ok"}, {"seconds", unshadowed->seconds},
-                               {"image", write_preview(c, to_image(*unshadowed), dir + "/" + a_id + ".png")}});
+            renders.push_back(
+                {{"id", a_id},
+                 {"renderer", "native"},
+                 {"method", "raytrace"},
+                 {"shading", scene::to_string(s.render.shading)},
+                 {"shadows", "none"},
+                 {"status", "ok"},
+                 {"seconds", unshadowed->seconds},
+                 {"image", write_preview(c, to_image(*unshadowed), dir + "/" + a_id + ".png")}});
         }
         const GouraudReference g = gouraud_closed_form(s, *a);
-        renders.push_back({{"id", id}, {"renderer", "closed-form"}, {"method", "raytrace visibility"},
-                           {"shading", "gouraud (from its definition)"}, {"status", "ok"},
+        renders.push_back({{"id", id},
+                           {"renderer", "closed-form"},
+                           {"method", "raytrace visibility"},
+                           {"shading", "gouraud (from its definition)"},
+                           {"status", "ok"},
                            {"pixels", g.pixels},
                            {"image", write_preview(c, g.image, dir + "/" + id + ".png")}});
-        GatePlan plan = plan_uniform(2e-5, 2e-5, 0, kBandPercentFidelity, subjects,
-                                     "closed-form Gouraud (2e-5 absolute and relative on the Gouraud meshes' pixels)");
-        Json rec = compare_record(c, cid, a_id, to_image(*a), id, g.image, ids, plan, true, dir + "/" + cid,
-                                  &g.covered);
-        rec["reason"] = fmt::format("Gouraud meshes ({} pixels): ", g.pixels) + rec.value("reason", "");
+        GatePlan plan = plan_uniform(
+            2e-5, 2e-5, 0, kBandPercentFidelity, subjects,
+            "closed-form Gouraud (2e-5 absolute and relative on the Gouraud meshes' pixels)");
+        Json rec = compare_record(c, cid, a_id, to_image(*a), id, g.image, ids, plan, true,
+                                  dir + "/" + cid, &g.covered);
+        rec["reason"] =
+            fmt::format("Gouraud meshes ({} pixels): ", g.pixels) + rec.value("reason", "");
         comparisons.push_back(rec);
     } catch (const std::exception& e) {
-        comparisons.push_back(skipped_comparison(cid, a_id, id, "ERROR",
-                                                 std::string("closed-form Gouraud failed: ") + e.what()));
+        comparisons.push_back(skipped_comparison(
+            cid, a_id, id, "ERROR", std::string("closed-form Gouraud failed: ") + e.what()));
     }
 }
 
@@ -318,16 +348,17 @@ void SceneRun::reference_comparison(ReferenceState& r, std::optional<renderer::R
         keep_exr(o.render->image, id);
         Json terms = Json::array();
         for (std::size_t k = 0; k < o.render->terms.size(); ++k)
-            terms.push_back({{"name", o.render->terms[k].name},
-                             {"image", write_preview(c, to_image(o.render->terms[k].image),
-                                                     fmt::format("{}/{}.term-{}.png", dir, id, k))}});
+            terms.push_back(
+                {{"name", o.render->terms[k].name},
+                 {"image", write_preview(c, to_image(o.render->terms[k].image),
+                                         fmt::format("{}/{}.term-{}.png", dir, id, k))}});
         rr["terms"] = terms;
     }
     renders.push_back(rr);
     const std::string cid = "native.raytrace--" + id;
     if (!o.render) {
-        comparisons.push_back(skipped_comparison(cid, "native.raytrace", id,
-                                                 o.status == "error" ? "ERROR" : "SKIPPED", o.reason));
+        comparisons.push_back(skipped_comparison(
+            cid, "native.raytrace", id, o.status == "error" ? "ERROR" : "SKIPPED", o.reason));
         return;
     }
     if (!raytrace) {
@@ -352,22 +383,27 @@ void SceneRun::reference_comparison(ReferenceState& r, std::optional<renderer::R
             renderer::RenderOptions ro;
             ro.method = scene::Method::raytrace;
             ro.shadows = raytrace->shadows;
-            as_phong = renderer::render(gouraud_as_phong(s), ro);
-            Json nr = {{"id", "native.raytrace-as-phong"}, {"renderer", "native"}, {"method", "raytrace"},
-                       {"shading", "phong (Gouraud meshes as Phong)"}, {"status", "ok"},
+            as_phong = native(gouraud_as_phong(s), ro);
+            Json nr = {{"id", "native.raytrace-as-phong"},
+                       {"renderer", "native"},
+                       {"method", "raytrace"},
+                       {"shading", "phong (Gouraud meshes as Phong)"},
+                       {"status", "ok"},
                        {"seconds", as_phong->seconds},
-                       {"image", write_preview(c, to_image(*as_phong), dir + "/native.raytrace-as-phong.png")}};
+                       {"image", write_preview(c, to_image(*as_phong),
+                                               dir + "/native.raytrace-as-phong.png")}};
             renders.insert(renders.begin() + std::ptrdiff_t(natives.size()), nr);
         }
         a = &*as_phong;
         a_id = "native.raytrace-as-phong";
-        note = fmt::format("Gouraud not checked by {} (it has no Gouraud: {}); its meshes are compared as Phong: ",
-                           r.ref->label(), o.gouraud_reason);
+        note = fmt::format(
+            "Gouraud not checked by {} (it has no Gouraud: {}); its meshes are compared as Phong: ",
+            r.ref->label(), o.gouraud_reason);
     }
     const std::vector<const exporters::FidelityTable*> tables = {&o.fidelity};
     const GatePlan plan = plan_from_fidelity(tables, subjects_for(tables), "fidelity: " + id);
-    Json rec = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image), ids, plan, true,
-                              dir + "/" + cid);
+    Json rec = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image), ids, plan,
+                              true, dir + "/" + cid);
     if (!note.empty()) {
         rec["reason"] = note + rec.value("reason", "");
         rec["not_checked"] = Json::array({"shading.gouraud"});
@@ -384,8 +420,12 @@ Json SceneRun::verdict() const {
         failed += v == "FAILURE", errored += v == "ERROR", skipped += v == "SKIPPED";
         passed += v == "PASS" || v == "WARNING";
     }
-    return {{"verdict", errored ? "ERROR" : failed ? "FAILURE" : passed ? "PASS" : "SKIPPED"},
-            {"reason", fmt::format("{} passed, {} failed, {} errors, {} skipped", passed, failed, errored, skipped)}};
+    return {{"verdict", errored  ? "ERROR"
+                        : failed ? "FAILURE"
+                        : passed ? "PASS"
+                                 : "SKIPPED"},
+            {"reason", fmt::format("{} passed, {} failed, {} errors, {} skipped", passed, failed,
+                                   errored, skipped)}};
 }
 
 }  // namespace
@@ -421,12 +461,12 @@ Json run_scene(Context& c, const fs::path& file) {
         for (std::size_t j = i + 1; j < refs.size(); ++j) {
             const std::vector<const exporters::FidelityTable*> tables = {&refs[i].second.fidelity,
                                                                          &refs[j].second.fidelity};
-            const GatePlan plan =
-                plan_from_fidelity(tables, run.subjects_for(tables), "both references' bounds, per pixel");
+            const GatePlan plan = plan_from_fidelity(tables, run.subjects_for(tables),
+                                                     "both references' bounds, per pixel");
             const std::string cid = refs[i].first + "--" + refs[j].first;
-            run.comparisons.push_back(compare_record(c, cid, refs[i].first, to_image(refs[i].second.image),
-                                                     refs[j].first, to_image(refs[j].second.image), run.ids,
-                                                     plan, false, run.dir + "/" + cid));
+            run.comparisons.push_back(compare_record(
+                c, cid, refs[i].first, to_image(refs[i].second.image), refs[j].first,
+                to_image(refs[j].second.image), run.ids, plan, false, run.dir + "/" + cid));
         }
     rec["renders"] = run.renders;
     rec["comparisons"] = run.comparisons;

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "renderer/render.h"
+
 namespace shadecheck::validate {
 
 using Json = nlohmann::ordered_json;
@@ -48,6 +50,9 @@ struct ValidateOptions {
     bool atlas = true;  ///< the failure atlas (built-in suite only by default)
     std::filesystem::path atlas_dir;  ///< empty: SCENES_DIR/atlas
     int chart_height = 0;             ///< 0: 160
+    /// The native renderer under validation (empty: renderer::render). Tests
+    /// put a failing or a wrong renderer here to show that validate sees it.
+    std::function<renderer::Render(const scene::Scene&, const renderer::RenderOptions&)> native_render;
     /// Progress lines ("[3/23] phong-m3: povray"); called from worker threads, serialised.
     std::function<void(const std::string&)> progress;
 };
