@@ -246,13 +246,26 @@ PlanOutcome evaluate_plan(const GatePlan& plan, const compare::Image& a, const c
 
 Json plan_json(const GatePlan& plan, const PlanOutcome& outcome) {
     Json rows = Json::array();
-    for (const GateRow& r : plan.rows)
+    for (std::size_t i = 0; i < plan.rows.size(); ++i) {
+        const GateRow& r = plan.rows[i];
+        // The worst error (of the row's kind) over the non-band pixels where it applies.
+        const bool absolute = r.entry.bound->kind == exporters::BoundKind::absolute;
+        double measured = 0;
+        std::size_t pixels = 0;
+        for (const RegionOutcome& g : outcome.regions)
+            if (r.scope == GateRow::Scope::scene || std::find(g.rows.begin(), g.rows.end(), i) != g.rows.end()) {
+                measured = std::max(measured, absolute ? g.max_abs : g.max_rel);
+                pixels += g.pixels;
+            }
         rows.push_back({{"renderer", r.renderer},
                         {"feature", r.entry.feature},
                         {"subject", r.entry.subject},
                         {"status", exporters::to_string(r.entry.status)},
                         {"bound", r.entry.bound->value},
-                        {"kind", exporters::to_string(r.entry.bound->kind)}});
+                        {"kind", exporters::to_string(r.entry.bound->kind)},
+                        {"pixels", pixels},
+                        {"measured", measured}});
+    }
     Json regions = Json::array();
     for (const RegionOutcome& r : outcome.regions)
         regions.push_back({{"name", r.name},
