@@ -241,6 +241,14 @@ PlanOutcome evaluate_plan(const GatePlan& plan, const compare::Image& a, const c
         }
     }
     if (out.reason.empty()) out.reason = pass_summary + "; " + band_what;
+    // A comparison that compared nothing has shown nothing: never a pass.
+    std::size_t compared = 0;
+    for (const RegionOutcome& r : out.regions) compared += r.pixels;
+    if (compared == 0) {
+        out.verdict = compare::Verdict::fail;
+        out.reason = fmt::format("compared no pixels outside the edge band ({} band pixels)",
+                                 out.band_pixels);
+    }
     return out;
 }
 
@@ -253,7 +261,8 @@ Json plan_json(const GatePlan& plan, const PlanOutcome& outcome) {
         double measured = 0;
         std::size_t pixels = 0;
         for (const RegionOutcome& g : outcome.regions)
-            if (r.scope == GateRow::Scope::scene || std::find(g.rows.begin(), g.rows.end(), i) != g.rows.end()) {
+            if (r.scope == GateRow::Scope::scene ||
+                std::find(g.rows.begin(), g.rows.end(), i) != g.rows.end()) {
                 measured = std::max(measured, absolute ? g.max_abs : g.max_rel);
                 pixels += g.pixels;
             }

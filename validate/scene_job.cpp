@@ -311,6 +311,12 @@ void SceneRun::gouraud_comparison() {
                  {"image", write_preview(c, to_image(*unshadowed), dir + "/" + a_id + ".png")}});
         }
         const GouraudReference g = gouraud_closed_form(s, *a);
+        if (g.pixels == 0) {
+            comparisons.push_back(skipped_comparison(
+                cid, a_id, id, "SKIPPED",
+                "no pixel of a Gouraud-shaded mesh is visible: nothing to check"));
+            return;
+        }
         renders.push_back({{"id", id},
                            {"renderer", "closed-form"},
                            {"method", "raytrace visibility"},

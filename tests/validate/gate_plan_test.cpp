@@ -135,6 +135,19 @@ TEST_CASE("gates per region: the edge band is counted apart, up to its cap") {
     CHECK(o.regions[0].over == 0);
 }
 
+TEST_CASE("gates per region: a comparison that compared no pixels fails") {
+    SubjectMaps m = halves(4, 2);
+    m.band.assign(m.object_id.size(), 1);  // every pixel on the band
+    const GatePlan plan = plan_uniform(1e-5, 1e-5, 0, 100.0, m, "test");
+    const compare::Image a = grey(4, 2, 0.5f);
+    const PlanOutcome o = evaluate_plan(plan, a, a);
+    CHECK(o.verdict == compare::Verdict::fail);
+    CHECK_THAT(o.reason, Catch::StartsWith("compared no pixels"));
+    const std::vector<std::uint8_t> none(m.object_id.size(), 0);
+    CHECK(evaluate_plan(plan_uniform(1e-5, 1e-5, 0, 5.0, halves(4, 2), "test"), a, a, &none)
+              .verdict == compare::Verdict::fail);
+}
+
 TEST_CASE("gates per region: NaN in B is over everywhere") {
     const SubjectMaps m = halves(4, 2);
     const GatePlan plan = plan_uniform(1e-5, 1e-5, 0, 25.0, m, "test");
