@@ -311,10 +311,15 @@ void SceneRun::gouraud_comparison() {
                  {"image", write_preview(c, to_image(*unshadowed), dir + "/" + a_id + ".png")}});
         }
         const GouraudReference g = gouraud_closed_form(s, *a);
-        if (g.pixels == 0) {
+        std::size_t inside = 0;  // covered pixels off the edge band
+        for (std::size_t p = 0; p < g.covered.size(); ++p) inside += g.covered[p] && !subjects.band[p];
+        if (inside == 0) {
             comparisons.push_back(skipped_comparison(
                 cid, a_id, id, "SKIPPED",
-                "no pixel of a Gouraud-shaded mesh is visible: nothing to check"));
+                g.pixels == 0 ? std::string("no pixel of a Gouraud-shaded mesh is visible: nothing to check")
+                              : fmt::format("all {} pixels of the Gouraud meshes lie on the edge band: the image "
+                                            "is too small to check them",
+                                            g.pixels)));
             return;
         }
         renders.push_back({{"id", id},
