@@ -3,7 +3,9 @@
 // 3 size/channel mismatch, 4 I/O error. Errors are caught here, not in main.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
+#include <stdexcept>
 
 #include "cli/commands.h"
 #include "compare/compare.h"
@@ -92,17 +94,47 @@ int run_compare(CompareArgs a) {
     }
 }
 
+/// A gate flag's value through cmp::parse_gate_value: NaN, and inf where it
+/// would make a gate that can never fail, are usage errors before any work.
+CLI::Validator gate_value(const std::string& key) {
+    return CLI::Validator(
+        [key](std::string& text) {
+            try {
+                const double v = cmp::parse_gate_value(key, text);
+                text = std::isinf(v) ? "inf" : fmt::format("{:.17g}", v);
+                return std::string();
+            } catch (const std::invalid_argument& e) {
+                const std::string m = e.what();  // CLI11 puts the flag's name in front
+                return m.rfind(key + ": ", 0) == 0 ? m.substr(key.size() + 2) : m;
+            }
+        },
+        "", "gate value");
+}
+
 void add_gate_options(CLI::App* cmd, CompareArgs& a) {
-    cmd->add_option("--fail", a.gate.fail, "FAIL when more than --fail-percent % of pixels have |B-A| > T (default 1e-6)");
-    cmd->add_option("--warn", a.gate.warn, "WARN likewise with --warn-percent (default 1e-6)");
-    cmd->add_option("--fail-percent", a.gate.fail_percent, "Percent of pixels allowed over --fail (default 0)");
-    cmd->add_option("--warn-percent", a.gate.warn_percent, "Percent of pixels allowed over --warn (default 0)");
-    cmd->add_option("--hard-fail", a.gate.hard_fail, "FAIL when any |B-A| > T (default off)");
-    cmd->add_option("--hard-warn", a.gate.hard_warn, "WARN when any |B-A| > T (default off)");
-    cmd->add_option("--fail-relative", a.gate.fail_relative, "A value exceeds --fail only if also |B-A|/max(|A|,floor) > R");
-    cmd->add_option("--warn-relative", a.gate.warn_relative, "Likewise for --warn");
-    cmd->add_option("--fail-flip", a.gate.fail_flip, "FAIL when the mean FLIP exceeds T");
-    cmd->add_option("--warn-flip", a.gate.warn_flip, "WARN when the mean FLIP exceeds T");
+    struct Flag {
+        const char* key;
+        double* value;
+        const char* help;
+    };
+    const Flag flags[] = {
+        {"fail", &a.gate.fail,
+         "FAIL when more than --fail-percent % of pixels have |B-A| > T (default 1e-6)"},
+        {"warn", &a.gate.warn, "WARN likewise with --warn-percent (default 1e-6)"},
+        {"fail-percent", &a.gate.fail_percent,
+         "Percent of pixels allowed over --fail, 0-100 (default 0)"},
+        {"warn-percent", &a.gate.warn_percent,
+         "Percent of pixels allowed over --warn, 0-100 (default 0)"},
+        {"hard-fail", &a.gate.hard_fail, "FAIL when any |B-A| > T (default off; inf or off: off)"},
+        {"hard-warn", &a.gate.hard_warn, "WARN when any |B-A| > T (default off; inf or off: off)"},
+        {"fail-relative", &a.gate.fail_relative,
+         "A value exceeds --fail only if also |B-A|/max(|A|,floor) > R (default off = 0)"},
+        {"warn-relative", &a.gate.warn_relative, "Likewise for --warn"},
+        {"fail-flip", &a.gate.fail_flip, "FAIL when the mean FLIP exceeds T (default off)"},
+        {"warn-flip", &a.gate.warn_flip, "WARN when the mean FLIP exceeds T (default off)"},
+    };
+    for (const Flag& f : flags)
+        cmd->add_option(std::string("--") + f.key, *f.value, f.help)->transform(gate_value(f.key));
     cmd->add_option("--mask-gate", a.mask_gates,
                     "Per-mask gate MASK:KEY=VALUE[,KEY=VALUE...], e.g. interior:fail=1e-5,fail-percent=0; "
                     "masks all interior silhouette background lit shadowed; starts from the global gate")

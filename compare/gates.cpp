@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "compare/compare.h"
@@ -34,19 +37,28 @@ double* field(Gate& g, const std::string& key) {
     return nullptr;
 }
 
-double parse_number(const std::string& text, const std::string& spec) {
-    if (text == "inf" || text == "off") return Gate::off;
-    std::size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(text, &used);
-    } catch (...) {
-        used = 0;
-    }
-    if (used != text.size() || text.empty() || v < 0)
-        throw std::invalid_argument(fmt::format(
-            "--mask-gate '{}': '{}' is not a non-negative number (or inf)", spec, text));
-    return v;
+const std::vector<std::string>& gate_keys() {
+    static const std::vector<std::string> keys = {
+        "fail",      "warn",          "fail-percent",  "warn-percent", "hard-fail",
+        "hard-warn", "fail-relative", "warn-relative", "fail-flip",    "warn-flip"};
+    return keys;
+}
+
+bool off_is_infinite(const std::string& key) {
+    return key == "hard-fail" || key == "hard-warn" || key == "fail-flip" || key == "warn-flip";
+}
+
+bool is_relative(const std::string& key) {
+    return key == "fail-relative" || key == "warn-relative";
+}
+
+bool is_percent(const std::string& key) {
+    return key == "fail-percent" || key == "warn-percent";
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
 }
 
 /// compare_images() puts over_requests(gate) first in every mask's counts:
@@ -88,7 +100,65 @@ void check_level(Evaluation& ev, const MaskResult& m, const Level& l) {
     }
 }
 
+/// A gate that could pass by default fails instead: one holding a NaN
+/// threshold (set through the library; the parsers refuse it), and one whose
+/// mask compared no pixels. False when the mask's tests would mean nothing.
+bool usable(Evaluation& ev, const std::string& name, Gate gate, const MaskResult& m) {
+    bool ok = true;
+    for (const std::string& key : gate_keys())
+        if (std::isnan(*field(gate, key))) {
+            ev.checks.push_back(
+                {name, "gate", Verdict::fail, 0, 0,
+                 fmt::format("{}: the gate's {} is NaN: no value is ever over a NaN "
+                             "threshold, so the gate could never fail",
+                             name, key)});
+            ok = false;
+        }
+    if (m.metrics.pixels == 0) {
+        const std::string why =
+            m.metrics.mask_pixels == 0
+                ? fmt::format("the mask is empty: {}", m.description)
+                : fmt::format("none of its {} pixels is finite in both images; {}",
+                              m.metrics.mask_pixels, m.description);
+        ev.checks.push_back({name, "mask", Verdict::fail, 0, 0,
+                             fmt::format("{}: compared no pixels ({})", name, why)});
+        ok = false;
+    }
+    return ok;
+}
+
 }  // namespace
+
+double parse_gate_value(const std::string& key, const std::string& text) {
+    const std::string word = lower(text);
+    if (word == "off" && is_relative(key)) return 0.0;
+    if ((word == "off" || word == "inf") && off_is_infinite(key)) return Gate::off;
+    char* end = nullptr;
+    const double v = text.empty() ? 0.0 : std::strtod(text.c_str(), &end);
+    const std::string expected =
+        off_is_infinite(key) ? "a number >= 0, or inf/off to switch the test off"
+        : is_relative(key)   ? "a finite number >= 0, or off (0: no relative test)"
+        : is_percent(key)    ? "a percentage from 0 to 100"
+                             : "a finite number >= 0";
+    if (text.empty() || end != text.c_str() + text.size())
+        throw std::invalid_argument(fmt::format("{}: expected {}, got '{}'", key, expected, text));
+    if (std::isnan(v))
+        throw std::invalid_argument(
+            fmt::format("{}: expected {}, got '{}': no value is ever over a NaN threshold, so the "
+                        "gate could never fail",
+                        key, expected, text));
+    if (std::isinf(v) && v > 0 && !off_is_infinite(key))
+        throw std::invalid_argument(fmt::format(
+            "{}: expected {}, got '{}': an infinite {} makes a gate that can never fail", key,
+            expected, text, is_percent(key) ? "percentage" : "threshold"));
+    if (v < 0)
+        throw std::invalid_argument(fmt::format("{}: expected {}, got '{}'", key, expected, text));
+    if (is_percent(key) && v > 100)
+        throw std::invalid_argument(
+            fmt::format("{}: expected {}, got '{}': more than 100% of the pixels can never be over",
+                        key, expected, text));
+    return v;
+}
 
 void apply_gate_spec(GateSet& gates, const std::string& spec) {
     const auto colon = spec.find(':');
@@ -110,7 +180,11 @@ void apply_gate_spec(GateSet& gates, const std::string& spec) {
                 "warn-percent, hard-fail, hard-warn, fail-relative, warn-relative, fail-flip, "
                 "warn-flip",
                 spec, item));
-        *f = parse_number(item.substr(eq + 1), spec);
+        try {
+            *f = parse_gate_value(item.substr(0, eq), item.substr(eq + 1));
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(fmt::format("--mask-gate '{}': {}", spec, e.what()));
+        }
     }
     gates.masks[mask] = g;
 }
@@ -129,6 +203,7 @@ Evaluation evaluate(const CompareResult& result, const GateSet& gates) {
                                              name, result.mask_source)});
             continue;
         }
+        if (!usable(ev, name, gate, *m)) continue;
         check_level(ev, *m, {Verdict::fail, "fail", 0, gate.fail, gate.fail_percent, gate.hard_fail,
                              gate.fail_relative, gate.fail_flip});
         check_level(ev, *m, {Verdict::warn, "warn", 1, gate.warn, gate.warn_percent, gate.hard_warn,

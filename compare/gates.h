@@ -37,18 +37,34 @@ struct GateSet {
     bool allow_nonfinite = false;  ///< otherwise any NaN/Inf pixel in the region fails
 };
 
+/// Parses one gate value for KEY (a --mask-gate key, which is also the global
+/// flag's name without "--"). A gate that can never fail is refused, since it
+/// would pass anything silently:
+/// - NaN is refused for every key (no value is ever over a NaN threshold);
+/// - `inf` and `off` switch a test off only where off is +inf: hard-fail,
+///   hard-warn, fail-flip, warn-flip;
+/// - for fail-relative and warn-relative, `off` is 0 (the relative test is not
+///   made) and `inf` is refused;
+/// - for fail, warn, fail-percent and warn-percent, only finite values;
+/// - every value is ≥ 0, and a percentage is at most 100.
+/// Throws std::invalid_argument saying what was expected and what was found
+/// (the caller adds where: the flag or the --mask-gate spec).
+double parse_gate_value(const std::string& key, const std::string& text);
+
 /// Applies "MASK:KEY=VALUE[,KEY=VALUE...]", e.g. "interior:fail=1e-5,fail-percent=0".
 /// Keys: fail warn fail-percent warn-percent hard-fail hard-warn fail-relative
-/// warn-relative fail-flip warn-flip. A mask's gate starts as a copy of the
-/// "all" gate, so apply the global flags first. Throws std::invalid_argument
-/// with a message naming the bad part.
+/// warn-relative fail-flip warn-flip; values as parse_gate_value(). A mask's
+/// gate starts as a copy of the "all" gate, so apply the global flags first.
+/// Throws std::invalid_argument with a message naming the bad part.
 void apply_gate_spec(GateSet& gates, const std::string& spec);
 
 /// The percentage-over requests a gate needs (fail and warn thresholds).
 std::vector<OverRequest> over_requests(const Gate& gate);
 
 struct Check {
-    std::string mask, test;  ///< test: "fail", "warn", "hard-fail", "fail-flip", "nonfinite", "mask"
+    /// test: "fail", "warn", "hard-fail", "fail-flip", "nonfinite", "mask" (the
+    /// mask is unavailable or compared no pixels), "gate" (a NaN threshold)
+    std::string mask, test;
     Verdict outcome = Verdict::pass;
     double value = 0.0, limit = 0.0;
     std::string message;
@@ -59,6 +75,9 @@ struct Evaluation {
     std::vector<Check> checks;  ///< every test that was evaluated, passed or not
 };
 
+/// Every gate's tests on its mask. A gate never passes by default: a gate on a
+/// mask that is unavailable, or that compared no pixels (empty, or no pixel
+/// finite in both images), fails; so does a gate holding a NaN threshold.
 Evaluation evaluate(const CompareResult& result, const GateSet& gates);
 
 }  // namespace shadecheck::compare

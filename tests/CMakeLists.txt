@@ -69,6 +69,7 @@ add_executable(compare_tests
   compare/masks_gates_test.cpp
   compare/reports_test.cpp
   compare/compare_cli_test.cpp
+  compare/silent_pass_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE shadecheck::compare OpenImageIO::OpenImageIO
   nlohmann_json::nlohmann_json fmt::fmt shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
