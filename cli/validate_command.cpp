@@ -1,7 +1,8 @@
-// shadecheck validate [SCENE...] [--renderers native,povray,blender] [--out DIR]
-//   [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
+// shadecheck validate [SCENE...] [--renderers native,povray,blender] [--allow-missing]
+//   [--out DIR] [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
 // Parse, run the suite (validate/validate.h), print the summary, exit 0 when
-// every comparison passes and 2 when any fails.
+// every comparison passes, 2 when any fails or errors (a required renderer
+// missing), 1 for bad input (no scene, duplicate names, a shard count too big).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -21,7 +22,7 @@ struct ValidateArgs {
     std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
     int jobs = 0, max_height = 0;
     double timeout = 600;
-    bool no_cache = false, no_chart = false, no_atlas = false, quiet = false;
+    bool no_cache = false, no_chart = false, no_atlas = false, allow_missing = false, quiet = false;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -43,6 +44,7 @@ int run_validate(const ValidateArgs& a) {
     o.scenes_dir = a.scenes_dir;
     o.renderers = split(a.renderers);
     if (o.renderers.empty()) throw Error("--renderers: expected a comma-separated list, got nothing");
+    o.allow_missing = a.allow_missing;
     o.out = a.out;
     o.junit = a.junit;
     o.jobs = a.jobs;
@@ -83,6 +85,9 @@ Run add_validate_command(CLI::App& app) {
     cmd->add_option("scenes", args->scenes, "Scene files (default: the built-in suite)");
     cmd->add_option("--renderers", args->renderers, "Comma-separated: native, povray, blender")
         ->capture_default_str();
+    cmd->add_flag(
+        "--allow-missing", args->allow_missing,
+        "A renderer in --renderers that cannot be used is SKIPPED, not an ERROR (exit 2)");
     cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
     cmd->add_option("--junit", args->junit, "JUnit XML file (default: OUT/junit.xml)");
     cmd->add_option("--jobs", args->jobs, "Scenes in flight (0: hardware threads)")

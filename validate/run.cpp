@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <thread>
 
 #include "scene/atomic_write.h"
@@ -89,6 +92,49 @@ std::vector<Item> suite_items(const ValidateOptions& o) {
     return items;
 }
 
+/// The `name` a scene file gives itself (its output folder is OUT/scenes/NAME),
+/// or nothing when the file does not parse: run_scene reports that as the
+/// scene's ERROR.
+std::optional<std::string> declared_name(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    const Json j = Json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("name") || !j["name"].is_string())
+        return std::nullopt;
+    return j["name"].get<std::string>();
+}
+
+/// What would make a run pass without checking what it was asked to: no
+/// scene at all, a shard count that leaves shards with nothing to run, two
+/// scenes writing one output folder. Each is bad input, refused before
+/// anything runs (the whole suite is checked, so every shard refuses alike).
+void check_suite(const std::vector<Item>& items, const ValidateOptions& o) {
+    const std::size_t scenes = std::size_t(
+        std::count_if(items.begin(), items.end(), [](const Item& i) { return i.kind == "scene"; }));
+    if (scenes == 0)
+        throw Error(
+            fmt::format("{}: expected at least one scene file (*.json) in the built-in scene "
+                        "folder, found none: nothing to validate (--scenes-dir chooses the folder)",
+                        o.scenes_dir.string()));
+    if (std::size_t(o.shard.count) > items.size())
+        throw Error(fmt::format(
+            "--shard {}/{}: expected N <= {} (the suite's items), got N = {}: shards {} "
+            "to {} would run nothing",
+            o.shard.index, o.shard.count, items.size(), o.shard.count, items.size() + 1,
+            o.shard.count));
+    std::map<std::string, fs::path> owner;
+    for (const Item& i : items) {
+        if (i.kind != "scene") continue;
+        const std::optional<std::string> name = declared_name(i.file);
+        if (!name) continue;
+        const auto [it, fresh] = owner.emplace(*name, i.file);
+        if (!fresh)
+            throw Error(
+                fmt::format("{} and {}: expected every scene to have its own name, found \"{}\" in "
+                            "both (they would write the same folder, scenes/{}/)",
+                            it->second.string(), i.file.string(), *name, *name));
+    }
+}
+
 void probe_renderers(Context& c, const ValidateOptions& o) {
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const int jobs = o.jobs > 0 ? o.jobs : int(hw);
@@ -112,6 +158,59 @@ void probe_renderers(Context& c, const ValidateOptions& o) {
     }
 }
 
+const char* const kRequired =
+    " (required: every comparison with it is an ERROR; --allow-missing skips it)";
+
+/// A scene record's "P passed, F failed, E errors, S skipped" with `moved`
+/// skips counted as errors; another wording keeps its text and says so.
+std::string moved_to_errors(const std::string& reason, int moved) {
+    int p = 0, f = 0, e = 0, k = 0;
+    if (std::sscanf(reason.c_str(), "%d passed, %d failed, %d errors, %d skipped", &p, &f, &e,
+                    &k) == 4 &&
+        reason == fmt::format("{} passed, {} failed, {} errors, {} skipped", p, f, e, k) &&
+        k >= moved)
+        return fmt::format("{} passed, {} failed, {} errors, {} skipped", p, f, e + moved,
+                           k - moved);
+    return fmt::format("{}; {} skipped comparisons are errors: a required renderer is missing",
+                       reason, moved);
+}
+
+/// scene_job records a comparison with a renderer that cannot be used as
+/// SKIPPED. The run asked for every renderer in --renderers, so unless
+/// --allow-missing such a comparison is an ERROR with the same reason, and so
+/// is its scene (ERROR is the worst verdict: the scene's own rule still
+/// holds). A chart that lacks the renderer's point is an ERROR too.
+void require_renderers(const Context& c, std::vector<Json>& records) {
+    for (const ReferenceState& r : c.references) {
+        if (r.available) continue;
+        const std::string name = r.ref->name();
+        for (Json& rec : records) {
+            int gating = 0, changed = 0;
+            if (rec.contains("comparisons"))
+                for (Json& cmp : rec["comparisons"]) {
+                    if (cmp.value("verdict", "") != "SKIPPED") continue;
+                    if (cmp.value("a", "") != name && cmp.value("b", "") != name) continue;
+                    cmp["verdict"] = "ERROR";
+                    cmp["reason"] = cmp.value("reason", "") + kRequired;
+                    gating += cmp.value("gating", true), ++changed;
+                }
+            for (const char* part : {"renders", "reference_status"})
+                if (rec.contains(part))
+                    for (Json& x : rec[part])
+                        if (x.value("renderer", "") == name && x.value("status", "") == "skipped") {
+                            x["status"] = "error";
+                            x["reason"] = x.value("reason", "") + kRequired;
+                            ++changed;
+                        }
+            if (!changed) continue;
+            rec["verdict"] = "ERROR";
+            rec["reason"] = gating ? moved_to_errors(rec.value("reason", ""), gating)
+                                   : fmt::format("{} not available: {}{}; {}", r.ref->label(),
+                                                 r.reason, kRequired, rec.value("reason", ""));
+        }
+    }
+}
+
 Json run_item(Context& c, const Item& item) {
     if (item.kind == "chart") return run_chart(c, item.name);
     if (item.kind == "atlas") return run_atlas(c, item);
@@ -124,12 +223,13 @@ Json run_validate(const ValidateOptions& o) {
     for (const std::string& r : o.renderers)
         if (r != "native" && r != "povray" && r != "blender")
             throw Error(fmt::format("--renderers: expected native, povray or blender, got '{}'", r));
+    const std::vector<Item> all = suite_items(o);
+    check_suite(all, o);
     create_output_folder(o.out, "output");
     const fs::path cache_root = o.cache_dir.empty() ? default_cache_dir(o.out) : o.cache_dir;
     Context c(o, ReferenceCache(cache_root, o.use_cache));
     probe_renderers(c, o);
 
-    const std::vector<Item> all = suite_items(o);
     std::vector<std::pair<std::size_t, const Item*>> mine;
     for (std::size_t i = 0; i < all.size(); ++i)
         if (int(i % std::size_t(o.shard.count)) + 1 == o.shard.index) mine.emplace_back(i, &all[i]);
@@ -156,15 +256,17 @@ Json run_validate(const ValidateOptions& o) {
     std::vector<std::thread> threads;
     for (int t = 0; t < std::min<int>(jobs, int(mine.size())); ++t) threads.emplace_back(worker);
     for (auto& t : threads) t.join();
+    if (!o.allow_missing) require_renderers(c, records);
 
     Json results = {{"format", "shadecheck-validate/1"}};
     Json renderers = Json::array();
     if (c.native) renderers.push_back({{"name", "native"}, {"status", "available"}});
     for (const auto& r : c.references) {
-        Json j = {{"name", r.ref->name()}, {"label", r.ref->label()},
-                  {"status", r.available ? "available" : "skipped"}};
+        const char* status = r.available ? "available" : o.allow_missing ? "skipped" : "missing";
+        Json j = {{"name", r.ref->name()}, {"label", r.ref->label()}, {"status", status},
+                  {"required", !o.allow_missing}};
         if (r.available) j["version"] = r.version, j["exporter_version"] = r.ref->exporter_version();
-        else j["reason"] = r.reason;
+        else j["reason"] = r.reason + (o.allow_missing ? " (--allow-missing: skipped)" : kRequired);
         renderers.push_back(j);
     }
     results["renderers"] = renderers;

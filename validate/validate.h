@@ -30,6 +30,11 @@ struct ValidateOptions {
     std::vector<std::filesystem::path> scenes;  ///< empty: the built-in suite
     std::filesystem::path scenes_dir;           ///< the built-in suite's folder
     std::vector<std::string> renderers = {"native", "povray", "blender"};
+    /// Every renderer in `renderers` is required: one that cannot be used (not
+    /// installed, wrong version, no Blender support in this build) makes each
+    /// comparison with it an ERROR. With allow_missing they are SKIPPED instead
+    /// (loudly: the reason heads the summary, the report and results.json).
+    bool allow_missing = false;
     std::filesystem::path out = "report";
     std::filesystem::path junit;  ///< empty: OUT/junit.xml
     int jobs = 0;                 ///< scenes in flight; 0: hardware threads
@@ -54,7 +59,9 @@ std::filesystem::path default_cache_dir(const std::filesystem::path& out);
 
 /// Runs the suite and returns the results document (also written, with every
 /// report, into options.out). Never throws for a scene's failure: each scene
-/// and each renderer gets a verdict with its reason.
+/// and each renderer gets a verdict with its reason. Throws Error, before
+/// anything runs or is written, for a suite with no scene, a shard count N
+/// larger than the suite's items, or two scenes with one `name`.
 Json run_validate(const ValidateOptions& options);
 
 /// Writes results.json, junit.xml (or `junit`), index.html, atlas.html,
@@ -71,10 +78,13 @@ int exit_code(const Json& results);
 
 /// Joins shards' output folders into `out`: copies their files, joins their
 /// results (scenes, chart series and atlas entries in suite order) and writes
-/// the reports. Throws Error when a folder has no results.json or two shards
-/// hold the same scene.
+/// the reports. Throws Error when a folder has no results.json, two shards
+/// hold the same scene, or the shards are of different splits or suites; and,
+/// unless allow_partial, when a shard is missing (the shards' `run.shard`
+/// K/N do not cover 1..N, or the items do not add up to the suite), before
+/// writing anything. With allow_partial a missing shard is a run warning.
 Json merge_results(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
-                   const std::filesystem::path& junit = {});
+                   const std::filesystem::path& junit = {}, bool allow_partial = false);
 
 /// `results` without what legitimately differs between two runs of the same
 /// suite (times, cache state, host): for comparing a merged run with one run.

@@ -1,6 +1,6 @@
 // shadecheck validate on small suites (32 rows, native and POV-Ray, a private
 // cache): what results.json and junit.xml carry, shards merged equal one run,
-// exit codes, a missing renderer is a loud skip.
+// exit codes, a missing renderer is an ERROR, or a loud skip with --allow-missing.
 #include <fmt/format.h>
 
 #include <regex>
@@ -81,7 +81,8 @@ TEST_CASE("validate: junit.xml parses as JUnit, with one testcase per comparison
     auto o = test::small_options(dir / "out", dir / "cache");
     o.scenes = {fs::path(SHADECHECK_SCENES) / "ambient-only.json", fs::path(SHADECHECK_SCENES) / "phong-m3.json"};
     o.renderers = {"native", "povray", "blender"};
-    o.blender = dir / "no-such-blender";  // a missing renderer: a loud skip
+    o.blender = dir / "no-such-blender";  // a missing renderer: with --allow-missing, a loud skip
+    o.allow_missing = true;
     const Json r = validate::run_validate(o);
     const test::XmlNode root = test::parse_xml(test::slurp(dir / "out" / "junit.xml"));
     CHECK(root.name == "testsuites");
@@ -116,6 +117,29 @@ TEST_CASE("validate: junit.xml parses as JUnit, with one testcase per comparison
     CHECK(listed);
     CHECK_THAT(validate::summary_table(r), Catch::Contains("SKIPPED blender"));
     CHECK(validate::exit_code(r) == 0);
+
+    // Without --allow-missing the run asked for Blender: each comparison with it
+    // is an <error> with the same reason, POV-Ray's still pass, and the run exits 2.
+    o.allow_missing = false;
+    o.out = dir / "required";
+    const Json req = validate::run_validate(o);
+    CHECK(validate::exit_code(req) == 2);
+    for (const Json& x : req["renderers"])
+        if (x["name"] == "blender") {
+            CHECK(x["status"] == "missing");
+            CHECK_THAT(x["reason"].get<std::string>(), Catch::Contains("required"));
+        }
+    for (const Json& s : req["scenes"]) {
+        INFO(s["name"]);
+        CHECK(s["verdict"] == "ERROR");
+        for (const Json& c : s["comparisons"]) {
+            if (c["b"] == "blender") CHECK(c["verdict"] == "ERROR");
+            if (c["b"] == "povray") CHECK((c["verdict"] == "PASS" || c["verdict"] == "WARNING"));
+        }
+    }
+    const test::XmlNode required = test::parse_xml(test::slurp(dir / "required" / "junit.xml"));
+    CHECK(required.attributes.at("errors") == "2");
+    CHECK(required.attributes.at("skipped") == "0");
 }
 
 TEST_CASE("validate: shards 1/3, 2/3 and 3/3 merged give the same results as one run") {
