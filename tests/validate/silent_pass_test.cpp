@@ -33,7 +33,10 @@ Result run(const std::string& args, const fs::path& dir) {
 }
 
 std::string quoted(const fs::path& p) {
-    return "'" + p.string() + "'";
+    std::string q = "'";  // appended, not "'" + s + "'": GCC 12's -Wrestrict false positive
+    q += p.string();
+    q += "'";
+    return q;
 }
 
 std::string builtin(const std::string& name) {
@@ -202,6 +205,36 @@ TEST_CASE("validate: with --allow-missing a missing renderer is a loud SKIPPED a
             dir);
     CHECK(native.exit_code == 0);
     CHECK(results(dir / "native")["renderers"].size() == 1);
+}
+
+TEST_CASE("validate: a chart that lacks a required renderer's point is an ERROR, even in a shard with no scene") {
+    const fs::path dir = scratch("chart");
+    copy_scene("tessellated-sphere-phong", dir / "suite" / "tessellated-sphere-phong.json");
+    // Items: the scene, then the charts tessellated-sphere and teapot; shard 2/3 is the first chart.
+    const std::string base = "validate --scenes-dir " + quoted(dir / "suite") +
+                             " --renderers native,povray --povray " + quoted(dir / "no-such-povray") +
+                             " --no-cache --no-atlas --max-height 16 --jobs 2 -q --shard 2/3";
+    const Result r = run(base + " --out " + quoted(dir / "required"), dir);
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 2);
+    const Json doc = results(dir / "required");
+    CHECK(doc["scenes"].empty());
+    REQUIRE(doc["charts"].size() == 1);
+    const Json& chart = doc["charts"][0];
+    CHECK(chart["verdict"] == "ERROR");
+    CHECK_THAT(chart["reason"].get<std::string>(),
+               Catch::Contains("POV-Ray not available") && Catch::Contains("required"));
+    REQUIRE(chart["reference_status"].size() == 1);
+    CHECK(chart["reference_status"][0]["status"] == "error");
+
+    const Result allowed = run(base + " --allow-missing --out " + quoted(dir / "allowed"), dir);
+    INFO(allowed.err);
+    CHECK(allowed.exit_code == 0);
+    const Json allowed_doc = results(dir / "allowed");
+    REQUIRE(allowed_doc["charts"].size() == 1);
+    const Json& kept = allowed_doc["charts"][0];
+    CHECK(kept["verdict"] == "PASS");
+    CHECK(kept["reference_status"][0]["status"] == "skipped");
 }
 
 TEST_CASE("merge: a missing shard is an error (exit 1, nothing written) unless --allow-partial") {
