@@ -38,7 +38,7 @@ target_compile_definitions(renderer_tests PRIVATE SHADECHECK_SCENES="${PROJECT_S
 catch_discover_tests(renderer_tests)
 
 # The command line, run as a user runs it.
-add_executable(cli_tests cli/cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp validate/silent_pass_test.cpp)
 target_link_libraries(cli_tests PRIVATE shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_tests shadecheck)
@@ -69,6 +69,7 @@ add_executable(compare_tests
   compare/masks_gates_test.cpp
   compare/reports_test.cpp
   compare/compare_cli_test.cpp
+  compare/silent_pass_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE shadecheck::compare OpenImageIO::OpenImageIO
   nlohmann_json::nlohmann_json fmt::fmt shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
