@@ -76,6 +76,10 @@ std::string renderers_block(const Json& results) {
         const std::string name = r.value("name", "");
         if (r.value("status", "") == "available")
             s += fmt::format("<b>{}</b> {} · ", html_escape(name), html_escape(r.value("version", "")));
+        else if (r.value("status", "") == "missing")
+            banners += fmt::format("<div class=\"banner\">MISSING <b>{}</b>: {} — it was asked for, so every "
+                                   "comparison with it is an ERROR (--allow-missing skips it).</div>\n",
+                                   html_escape(name), html_escape(r.value("reason", "")));
         else
             banners += fmt::format("<div class=\"banner\">SKIPPED <b>{}</b>: {} — no comparison against it "
                                    "passed; every scene shows it as skipped.</div>\n",

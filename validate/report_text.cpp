@@ -55,7 +55,9 @@ std::string summary_table(const Json& results) {
         const std::string name = r.value("name", "");
         refs.push_back(name);
         if (r.value("status", "") != "available")
-            header_notes += fmt::format("SKIPPED {}: {}\n", name, r.value("reason", ""));
+            header_notes += fmt::format("{} {}: {}\n",
+                                        r.value("status", "") == "missing" ? "MISSING (an ERROR: required)" : "SKIPPED",
+                                        name, r.value("reason", ""));
     }
     std::string s = fmt::format("{:<34}", "scene");
     for (const auto& r : refs) s += fmt::format(" {:>8}", r);

@@ -173,6 +173,9 @@ TEST_CASE("validate: a renderer the run asks for that is missing makes each comp
     }
     // The native comparison still ran and passed.
     CHECK((*comparison(doc["scenes"][0], "native.raytrace--native.raster"))["verdict"] == "PASS");
+    // The summary and the report call it missing, not skipped.
+    CHECK_THAT(slurp(out / "summary.txt"), Catch::Contains("MISSING (an ERROR: required) povray"));
+    CHECK_THAT(slurp(out / "index.html"), Catch::Contains("MISSING <b>povray</b>"));
     // The reason stays at the top of the summary, and JUnit counts errors.
     const std::string summary = slurp(out / "summary.txt");
     CHECK_THAT(summary, Catch::Contains("povray:") && Catch::Contains("blender:") &&
