@@ -125,6 +125,7 @@ add_executable(validate_tests
   validate/validate_test.cpp
   validate/cache_test.cpp
   validate/atlas_test.cpp
+  validate/coverage_test.cpp
 )
 target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)

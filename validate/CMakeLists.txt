@@ -6,6 +6,7 @@ add_library(shadecheck_validate STATIC
   cache.cpp
   compare_step.cpp
   scene_job.cpp
+  coverage.cpp
   chart.cpp
   atlas.cpp
   run.cpp
