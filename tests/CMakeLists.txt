@@ -128,6 +128,7 @@ add_executable(validate_tests
   validate/atlas_test.cpp
   validate/gate_plan_test.cpp
   validate/planted_native_test.cpp
+  validate/coverage_test.cpp
 )
 target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)

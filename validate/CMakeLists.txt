@@ -8,6 +8,7 @@ add_library(shadecheck_validate STATIC
   gate_plan.cpp
   gouraud_check.cpp
   scene_job.cpp
+  coverage.cpp
   chart.cpp
   atlas.cpp
   run.cpp
