@@ -354,35 +354,6 @@ bool status_means_supported(const std::string& status) {
     return status == "exact" || status == "bound" || status.rfind(kNoRow, 0) == 0;
 }
 
-Json annotate_coverage(Json results, const fs::path& scenes_dir) {
-    for (Json& sc : results["scenes"]) {
-        if (!sc.contains("features")) {
-            try {
-                scene::Scene s = scene::load_scene(scenes_dir / sc.value("file", ""));
-                s.image.width = sc.value("width", s.image.width);
-                s.image.height = sc.value("height", s.image.height);
-                sc["features"] = scene_features(s);
-            } catch (const std::exception&) {
-                sc["features"] = Json::array();
-            }
-        }
-        const std::vector<std::string> features = sc["features"].get<std::vector<std::string>>();
-        for (Json& cmp : sc["comparisons"]) {
-            if (cmp.contains("features_checked") || !cmp.value("gating", true)) continue;
-            const std::string b = cmp.value("b", "");
-            std::optional<exporters::FidelityTable> table;
-            for (const Json& r : sc.value("renders", Json::array()))
-                if (r.value("id", "") == b && r.contains("fidelity"))
-                    table = exporters::fidelity_from_json(r["fidelity"].dump(),
-                                                          sc.value("name", "") + ": " + b);
-            cmp["features_checked"] =
-                comparison_coverage(features, b, table ? &*table : nullptr,
-                                    cmp.value("a", "") == "native.raytrace-as-phong");
-        }
-    }
-    return results;
-}
-
 namespace {
 
 int rank(const std::string& status) {

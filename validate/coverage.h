@@ -71,15 +71,6 @@ std::vector<std::string> fidelity_tags_of(const std::string& feature);
 /// for unsupported, compared-as-Phong, not compared and skipped.
 bool status_means_supported(const std::string& status);
 
-/// `results` with "features" added to each scene record (scene_features of
-/// SCENES_DIR/<file> at the recorded width and height) and
-/// "features_checked" to each gating comparison (comparison_coverage with
-/// the B render's recorded fidelity table; compared as Phong when A is
-/// native.raytrace-as-phong), where they are missing: for results written
-/// before validate recorded them. A scene file that cannot be loaded gets no
-/// features.
-Json annotate_coverage(Json results, const std::filesystem::path& scenes_dir);
-
 /// The table feature × renderer over a results document
 /// (shadecheck-validate/1): each scene record's "features" and each gating
 /// comparison's "features_checked" (as scene_features and

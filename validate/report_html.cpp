@@ -10,6 +10,7 @@
 #include "compare/png_writer.h"
 #include "compare/reports.h"
 #include "validate/context.h"
+#include "validate/coverage.h"
 
 namespace shadecheck::validate {
 
@@ -258,6 +259,7 @@ void write_index(const Json& results, const fs::path& out) {
     s += renderers_block(results);
     s += "<p><a href=\"atlas.html\">Failure atlas</a> · <a href=\"results.json\">results.json</a> · "
          "<a href=\"junit.xml\">junit.xml</a> · <a href=\"summary.txt\">summary.txt</a> · "
+         "<a href=\"coverage.md\">coverage of the model</a> · "
          "<a href=\"#charts\">speed against accuracy</a></p>\n";
     s += "<pre>" + html_escape(summary_table(results)) + "</pre>\n";
     s += summary_rows(results) + charts_block(results);
@@ -297,6 +299,7 @@ void write_reports(const Json& results, const fs::path& out, const fs::path& jun
     compare::write_text_file(out / "results.json", results.dump(2) + "\n");
     compare::write_text_file(junit.empty() ? out / "junit.xml" : junit, junit_document(results));
     compare::write_text_file(out / "summary.txt", summary_table(results));
+    write_coverage(results, out);
     write_index(results, out);
     write_atlas_page(results, out);
 }

@@ -13,6 +13,7 @@
 #include "scene/error.h"
 #include "scene/loader.h"
 #include "validate/context.h"
+#include "validate/coverage.h"
 #include "validate/gouraud_check.h"
 
 namespace shadecheck::validate {
@@ -184,6 +185,7 @@ struct SceneRun {
     std::vector<float> ids;                      ///< object ids with edges marked
     SubjectMaps subjects;
     std::vector<int> reached;  ///< lights whose reach is in subjects.reach
+    std::vector<std::string> features;  ///< scene_features(s): what the scene exercises
 
     /// The renderer under validation (options.native_render, else renderer::render).
     renderer::Render native(const scene::Scene& scene, const renderer::RenderOptions& o) const {
@@ -276,9 +278,10 @@ void SceneRun::native_comparisons() {
         if (id == "native.raytrace") continue;
         const GatePlan plan =
             id == "native.raster-map" ? shadow_map_plan(subjects) : method_plan(subjects);
-        comparisons.push_back(compare_record(c, "native.raytrace--" + id, "native.raytrace",
-                                             to_image(*raytrace), id, to_image(img), ids, plan,
-                                             true, dir + "/native.raytrace--" + id));
+        Json rec = compare_record(c, "native.raytrace--" + id, "native.raytrace", to_image(*raytrace), id,
+                                  to_image(img), ids, plan, true, dir + "/native.raytrace--" + id);
+        rec["features_checked"] = comparison_coverage(features, id, nullptr, false);
+        comparisons.push_back(rec);
     }
     if (!raytrace)
         for (std::size_t i = 0; i < natives.size(); ++i)
@@ -336,6 +339,9 @@ void SceneRun::gouraud_comparison() {
                                   dir + "/" + cid, &g.covered);
         rec["reason"] =
             fmt::format("Gouraud meshes ({} pixels): ", g.pixels) + rec.value("reason", "");
+        // It checks Gouraud's interpolation of the vertex colours and nothing else
+        // (the equation at the vertices is the renderer's own).
+        rec["features_checked"] = {{"shading.gouraud", "exact"}};
         comparisons.push_back(rec);
     } catch (const std::exception& e) {
         comparisons.push_back(skipped_comparison(
@@ -419,6 +425,7 @@ void SceneRun::reference_comparison(ReferenceState& r, std::optional<renderer::R
         rec["reason"] = note + rec.value("reason", "");
         rec["not_checked"] = Json::array({"shading.gouraud"});
     }
+    rec["features_checked"] = comparison_coverage(features, id, &o.fidelity, o.gouraud_as_phong);
     comparisons.push_back(rec);
     refs.emplace_back(id, std::move(*o.render));
 }
@@ -459,6 +466,12 @@ Json run_scene(Context& c, const fs::path& file) {
     rec["width"] = s.image.width, rec["height"] = s.image.height;
     rec["scene_sha256"] = compare::sha256_file(file);
     SceneRun run(c, s);
+    try {
+        run.features = scene_features(s);
+    } catch (const std::exception& e) {
+        c.warn(fmt::format("{}: could not tell the features it exercises: {}", s.name, e.what()));
+    }
+    rec["features"] = run.features;
     if (c.native) {
         run.native_renders();
         run.native_comparisons();

@@ -79,6 +79,8 @@ TEST_CASE("povray export: orthographic cameras give the seen height and width, n
 TEST_CASE("povray export: every built-in scene gets the verdict its features deserve") {
     const std::map<std::string, Fidelity> expected = {
         {"attenuation-quadratic", Fidelity::approximate},  // c2 and c3 both non-zero
+        {"attenuation-quadratic-clamp", Fidelity::approximate},  // POV-Ray has no min(.,1) clamp
+        {"specular-coloured", Fidelity::approximate},  // POV-Ray's specular is one scalar
         {"teapot-flat", Fidelity::approximate},            // per face against per pixel
         {"tessellated-sphere-flat", Fidelity::approximate},
         {"classroom", Fidelity::unsupported},  // a Gouraud sphere

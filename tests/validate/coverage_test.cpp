@@ -412,22 +412,3 @@ TEST_CASE("coverage: docs/validate.md has the generated coverage section naming 
     CHECK(section.find("Features some renderer supports that nothing checks: none.") !=
           std::string::npos);
 }
-
-// Not a test: writes the coverage table of an existing validate run,
-// SHADECHECK_RESULTS=DIR/results.json, to DIR/coverage.md (features added
-// from the scene files where the run did not record them). Run by hand:
-//   SHADECHECK_RESULTS=report/results.json build/tests/validate_tests "[generate-coverage]"
-TEST_CASE("generate: DIR/coverage.md for SHADECHECK_RESULTS=DIR/results.json",
-          "[.][generate-coverage]") {
-    const char* file = std::getenv("SHADECHECK_RESULTS");
-    INFO("expected SHADECHECK_RESULTS=<a validate run's results.json>, found it unset");
-    REQUIRE(file);
-    std::ifstream f(file);
-    INFO("expected a readable results.json at " << file);
-    REQUIRE(f);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    const Json results = validate::annotate_coverage(Json::parse(ss.str()), SHADECHECK_SCENES);
-    validate::write_coverage(results, fs::path(file).parent_path());
-    CHECK(validate::coverage_table(results).at("supported_unchecked") == Json::array());
-}

@@ -45,6 +45,8 @@ TEST_CASE("validate: results.json carries every metric and verdict, and each ren
             CHECK(!c["reason"].get<std::string>().empty());
             compared.insert(c["id"].get<std::string>());
             if (c["verdict"] == "SKIPPED" || c["verdict"] == "ERROR") continue;
+            // What the comparison checked, feature by feature (the coverage table's source).
+            if (c["gating"] == true) CHECK(c.contains("features_checked"));
             for (const char* k : {"abs", "rel", "band_percent", "interior_percent", "source"}) CHECK(c["tolerance"].contains(k));
             // Gates per region: every region says its thresholds, its pixels and its worst error.
             REQUIRE(c.contains("gates"));
@@ -81,6 +83,8 @@ TEST_CASE("validate: results.json carries every metric and verdict, and each ren
             CHECK(c["verdict"] == "PASS");
             CHECK(c["gates"]["regions"][0]["pixels"].get<int>() > 50);
         }
+    for (const Json& s : file["scenes"]) CHECK(!s["features"].empty());
+    CHECK_THAT(test::slurp(dir / "out" / "coverage.md"), Catch::Contains("| `term.lambert` |"));
     // The summary has one row per scene and the verdict.
     const std::string summary = test::slurp(dir / "out" / "summary.txt");
     for (const auto& n : kSuite) CHECK_THAT(summary, Catch::Contains(n));
