@@ -186,12 +186,12 @@ std::string comparisons_table(const Json& scene) {
             for (const Json& g : c["gates"]["regions"]) {
                 if (g.value("pixels", 0) == 0 && g.value("band_pixels", 0) == 0) continue;
                 tol += fmt::format("{}{}: &le; {} abs / {} rel, {} of {} over, max {}", tol.empty() ? "" : "<br>",
-                                   html_escape(g.value("name", "")), num(g["abs"]), num(g["rel"]), num(g["over"]),
-                                   num(g["pixels"]), num(g["max_abs"]));
+                                   html_escape(g.value("name", "")), num(g["abs"]), num(g["rel"]),
+                                   g.value("over", 0), g.value("pixels", 0), num(g["max_abs"]));
             }
             const Json& band = c["gates"]["band"];
-            tol += fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>", num(band["over"]),
-                               num(band["pixels"]), num(band["cap_percent"]),
+            tol += fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>", band.value("over", 0),
+                               band.value("pixels", 0), num(band["cap_percent"]),
                                html_escape(c["gates"].value("source", "")));
         }
         std::string maps;
