@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "compare/error.h"
 #include "scene/error.h"
 
 int main(int argc, char** argv) {
@@ -32,6 +33,11 @@ int main(int argc, char** argv) {
         for (auto& [sub, run] : commands)
             if (sub->parsed()) return run();
     } catch (const shadecheck::Error& e) {
+        std::cerr << "shadecheck: error: " << e.what() << "\n";
+        return 1;
+    } catch (const shadecheck::compare::Error& e) {
+        // An image that cannot be read or written inside validate or merge
+        // (compare maps its own to 3 and 4): bad input or I/O, not a bug.
         std::cerr << "shadecheck: error: " << e.what() << "\n";
         return 1;
     } catch (const std::filesystem::filesystem_error& e) {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -48,6 +49,9 @@ int run_validate(const ValidateArgs& a) {
     o.allow_missing = a.allow_missing;
     o.out = a.out;
     o.junit = a.junit;
+    // Refused before the run, not after it: a JUnit file whose folder is missing.
+    if (!o.junit.empty() && !o.junit.parent_path().empty() && !std::filesystem::is_directory(o.junit.parent_path()))
+        throw Error(fmt::format("--junit {}: the folder {} does not exist", a.junit, o.junit.parent_path().string()));
     o.jobs = a.jobs;
     o.shard = validate::parse_shard(a.shard);
     o.use_cache = !a.no_cache;

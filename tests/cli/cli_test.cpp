@@ -119,6 +119,25 @@ TEST_CASE("cli: an output folder that cannot be created is a one-line error (exi
     CHECK(!fs::exists(file / "out"));
 }
 
+TEST_CASE("cli: a JUnit file in a missing folder is refused before the run (exit 1), and merge's is an error, not a bug") {
+    const fs::path dir = scratch();
+    const std::string scene = "'" + scene_path("ambient-only.json") + "'";
+    const Result v = run("validate " + scene + " --renderers native --out '" + (dir / "v").string() +
+                         "' --junit /no/such/dir/x.xml");
+    INFO(v.err);
+    CHECK(v.exit_code == 1);
+    CHECK_THAT(v.err, Catch::Contains("--junit /no/such/dir/x.xml: the folder /no/such/dir does not exist"));
+    CHECK(!fs::exists(dir / "v" / "results.json"));
+    // merge writes its JUnit at the end: the failure is an I/O error (exit 1), not "internal error" (70).
+    const Result ok = run("validate " + scene + " --renderers native --out '" + (dir / "s").string() + "'");
+    REQUIRE(ok.exit_code == 0);
+    const Result m = run("merge '" + (dir / "s").string() + "' --out '" + (dir / "m").string() +
+                         "' --junit /no/such/dir/x.xml");
+    INFO(m.err);
+    CHECK(m.exit_code == 1);
+    CHECK_THAT(m.err, Catch::Contains("/no/such/dir/x.xml") && !Catch::Contains("internal error"));
+}
+
 TEST_CASE("cli: an unknown option value is refused before any work") {
     const Result r = run("render '" + scene_path("ambient-only.json") + "' -o x.exr --shading glossy");
     CHECK(r.exit_code != 0);
