@@ -35,6 +35,8 @@ GateRow gate_row(const std::string& renderer, const exporters::FidelityEntry& e)
         r.scope = GateRow::Scope::object, r.index = i;
     else if (const int k = indexed(e.subject, "lights"); k >= 0)
         r.scope = GateRow::Scope::light, r.index = k;
+    else if (const int m = indexed(e.subject, "materials"); m >= 0)
+        r.scope = GateRow::Scope::material, r.index = m;
     return r;
 }
 
@@ -50,6 +52,12 @@ bool applies(const GateRow& row, std::size_t p, const SubjectMaps& s) {
             return std::lround(s.object_id[p]) == row.index + 1;
         case GateRow::Scope::light:
             return !s.reach.empty() && (s.reach[p] & light_bit(row.index));
+        case GateRow::Scope::material: {
+            const long id = std::lround(s.object_id[p]);
+            if (id <= 0 || std::size_t(id) > s.materials_of_object.size()) return false;
+            const auto& used = s.materials_of_object[std::size_t(id - 1)];
+            return std::find(used.begin(), used.end(), row.index) != used.end();
+        }
     }
     return false;
 }
@@ -63,6 +71,17 @@ std::size_t pixel_count(const SubjectMaps& s) {
 }
 
 }  // namespace
+
+std::vector<std::vector<int>> materials_of_objects(const scene::Scene& s) {
+    std::vector<std::vector<int>> out;
+    for (const scene::Object& o : s.objects) {
+        std::vector<int> used = {o.material};
+        for (const int m : o.mesh.material_ids)
+            if (std::find(used.begin(), used.end(), m) == used.end()) used.push_back(m);
+        out.push_back(std::move(used));
+    }
+    return out;
+}
 
 std::vector<int> lights_named(const std::vector<const exporters::FidelityTable*>& tables) {
     std::vector<int> out;

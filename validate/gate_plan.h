@@ -2,8 +2,9 @@
 /// Gates per region (docs/validate.md, "Gates per region"). A fidelity row that
 /// states a bound applies only to the pixels its subject covers: an
 /// `objects[i]` row to the pixels of object i (native raytrace object id
-/// i + 1), a `lights[k]` row to the pixels light k reaches, a row with any
-/// other subject to every pixel. Every pixel is gated by the exact
+/// i + 1), a `lights[k]` row to the pixels light k reaches, a `materials[m]`
+/// row to the pixels of the objects using material m, a row with any other
+/// subject to every pixel. Every pixel is gated by the exact
 /// thresholds plus the bounds of the rows that apply to it, so bounds are
 /// never summed across objects, and a plane rendered exactly beside an
 /// approximate sphere keeps the exact gate.
@@ -30,16 +31,23 @@ struct SubjectMaps {
     /// Bit k: light k adds light at the pixel (lights from the 32nd on share bit 31).
     /// Empty when no row names a light.
     std::vector<std::uint32_t> reach;
-    std::vector<std::uint8_t>
-        band;  ///< 1 = edge band (compare's silhouette mask of the marked ids)
+    /// 1 = edge band (compare's silhouette mask of the marked ids).
+    std::vector<std::uint8_t> band;
+    /// Per object index, the materials it uses (its own and any per-face ones):
+    /// a `materials[m]` row applies on the pixels of every object using m.
+    std::vector<std::vector<int>> materials_of_object;
 };
+
+/// Which materials each object of `s` uses (SubjectMaps::materials_of_object).
+std::vector<std::vector<int>> materials_of_objects(const scene::Scene& s);
 
 /// A fidelity row with a bound, as the gates use it.
 struct GateRow {
     std::string renderer;  ///< whose table
     exporters::FidelityEntry entry;
-    /// Which pixels: kind "object" / "light" with its index, or "scene" (every pixel).
-    enum class Scope { scene, object, light } scope = Scope::scene;
+    /// Which pixels: an object's, a light's reach, a material's objects, or
+    /// every pixel ("scene": any other subject).
+    enum class Scope { scene, object, light, material } scope = Scope::scene;
     int index = -1;
 };
 

@@ -254,6 +254,7 @@ void SceneRun::native_renders() {
     ids = edge_ids(*raytrace, shadowed.empty() ? nullptr : &shadowed);
     subjects.width = s.image.width, subjects.height = s.image.height;
     subjects.object_id.assign(raytrace->object_id.begin(), raytrace->object_id.end());
+    subjects.materials_of_object = materials_of_objects(s);
     for (compare::Mask& m : compare::masks_from_object_id(ids, s.image.width, s.image.height))
         if (m.name == "silhouette") subjects.band = std::move(m.in);
 }
