@@ -105,6 +105,7 @@ add_executable(reference_tests
   reference/builtin_scenes_test.cpp
   reference/facts_test.cpp
   reference/precision_test.cpp
+  reference/bounds_test.cpp
   reference/shadows_test.cpp
   reference/hostile_test.cpp
   reference/runner_test.cpp
@@ -153,6 +154,7 @@ add_executable(blender_tests
   blender/specular_test.cpp
   blender/spheres_test.cpp
   blender/meshes_test.cpp
+  blender/bounds_test.cpp
   blender/hostile_test.cpp
   blender/runner_test.cpp
   blender/cli_blender_test.cpp

@@ -2,10 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <numbers>
 
 #include "exporters/blender/specular.h"
+#include "exporters/povray/fade.h"
 #include "exporters/povray/mesh_shading.h"
 
 namespace shadecheck::exporters::blender {
@@ -31,7 +38,8 @@ void camera_rows(const scene::Scene& s, FidelityTable& t) {
            std::nullopt});
     t.add({"image", "image", Fidelity::exact,
            "1 sample: Cycles' first sample lands 0.25/511 px right of and above the pixel "
-           "centre (its filter table's even size), which a camera shift undoes; BOX filter; no bounces, denoising, adaptive sampling, clamping or "
+           "centre (its filter table's even size), which a camera shift undoes; BOX filter; no "
+           "bounces, denoising, adaptive sampling, clamping or "
            "light threshold; 32-bit float OpenEXR written scene-linear",
            std::nullopt});
 }
@@ -140,6 +148,213 @@ void scene_rows(const scene::Scene& s, FidelityTable& t) {
                "vertices and normals transformed as native before export", std::nullopt});
 }
 
+double angle(const Vec3& a, const Vec3& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// max(cos θ, 0)^m on θ ∈ [0, π], decreasing.
+double lobe(double theta, double m) {
+    return std::pow(std::max(std::cos(std::clamp(theta, 0.0, std::numbers::pi)), 0.0), m);
+}
+
+/// The largest change of max(cos θ, 0)^m for some θ in [lo, hi] moving by at
+/// most d: at an end, or where the slope m·cos^(m−1)·sin peaks.
+double lobe_change(double lo, double hi, double d, double m) {
+    const auto at = [&](double t) {
+        const double here = lobe(t, m);
+        return std::max(lobe(t - d, m) - here, here - lobe(t + d, m));
+    };
+    double worst = std::max(at(lo), at(hi));
+    const double peak = m > 1 ? std::atan(1 / std::sqrt(m - 1)) : std::numbers::pi / 2;
+    if (peak > lo && peak < hi) worst = std::max(worst, at(peak));
+    return worst;
+}
+
+/// Cycles 3.4's ensure_valid_reflection(Ng, I, N) keeps N when the view
+/// reflected about it stays above the surface: Ng·R >= min(0.9·Ng·I, 0.01);
+/// otherwise it turns N towards Ng just enough. This margin, at a point,
+/// with Ng and N turned to the side the viewer sees.
+double reflection_margin(const Vec3& Ng, const Vec3& N, const Vec3& V) {
+    const double side = Ng.dot(V) >= 0 ? 1.0 : -1.0;
+    const Vec3 g = side * Ng, n = side * N;
+    const Vec3 R = 2 * n.dot(V) * n - V;
+    return g.dot(R) - std::min(0.9 * g.dot(V), 0.01);
+}
+
+/// Image-plane positions in pixels (up to an offset, which distances ignore).
+struct Projector {
+    const scene::Scene& s;
+    Vec3 f, right, up;
+    double focal;  ///< pixels per unit of tangent (perspective) or per world unit (orthographic)
+    explicit Projector(const scene::Scene& sc) : s(sc) {
+        const scene::Camera& cam = s.camera;
+        f = (cam.look_at - cam.position).normalized();
+        right = f.cross(cam.up).normalized();
+        up = right.cross(f);
+        focal = cam.type == scene::CameraType::orthographic
+                    ? s.image.height / cam.height
+                    : s.image.height / (2 * std::tan(cam.fov_y_deg * std::numbers::pi / 360.0));
+    }
+    Eigen::Vector2d operator()(const Vec3& P) const {
+        const Vec3 d = P - s.camera.position;
+        const double z = s.camera.type == scene::CameraType::orthographic ? 1.0 : d.dot(f);
+        return focal * Eigen::Vector2d(d.dot(right), d.dot(up)) / std::max(z, 1e-12);
+    }
+    Vec3 view(const Vec3& P) const {
+        return s.camera.type == scene::CameraType::orthographic
+                   ? Vec3(-f)
+                   : Vec3((s.camera.position - P).normalized());
+    }
+};
+
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (p - (a + u * ab)).norm();
+}
+
+/// The mesh's silhouette edges on the image plane: edges between a triangle
+/// that faces the camera and one that does not, and open edges (vertices
+/// merged by position, so UV seams are not edges).
+std::vector<std::array<Eigen::Vector2d, 2>> silhouette(const scene::TriangleMesh& m,
+                                                       const Projector& to_image) {
+    std::map<std::array<long long, 3>, std::uint32_t> ids;
+    const auto id = [&](const Vec3& p) {
+        const std::array<long long, 3> key{std::llround(p.x() * 1e7), std::llround(p.y() * 1e7),
+                                           std::llround(p.z() * 1e7)};
+        return ids.emplace(key, std::uint32_t(ids.size())).first->second;
+    };
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<int>> edges;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const auto& tri = m.triangles[t];
+        const Vec3 &a = m.positions[tri[0]], &b = m.positions[tri[1]], &c = m.positions[tri[2]];
+        const Vec3 centre = (a + b + c) / 3.0;
+        const int facing = (b - a).cross(c - a).dot(to_image.view(centre)) >= 0 ? 1 : -1;
+        for (int k = 0; k < 3; ++k) {
+            std::uint32_t i = id(m.positions[tri[k]]), j = id(m.positions[tri[(k + 1) % 3]]);
+            if (i == j) continue;
+            edges[{std::min(i, j), std::max(i, j)}].push_back(facing);
+        }
+    }
+    std::vector<Vec3> by_id(ids.size());
+    for (const auto& [key, i] : ids)
+        by_id[i] = Vec3(double(key[0]), double(key[1]), double(key[2])) * 1e-7;
+    std::vector<std::array<Eigen::Vector2d, 2>> out;
+    for (const auto& [e, sides] : edges) {
+        bool front = false, back = false;
+        for (const int side : sides) (side > 0 ? front : back) = true;
+        if (sides.size() == 1 || (front && back))
+            out.push_back({to_image(by_id[e.first]), to_image(by_id[e.second])});
+    }
+    return out;
+}
+
+/// How far Cycles' smooth shading of a mesh can differ from native Phong.
+struct SmoothMeshBound {
+    /// Points where ensure_valid_reflection may act, ≥ kBandPixels from the
+    /// silhouette (so on pixels validate holds to this row's bound).
+    std::size_t bent_inside = 0;
+    std::size_t bent_band = 0;  ///< ... and those within the silhouette band
+    double quantisation = 0;    ///< |Blender − native| from the 16-bit normals alone
+};
+
+/// validate's interior pixels have their 3×3 neighbourhood on the object: a
+/// point nearer than 1 px to the silhouette is in the edge band. Less the
+/// sampling's slack (samples ~0.15 px apart on silhouette triangles here).
+constexpr double kBandPixels = 0.85;
+
+/// Counts where ensure_valid_reflection may act: on a 20×20 barycentric grid
+/// per triangle, the interpolated normal's margin below 0.01 (slack between
+/// samples), split by distance to the silhouette.
+void count_bending(const scene::TriangleMesh& m, const Projector& to_image, SmoothMeshBound& out) {
+    std::vector<std::array<Eigen::Vector2d, 2>> edges;
+    bool edges_ready = false;
+    constexpr int kGrid = 20;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const auto& tri = m.triangles[t];
+        const Vec3 &a = m.positions[tri[0]], &b = m.positions[tri[1]], &c = m.positions[tri[2]];
+        const Vec3 Ng = (b - a).cross(c - a).normalized();
+        if (!Ng.allFinite()) continue;
+        for (int u = 0; u <= kGrid; ++u)
+            for (int v = 0; u + v <= kGrid; ++v) {
+                const double wb = double(u) / kGrid, wc = double(v) / kGrid, wa = 1 - wb - wc;
+                const Vec3 P = wa * a + wb * b + wc * c;
+                const Vec3 N =
+                    (wa * m.normals[tri[0]].normalized() + wb * m.normals[tri[1]].normalized() +
+                     wc * m.normals[tri[2]].normalized())
+                        .normalized();
+                if (reflection_margin(Ng, N, to_image.view(P)) >= 0.01) continue;
+                if (!edges_ready) edges = silhouette(m, to_image), edges_ready = true;
+                const Eigen::Vector2d p = to_image(P);
+                double d = std::numeric_limits<double>::infinity();
+                for (const auto& e : edges) d = std::min(d, segment_distance(p, e[0], e[1]));
+                (d < kBandPixels ? out.bent_band : out.bent_inside) += 1;
+            }
+    }
+}
+
+/// Where ensure_valid_reflection may act (count_bending), and per triangle
+/// the change of every light's term when the interpolated normal turns by
+/// kCustomNormalTurn / |interpolated normal| (R by twice that), over the
+/// range of angles its vertices span.
+SmoothMeshBound smooth_mesh_bound(const scene::Scene& s, int index, const scene::TriangleMesh& m) {
+    const scene::Camera& cam = s.camera;
+    const bool ortho = cam.type == scene::CameraType::orthographic;
+    const Vec3 forward = (cam.look_at - cam.position).normalized();
+    const scene::Object& object = s.objects[std::size_t(index)];
+    SmoothMeshBound out;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const auto& tri = m.triangles[t];
+        const int mi = m.material_ids.empty() ? object.material : m.material_ids[t];
+        const scene::Material& mat = s.materials[std::size_t(mi)];
+        double spread = 1;  // the least pairwise N·N' bounds |interpolated N|²
+        for (int k = 0; k < 3; ++k)
+            spread = std::min(spread, m.normals[tri[k]].normalized().dot(
+                                          m.normals[tri[(k + 1) % 3]].normalized()));
+        const double turn = kCustomNormalTurn / std::sqrt(std::max(spread, 0.1));
+        Color sum = Color::Zero();
+        for (const scene::Light& l : s.lights) {
+            double phi_lo = 4, phi_hi = -1, th_lo = 4, th_hi = -1, f = 0;
+            double jump = 4;  // at N·L = 0, R = −L: the highlight's angle where it switches
+            for (int k = 0; k < 3; ++k) {
+                const Vec3& P = m.positions[tri[k]];
+                const Vec3 N = m.normals[tri[k]].normalized();
+                const Vec3 V = ortho ? Vec3(-forward) : Vec3((cam.position - P).normalized());
+                Vec3 L = -l.direction.normalized();
+                double fk = 1;
+                if (l.type == scene::LightType::point) {
+                    const double D = (l.position - P).norm();
+                    L = (l.position - P) / D;
+                    fk = povray::native_attenuation(l.attenuation, D);
+                }
+                const double side = N.dot(V) >= 0 ? 1.0 : -1.0;
+                const Vec3 n = side * N;
+                const double phi = angle(n, L);
+                const double th = mat.highlight == scene::Highlight::phong
+                                      ? angle(2 * n.dot(L) * n - L, V)
+                                      : angle(n, (L + V).normalized());
+                phi_lo = std::min(phi_lo, phi), phi_hi = std::max(phi_hi, phi);
+                th_lo = std::min(th_lo, th), th_hi = std::max(th_hi, th);
+                jump = std::min(jump, mat.highlight == scene::Highlight::phong
+                                          ? angle(-L, V)
+                                          : angle(n, (L + V).normalized()));
+                f = std::max(f, fk);
+            }
+            const double spec_turn = mat.highlight == scene::Highlight::phong ? 2 * turn : turn;
+            double d_spec = lobe_change(th_lo, th_hi, spec_turn, mat.m);
+            if (phi_hi >= std::numbers::pi / 2 - turn && phi_lo <= std::numbers::pi / 2 + turn)
+                d_spec =
+                    std::max(d_spec, lobe(jump - 2 * spec_turn, mat.m));  // spec = 0 past N·L = 0
+            sum += l.intensity * f * (mat.kd * mat.Od * turn + mat.ks * mat.Os * d_spec);
+        }
+        out.quantisation = std::max(out.quantisation, sum.maxCoeff());
+    }
+    count_bending(m, Projector(s), out);
+    return out;
+}
+
 }  // namespace
 
 void Rows::sphere(int index, const SphereTessellation& t) {
@@ -155,9 +370,13 @@ void Rows::sphere(int index, const SphereTessellation& t) {
         std::nullopt};
     if (t.shading_bound) {
         e.why += fmt::format(
-            "; derived shading bound {:.3g} (absolute) where the native N.V >= {}: the shaded "
-            "facet point lies <= depth/cos(a) along the ray from the true one",
-            *t.shading_bound, kSphereMinCosine);
+            "; derived shading bound {:.3g} (absolute) on interior pixels (the {} whose 3x3 "
+            "neighbourhood's rays hit the sphere, each at its own ray): along each ray Blender "
+            "shades a facet point within the "
+            "shell of the facet depth, with its own radial normal and the same V; the bound "
+            "is the largest change of the equation between the true hit and any point of "
+            "that reach (evaluated exactly), plus what the 16-bit custom normals add",
+            *t.shading_bound, t.interior_pixels);
         e.bound = Bound{*t.shading_bound, BoundKind::absolute};
     } else {
         e.why += "; transform is not a similarity (an ellipsoid): no derived shading bound";
@@ -200,26 +419,43 @@ void Rows::mesh(int index, const scene::TriangleMesh& world, scene::Shading mode
             break;
     }
     if (!world.has_vertex_normals()) {
-        m_objects.push_back({"shading.phong", subject, Fidelity::exact,
-                             "faceted mesh (no vertex normals): the face normal per pixel, as native",
-                             std::nullopt});
+        m_objects.push_back(
+            {"shading.phong", subject, Fidelity::exact,
+             "faceted mesh (no vertex normals): the face normal per pixel, as native",
+             std::nullopt});
         return;
     }
-    // Measured, not derived (tests/blender, "smooth meshes"): the causes are
-    // known but not separated, so the bound is the worst measured residual
-    // rounded up, and a change that makes it grow fails that test.
-    m_objects.push_back(
-        {"shading.phong", subject, Fidelity::approximate,
-         fmt::format("smooth mesh with custom split normals, interpolated barycentrically and "
-                     "renormalised per pixel as native Phong, but: Blender stores a custom normal "
-                     "as two 16-bit integers per corner (an angle in the corner's normal space, "
-                     "BKE unit_float_to_short), vertices are single precision, and Cycles 3.4 "
-                     "bends a normal towards the face where its reflection would go below the "
-                     "surface (ensure_valid_reflection: grazing views, internal silhouettes). "
-                     "Measured at 256x256 on interior pixels: tessellated-sphere-phong <= 1.7e-4, "
-                     "teapot-phong <= 1.5e-2 (99.2% of pixels within 1e-4); bound {:g} absolute",
-                     kSmoothMeshBound),
-         Bound{kSmoothMeshBound, BoundKind::absolute}});
+    // Two causes, kept apart: the 16-bit custom normals (derived, per mesh)
+    // and ensure_valid_reflection (measured: it acts only where the view
+    // reflected about the normal would go below the surface).
+    const SmoothMeshBound b = smooth_mesh_bound(m_scene, index, world);
+    FidelityEntry e{
+        "shading.phong", subject, Fidelity::approximate,
+        fmt::format("smooth mesh with custom split normals, interpolated barycentrically and "
+                    "renormalised per pixel as native Phong, but Blender stores a custom normal "
+                    "as two 16-bit angles per corner (BKE unit_float_to_short): each can turn "
+                    "by {:.3g} rad, which changes this mesh's shading by <= {:.3g} (derived per "
+                    "triangle from the angles its vertices' N.L and highlight span)",
+                    kCustomNormalTurn, b.quantisation),
+        Bound{b.quantisation, BoundKind::absolute}};
+    if (b.bent_inside > 0) {
+        e.why += fmt::format(
+            "; and Cycles 3.4 turns a normal towards the face where the view reflected about "
+            "it would go below the surface (ensure_valid_reflection), which this camera makes "
+            "possible at {} sampled points of this mesh >= {} px inside its silhouette "
+            "(grazing views, internal silhouettes): bound {:g} absolute, measured on the "
+            "built-in teapot-phong at 256x256 ({:g} on interior pixels); not tight: the "
+            "bending's effect is not derived, so another mesh or camera may stay far below "
+            "that measurement",
+            b.bent_inside, kBandPixels, kSmoothMeshBound, kSmoothMeshMeasured);
+        e.bound->value = std::max(b.quantisation, kSmoothMeshBound);
+    } else {
+        e.why += fmt::format(
+            "; ensure_valid_reflection can act only within {} px of the silhouette ({} sampled "
+            "points), in the edge band outside the interior pixels this bound is for",
+            kBandPixels, b.bent_band);
+    }
+    m_objects.push_back(std::move(e));
 }
 
 FidelityTable Rows::finish() const {

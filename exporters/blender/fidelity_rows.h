@@ -9,10 +9,13 @@
 
 namespace shadecheck::exporters::blender {
 
-/// The bound of a smooth (Phong) mesh with vertex normals: the worst residual
-/// measured on the built-in smooth meshes, rounded up (tests/blender
-/// meshes_test.cpp holds it; fidelity_rows.cpp says what causes it).
+/// The bound of a smooth (Phong) mesh on which Cycles' ensure_valid_reflection
+/// may bend normals (fidelity_rows.cpp decides per mesh and camera): the worst
+/// residual measured on the built-in teapot-phong, rounded up (tests/blender
+/// bounds_test.cpp and meshes_test.cpp hold it). Meshes it cannot act on get
+/// a bound derived from the 16-bit custom normals instead.
 inline constexpr double kSmoothMeshBound = 2e-2;
+inline constexpr double kSmoothMeshMeasured = 1.5e-2;
 
 class Rows {
   public:

@@ -37,76 +37,209 @@ double pixels_per_unit(const scene::Scene& s, double z) {
     return s.image.height / (2 * half * std::max(z, 1e-9));
 }
 
-/// |Δspec| for spec = c^m, c ≤ c_hi ≤ 1, changing by ≤ dc (as the POV-Ray flat bound).
-double spec_change(double dc, double c_hi, double m) {
-    const double cap = std::pow(c_hi, m);
-    return std::min(cap, m >= 1 ? m * std::pow(c_hi, m - 1) * dc : std::pow(dc, m));
+/// The largest distance along a camera ray from where it enters the sphere
+/// (cos_a = N·V there) to where it can meet the mesh: every facet point lies
+/// in the shell r − depth ≤ |x − c| ≤ r, so the ray meets the mesh before it
+/// reaches the inner sphere, or within its chord when it misses that.
+double shell_reach(double r, double depth, double cos_a) {
+    const double disc = r * r * cos_a * cos_a - (2 * r * depth - depth * depth);
+    return disc >= 0 ? r * cos_a - std::sqrt(disc) : 2 * r * cos_a;
 }
 
-/// The bound at one visible sphere point p (normal n, unit V towards the eye).
-double point_bound(const scene::Scene& s, const scene::Material& mat, const Vec3& p, const Vec3& n,
-                   const Vec3& V, double eye_distance, double r, double depth) {
-    const double cos_a = n.dot(V);
-    const double t = depth / cos_a * 1.01 + 1e-12;  // along the ray, facet to sphere
-    const double sin_a = std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
-    const double dN = t * sin_a / (r - depth);
-    const double dV = s.camera.type == scene::CameraType::orthographic
-                          ? 0.0
-                          : t / std::max(eye_distance - t, 1e-12);
-    const double kd = mat.kd * mat.Od.maxCoeff(), ks = mat.ks * mat.Os.maxCoeff();
-    double sum = 0;
+/// max(cos θ, 0)^m on θ ∈ [0, π], decreasing.
+double lobe(double theta, double m) {
+    return std::pow(std::max(std::cos(std::clamp(theta, 0.0, std::numbers::pi)), 0.0), m);
+}
+
+/// The largest change of max(cos θ, 0)^m when θ moves by at most dtheta
+/// (monotone, so the larger of the two one-sided steps).
+double lobe_change(double theta, double dtheta, double m) {
+    const double here = lobe(theta, m);
+    return std::max(lobe(theta - dtheta, m) - here, here - lobe(theta + dtheta, m));
+}
+
+double angle(const Vec3& a, const Vec3& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// The native equation at a point P with unit normal N seen along V
+/// (depth-cued at view depth z when the scene has a cue).
+Color shade(const scene::Scene& s, const scene::Material& mat, const Vec3& P, const Vec3& N,
+            const Vec3& V, double z) {
+    Color I = s.ambient * mat.ka * mat.Od;
     for (const scene::Light& l : s.lights) {
-        Vec3 L = -l.direction;
-        double dL = 0, f = 1, df = 0;
+        Vec3 L = -l.direction.normalized();
+        double f = 1;
+        if (l.type == scene::LightType::point) {
+            const double D = (l.position - P).norm();
+            L = (l.position - P) / D;
+            f = povray::native_attenuation(l.attenuation, D);
+        }
+        const double nl = N.dot(L);
+        if (nl <= 0) continue;
+        const double c = mat.highlight == scene::Highlight::phong ? (2 * nl * N - L).dot(V)
+                                                                  : N.dot((L + V).normalized());
+        I += f * l.intensity *
+             (mat.kd * mat.Od * nl + mat.ks * mat.Os * std::pow(std::max(c, 0.0), mat.m));
+    }
+    if (const auto& cue = s.depth_cue) {
+        const double u = std::clamp((z - cue->near) / (cue->far - cue->near), 0.0, 1.0);
+        const double sc = cue->s_near + (cue->s_far - cue->s_near) * u;
+        I = sc * I + (1 - sc) * cue->color;
+    }
+    return I;
+}
+
+/// What the 16-bit custom normals add at one point: the change of each
+/// light's term when N turns by kCustomNormalTurn (R by twice that).
+double quantisation_bound(const scene::Scene& s, const scene::Material& mat, const Vec3& p,
+                          const Vec3& n, const Vec3& V) {
+    Color sum = Color::Zero();
+    for (const scene::Light& l : s.lights) {
+        Vec3 L = -l.direction.normalized();
+        double f = 1;
         if (l.type == scene::LightType::point) {
             const double D = (l.position - p).norm();
             L = (l.position - p) / D;
-            dL = t / std::max(D - t, 1e-12);
-            f = povray::native_attenuation(l.attenuation, std::max(D - t, 1e-12));
-            df = f - povray::native_attenuation(l.attenuation, D + t);
+            f = povray::native_attenuation(l.attenuation, D);
         }
-        const double n_dot_l = n.dot(L);
-        const double dNL = dN + dL;
-        if (n_dot_l < -dNL) continue;  // unlit here and anywhere within reach
-        double c, dc;
-        if (mat.highlight == scene::Highlight::phong) {
-            c = (2 * n_dot_l * n - L).dot(V);
-            dc = 4 * dN + 3 * dL + dV;
-        } else {
-            const Vec3 h = L + V;
-            const double u = h.norm();
-            c = u > 0 ? n.dot(h) / u : 0.0;
-            dc = dN + std::min(2.0, 2 * (dL + dV) / std::max(u, 1e-12));
-        }
-        const double c_hi = std::clamp(std::max(c, 0.0) + dc, 0.0, 1.0);
-        const double dspec =
-            std::abs(n_dot_l) <= dNL ? std::pow(c_hi, mat.m) : spec_change(dc, c_hi, mat.m);
-        const double Ip = l.intensity.maxCoeff();
-        sum += Ip * (f * (kd * std::min(dNL, 2.0) + ks * dspec) + df * (kd + ks));
+        const double phi = angle(n, L), d = kCustomNormalTurn;
+        const bool phong = mat.highlight == scene::Highlight::phong;
+        const double theta = phong ? angle(2 * n.dot(L) * n - L, V) : angle(n, L + V);
+        const double d_spec = std::abs(phi - std::numbers::pi / 2) <= d
+                                  ? lobe(theta - 2 * d, mat.m)
+                                  : lobe_change(theta, phong ? 2 * d : d, mat.m);
+        sum += f * l.intensity *
+               (mat.kd * mat.Od * lobe_change(phi, d, 1.0) + mat.ks * mat.Os * d_spec);
     }
-    return sum;
+    return sum.maxCoeff();
 }
 
-/// The bound over the visible sphere, sampled on a fine grid of normals.
-double shading_bound(const scene::Scene& s, const Vec3& c, double r, const scene::Material& mat,
-                     double depth) {
-    const scene::Camera& cam = s.camera;
-    const Vec3 forward = (cam.look_at - cam.position).normalized();
-    constexpr int kTheta = 128, kPhi = 256;
+/// The bound at one visible sphere point p (unit normal n, unit V towards the
+/// eye, view depth z). Along its camera ray Blender shades the facet point
+/// q = p − t·V for some t ≤ shell_reach, with the radial normal of q and the
+/// same V: the equation is evaluated there exactly for t on a grid of 16
+/// steps, and the largest change kept, plus what the stored normals' 16-bit
+/// angles add.
+double point_bound(const scene::Scene& s, const scene::Material& mat, const Vec3& c, const Vec3& p,
+                   const Vec3& n, const Vec3& V, double z, double r, double depth) {
+    const double cos_a = std::clamp(n.dot(V), 0.0, 1.0);
+    const double t_max = shell_reach(r, depth, cos_a) * 1.001 + 1e-12;
+    const Vec3 forward = (s.camera.look_at - s.camera.position).normalized();
+    const Color here = shade(s, mat, p, n, V, z);
     double worst = 0;
-    for (int a = 0; a <= kTheta; ++a)
-        for (int b = 0; b < kPhi; ++b) {
-            const double theta = std::numbers::pi * a / kTheta;
-            const double phi = 2 * std::numbers::pi * b / kPhi;
-            const Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
-                         std::sin(theta) * std::sin(phi));
-            const Vec3 p = c + r * n;
+    constexpr int kSteps = 16;
+    for (int k = 1; k <= kSteps; ++k) {
+        const double t = t_max * k / kSteps;
+        const Vec3 q = p - t * V;
+        worst = std::max(worst,
+                         (shade(s, mat, q, (q - c).normalized(), V, z - t * V.dot(forward)) - here)
+                             .abs()
+                             .maxCoeff());
+    }
+    return worst + quantisation_bound(s, mat, p, n, V);
+}
+
+/// The facet depth by latitude band of the UV sphere (facets shrink towards
+/// the poles): a ray hitting the sphere at normal n meets the mesh within a
+/// band of n's or a neighbour (it moves far less than a band along the reach).
+struct BandDepths {
+    std::vector<double> band;           ///< world units, per ring band
+    Eigen::Matrix3d object_from_world;  ///< directions
+    double at(const Vec3& n_world) const {
+        const Vec3 n = (object_from_world * n_world).normalized();
+        const int rings = int(band.size());
+        const int k = std::clamp(
+            int(std::acos(std::clamp(n.y(), -1.0, 1.0)) / std::numbers::pi * rings), 0, rings - 1);
+        double d = band[std::size_t(k)];
+        if (k > 0) d = std::max(d, band[std::size_t(k - 1)]);
+        if (k + 1 < rings) d = std::max(d, band[std::size_t(k + 1)]);
+        return d;
+    }
+};
+
+/// Per ring band, the largest facet depth of its triangles (object units).
+std::vector<double> band_depths(const scene::TriangleMesh& m, const Vec3& centre, double r,
+                                int rings) {
+    std::vector<double> out(std::size_t(rings), 0.0);
+    for (const auto& t : m.triangles) {
+        scene::TriangleMesh one;
+        one.positions = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+        one.triangles = {{0, 1, 2}};
+        const Vec3 n =
+            ((one.positions[0] + one.positions[1] + one.positions[2]) / 3.0 - centre).normalized();
+        const int k = std::clamp(
+            int(std::acos(std::clamp(n.y(), -1.0, 1.0)) / std::numbers::pi * rings), 0, rings - 1);
+        out[std::size_t(k)] = std::max(out[std::size_t(k)], facet_depth(one, r));
+    }
+    return out;
+}
+
+/// Camera rays through pixel centres, as native (the set of centres is
+/// symmetric, so the handedness of `right` does not matter here).
+struct PixelRays {
+    const scene::Scene& s;
+    Vec3 forward, right, up;
+    double half_h, half_w;
+    explicit PixelRays(const scene::Scene& sc) : s(sc) {
+        const scene::Camera& cam = s.camera;
+        forward = (cam.look_at - cam.position).normalized();
+        right = forward.cross(cam.up).normalized();
+        up = right.cross(forward);
+        const double aspect = double(s.image.width) / double(s.image.height);
+        half_h = cam.type == scene::CameraType::orthographic
+                     ? cam.height / 2
+                     : std::tan(cam.fov_y_deg * std::numbers::pi / 360.0);
+        half_w = half_h * aspect;
+    }
+    /// The first hit of pixel (i, j)'s ray on the sphere, if any.
+    std::optional<Vec3> hit(int i, int j, const Vec3& c, double r) const {
+        const double x = (2 * (i + 0.5) / s.image.width - 1) * half_w;
+        const double y = (1 - 2 * (j + 0.5) / s.image.height) * half_h;
+        Vec3 o = s.camera.position, d = forward;
+        if (s.camera.type == scene::CameraType::orthographic)
+            o += x * right + y * up;
+        else
+            d = (forward + x * right + y * up).normalized();
+        const Vec3 oc = o - c;
+        const double b = oc.dot(d), disc = b * b - (oc.squaredNorm() - r * r);
+        if (disc < 0) return std::nullopt;
+        const double t = -b - std::sqrt(disc);
+        if (t <= 0) return std::nullopt;
+        return o + t * d;
+    }
+};
+
+/// The bound over the sphere's interior pixels, as validate has them: pixels
+/// whose ray and all eight neighbours' rays hit the sphere (other objects
+/// ignored, so a superset). Counts them in `pixels`.
+double shading_bound(const scene::Scene& s, const Vec3& c, double r, const scene::Material& mat,
+                     const BandDepths& depth, int& pixels) {
+    const scene::Camera& cam = s.camera;
+    const PixelRays rays(s);
+    const int W = s.image.width, H = s.image.height;
+    std::vector<std::optional<Vec3>> hits(std::size_t(W) * std::size_t(H));
+    for (int j = 0; j < H; ++j)
+        for (int i = 0; i < W; ++i)
+            hits[std::size_t(j) * std::size_t(W) + std::size_t(i)] = rays.hit(i, j, c, r);
+    double worst = 0;
+    pixels = 0;
+    for (int j = 1; j + 1 < H; ++j)
+        for (int i = 1; i + 1 < W; ++i) {
+            bool inside = true;
+            for (int dj = -1; dj <= 1 && inside; ++dj)
+                for (int di = -1; di <= 1 && inside; ++di)
+                    inside = hits[std::size_t(j + dj) * std::size_t(W) + std::size_t(i + di)]
+                                 .has_value();
+            if (!inside) continue;
+            ++pixels;
+            const Vec3 p = *hits[std::size_t(j) * std::size_t(W) + std::size_t(i)];
+            const Vec3 n = (p - c).normalized();
             const Vec3 V = cam.type == scene::CameraType::orthographic
-                               ? Vec3(-forward)
+                               ? Vec3(-rays.forward)
                                : Vec3((cam.position - p).normalized());
-            if (n.dot(V) < kSphereMinCosine) continue;
-            worst =
-                std::max(worst, point_bound(s, mat, p, n, V, (cam.position - p).norm(), r, depth));
+            const double z = (p - cam.position).dot(rays.forward);
+            worst = std::max(worst, point_bound(s, mat, c, p, n, V, z, r, depth.at(n)));
         }
     return worst;
 }
@@ -162,9 +295,12 @@ SphereTessellation tessellate_sphere(const scene::Scene& s, int object_index) {
     out.depth = depth * k_max;
     out.depth_pixels = out.depth * ppu;
     out.world = scene::transformed(mesh, obj.world_from_object);
+    BandDepths bands{band_depths(mesh, sphere.center, r_obj, rings), lin.inverse()};
+    for (double& d : bands.band) d *= k_max;
     if (similarity)
-        out.shading_bound = shading_bound(s, c, sphere.radius * k,
-                                          s.materials[std::size_t(obj.material)], out.depth);
+        out.shading_bound =
+            shading_bound(s, c, sphere.radius * k, s.materials[std::size_t(obj.material)], bands,
+                          out.interior_pixels);
     return out;
 }
 

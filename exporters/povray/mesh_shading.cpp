@@ -43,42 +43,60 @@ Face face_at(const scene::TriangleMesh& m, std::size_t t, const Vec3& eye, const
     return f;
 }
 
-/// |Δ spec| for spec = c^m when c (at most c_hi ≤ 1) changes by at most dc:
-/// the mean value theorem for m ≥ 1, Hölder continuity for m < 1.
-double spec_change(double dc, double c_hi, double m) {
-    const double cap = std::pow(c_hi, m);  // both values lie in [0, c_hi^m]
-    return std::min(cap, m >= 1 ? m * std::pow(c_hi, m - 1) * dc : std::pow(dc, m));
+/// max(cos θ, 0)^m on θ ∈ [0, π], decreasing.
+double lobe(double theta, double m) {
+    return std::pow(std::max(std::cos(std::clamp(theta, 0.0, std::numbers::pi)), 0.0), m);
 }
 
-/// One light's bound on |term(x) − term(centroid)| over the face.
-double light_bound(const scene::Light& light, const scene::Material& mat, const Face& f,
-                   const Vec3& V, double theta_v) {
+/// The largest change of max(cos θ, 0)^m when θ moves by at most dtheta
+/// (monotone, so the larger of the two one-sided steps).
+double lobe_change(double theta, double dtheta, double m) {
+    const double here = lobe(theta, m);
+    return std::max(lobe(theta - dtheta, m) - here, here - lobe(theta + dtheta, m));
+}
+
+double angle(const Vec3& a, const Vec3& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// One light's bound on |term(x) − term(centroid)| over the face, per colour
+/// channel. N is fixed; L turns by at most theta_l and V by theta_v, so the
+/// angle of N·L moves by ≤ theta_l, that of R·V by ≤ theta_l + theta_v (a
+/// reflection turns R as far as L), and that of N·H by ≤ π/2 times the chord
+/// 2(theta_l + theta_v)/|L + V|; each term changes by at most the range of
+/// max(cos, 0)^m over its angle's interval, f_att by its range over the ball.
+Color light_bound(const scene::Light& light, const scene::Material& mat, const Face& f,
+                  const Vec3& V, double theta_v) {
     double theta_l = 0, f_max = 1, df = 0;
-    Vec3 L = -light.direction;
+    Vec3 L = -light.direction.normalized();
     if (light.type == scene::LightType::point) {
         const double D = (light.position - f.c).norm();
         L = (light.position - f.c) / D;
         theta_l = angular_radius(f.r, D);
+        const double here = native_attenuation(light.attenuation, D);
         f_max = native_attenuation(light.attenuation, std::max(D - f.r, 0.0));
-        df = f_max - native_attenuation(light.attenuation, D + f.r);
+        df = std::max(f_max - here, here - native_attenuation(light.attenuation, D + f.r));
     }
-    const double n_dot_l = f.N.dot(L);
-    double dc, c;
+    const double phi = angle(f.N, L);
+    double theta, dtheta;
     if (mat.highlight == scene::Highlight::phong) {
-        c = (2 * n_dot_l * f.N - L).dot(V);
-        dc = 3 * theta_l + theta_v;  // |ΔR| ≤ 3|ΔL|, |Δ(R·V)| ≤ |ΔR| + |ΔV|
+        theta = angle(2 * f.N.dot(L) * f.N - L, V);
+        dtheta = theta_l + theta_v;
     } else {
-        const double u = (L + V).norm();  // |Δ(u/|u|)| ≤ 2|Δu|/|u|
-        c = u > 0 ? f.N.dot(L + V) / u : 0.0;
-        dc = u > 0 ? std::min(2.0, 2 * (theta_l + theta_v) / u) : 2.0;
+        const double u = (L + V).norm();
+        theta = u > 0 ? angle(f.N, L + V) : std::numbers::pi / 2;
+        dtheta = u > 0 ? std::min(std::numbers::pi, std::numbers::pi * (theta_l + theta_v) / u)
+                       : std::numbers::pi;
     }
-    const double c_hi = std::min(1.0, std::max(c, 0.0) + dc);
-    // Where N·L changes sign across the face the highlight can jump on or off.
-    const double dspec =
-        std::abs(n_dot_l) <= theta_l ? std::pow(c_hi, mat.m) : spec_change(dc, c_hi, mat.m);
-    const double kd = mat.kd * mat.Od.maxCoeff(), ks = mat.ks * mat.Os.maxCoeff();
-    const double Ip = light.intensity.maxCoeff();
-    return Ip * (f_max * (kd * std::min(theta_l, 2.0) + ks * dspec) + df * (kd + ks));
+    // spec = 0 where N·L ≤ 0: where that changes sign across the face the
+    // highlight can jump on or off.
+    const bool terminator = std::abs(phi - std::numbers::pi / 2) <= theta_l;
+    const double spec = lobe(theta - dtheta, mat.m);
+    const double d_spec = terminator ? spec : lobe_change(theta, dtheta, mat.m);
+    const double d_diffuse = lobe_change(phi, theta_l, 1.0);
+    const Color kd = mat.kd * mat.Od, ks = mat.ks * mat.Os;
+    return light.intensity * (f_max * (kd * d_diffuse + ks * d_spec) +
+                              df * (kd * lobe(phi - theta_l, 1.0) + ks * spec));
 }
 
 }  // namespace
@@ -95,9 +113,9 @@ double flat_shading_bound(const scene::Scene& scene, int index, const scene::Tri
         const double theta_v = ortho ? 0.0 : angular_radius(f.r, (cam.position - f.c).norm());
         const int mi = world.material_ids.empty() ? object.material : world.material_ids[t];
         const scene::Material& mat = scene.materials[std::size_t(mi)];
-        double sum = 0;
+        Color sum = Color::Zero();
         for (const scene::Light& l : scene.lights) sum += light_bound(l, mat, f, V, theta_v);
-        worst = std::max(worst, sum);
+        worst = std::max(worst, sum.maxCoeff());
     }
     return worst;
 }

@@ -1,7 +1,9 @@
 // Smooth (Phong) meshes with vertex normals: Blender's fidelity row is
-// approximate with a measured bound (exporters/blender/fidelity_rows.cpp says
-// why). This pins the measurement on the built-in smooth meshes, so a change
-// that makes the residual grow past the stated bound fails. One Blender process.
+// approximate, with a bound derived from the 16-bit custom normals where
+// ensure_valid_reflection cannot act (the tessellated sphere) and the bound
+// measured on the teapot where it can (exporters/blender/fidelity_rows.cpp
+// says why). This pins both on the built-in smooth meshes, so a change that
+// makes the residual grow past the stated bound fails. One Blender process.
 #include <fmt/format.h>
 
 #include "exporters/blender/fidelity_rows.h"
@@ -9,14 +11,17 @@
 
 using namespace shadecheck;
 
-TEST_CASE("blender smooth meshes: interior pixels of the built-in Phong meshes within the stated bound") {
+TEST_CASE(
+    "blender smooth meshes: interior pixels of the built-in Phong meshes within the stated "
+    "bound, derived where normals cannot be bent and measured where they can") {
     std::vector<scene::Scene> scenes;
     for (const char* name : {"tessellated-sphere-phong", "teapot-phong"})
         scenes.push_back(scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json"));
     const auto results = test::render_blender_all(scenes);
     for (std::size_t k = 0; k < scenes.size(); ++k) {
         const scene::Scene& s = scenes[k];
-        const renderer::Render native = test::render_native(s, std::nullopt, scene::Method::raytrace);
+        const renderer::Render native =
+            test::render_native(s, std::nullopt, scene::Method::raytrace);
         const std::vector<bool> shadowed = test::shadow_mask(s, scene::Method::raytrace);
         std::vector<bool> mask = test::interior_mask(native, &shadowed);
         for (std::size_t p = 0; p < mask.size(); ++p) mask[p] = mask[p] && native.object_id[p] != 0;
@@ -32,7 +37,14 @@ TEST_CASE("blender smooth meshes: interior pixels of the built-in Phong meshes w
             s.name, a.max_interior, a.worst_i, a.worst_j, a.interior_over, a.interior,
             row->bound->value);
         CHECK(row->status == exporters::Fidelity::approximate);
-        CHECK(row->bound->value == exporters::blender::kSmoothMeshBound);
+        if (s.name == "teapot-phong") {
+            CHECK(row->bound->value == exporters::blender::kSmoothMeshBound);
+            CHECK(a.max_interior >= exporters::blender::kSmoothMeshBound / 3);
+        } else {
+            CHECK(row->why.find("ensure_valid_reflection can act only within") !=
+                  std::string::npos);
+            CHECK(row->bound->value < 1e-3);
+        }
         CHECK(a.interior > 1000);
         CHECK(a.max_interior <= row->bound->value);
         // The bulk agrees far more closely than the bound: the bound is set by a few pixels.

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include "exporters/blender/sphere_tessellation.h"
-#include "renderer/camera.h"
 #include "tests/blender/blender_support.h"
 
 using namespace shadecheck;
@@ -26,8 +25,8 @@ scene::Scene sphere_scene(const std::string& name, const std::string& material,
 }  // namespace
 
 TEST_CASE(
-    "blender spheres: interior pixels (native N.V >= 0.3) within the bound derived from "
-    "the tessellation's screen-space error") {
+    "blender spheres: interior pixels within the bound derived from the tessellation's "
+    "screen-space error, and the bound within 3x of the worst of them") {
     const std::vector<scene::Scene> scenes = {
         sphere_scene("lambert-sphere", R"({"ka": 0.5, "kd": 0.8, "ks": 0, "m": 1,
                         "diffuse_color": [0.9, 0.5, 0.2]})",
@@ -42,22 +41,9 @@ TEST_CASE(
         const scene::Scene& s = scenes[k];
         const renderer::Render native =
             test::render_native(s, std::nullopt, scene::Method::raytrace);
+        // Interior as validate has it: the 3x3 neighbourhood on the sphere.
         std::vector<bool> mask = test::interior_mask(native);
-        const renderer::CameraModel model(s.camera, s.image.width, s.image.height);
-        const Vec3 fwd = (s.camera.look_at - s.camera.position).normalized();
-        for (std::size_t p = 0; p < mask.size(); ++p) {
-            if (!mask[p] || native.object_id[p] != 1) {
-                mask[p] = false;
-                continue;
-            }
-            // The hit point from the view-axis depth along the pixel's ray; V towards the eye.
-            const int i = int(p % std::size_t(s.image.width));
-            const int j = int(p / std::size_t(s.image.width));
-            const renderer::Ray ray = model.ray(i + 0.5, j + 0.5);
-            const Vec3 hit = ray.o + ray.d * (native.depth[p] / ray.d.dot(fwd));
-            const Vec3 n(native.normal[3 * p], native.normal[3 * p + 1], native.normal[3 * p + 2]);
-            mask[p] = n.dot((ray.o - hit).normalized()) >= exporters::blender::kSphereMinCosine;
-        }
+        for (std::size_t p = 0; p < mask.size(); ++p) mask[p] = mask[p] && native.object_id[p] == 1;
         const test::Agreement a = test::agreement(native, results[k].image, mask, 0);
         const exporters::FidelityEntry* row = nullptr;
         for (const auto& e : results[k].fidelity.entries)
@@ -72,6 +58,7 @@ TEST_CASE(
                     << a.native_at_worst << " blender " << a.pov_at_worst);
         CHECK(a.interior > 500);
         CHECK(a.max_interior <= row->bound->value);
+        CHECK(row->bound->value <= 3 * a.max_interior);
         CHECK(row->status == exporters::Fidelity::approximate);
     }
 }

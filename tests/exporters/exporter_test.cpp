@@ -8,7 +8,10 @@
 #include <regex>
 
 #include "exporters/povray/exporter.h"
+#include "exporters/povray/fade.h"
+#include "exporters/povray/mesh_shading.h"
 #include "scene/loader.h"
+#include "scene/mesh.h"
 
 using namespace shadecheck;
 using namespace shadecheck::exporters;
@@ -193,4 +196,63 @@ TEST_CASE("povray export: the files are NAME.pov, NAME.ini and NAME.fidelity.jso
     }
     CHECK(count == 3);  // no temporaries left behind
     fs::remove_all(dir.parent_path());
+}
+
+namespace {
+
+/// The seed's equation at one point, unshadowed, without ambient (what flat
+/// shading changes across a face): Σ f_att·Ip·[kd·Od·max(N·L,0) + ks·Os·spec].
+Color direct(const scene::Scene& s, const scene::Material& m, const Vec3& P, const Vec3& N) {
+    const scene::Camera& cam = s.camera;
+    const Vec3 V = cam.type == scene::CameraType::orthographic
+                       ? Vec3((cam.position - cam.look_at).normalized())
+                       : Vec3((cam.position - P).normalized());
+    Color I = Color::Zero();
+    for (const scene::Light& l : s.lights) {
+        Vec3 L = -l.direction.normalized();
+        double f = 1;
+        if (l.type == scene::LightType::point) {
+            L = (l.position - P).normalized();
+            f = pov::native_attenuation(l.attenuation, (l.position - P).norm());
+        }
+        const double nl = N.dot(L);
+        if (nl <= 0) continue;
+        const double c = m.highlight == scene::Highlight::phong ? (2 * nl * N - L).dot(V)
+                                                                : N.dot((L + V).normalized());
+        I += f * l.intensity * (m.kd * m.Od * nl + m.ks * m.Os * std::pow(std::max(c, 0.0), m.m));
+    }
+    return I;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "povray export: the flat-shading bound holds between every face's centroid and points "
+    "spread over it, and is reached within 3x on the built-in flat meshes") {
+    for (const char* name : {"teapot-flat", "tessellated-sphere-flat"}) {
+        const scene::Scene s = builtin(name);
+        const scene::Object& o = s.objects[0];
+        const scene::TriangleMesh world = scene::transformed(o.mesh, o.world_from_object);
+        const double bound = pov::flat_shading_bound(s, 0, world);
+        const scene::Material& mat = s.materials[std::size_t(o.material)];
+        const Vec3 eye = s.camera.position;
+        double worst = 0;
+        for (const auto& t : world.triangles) {
+            const Vec3 &a = world.positions[t[0]], &b = world.positions[t[1]],
+                       &c = world.positions[t[2]];
+            Vec3 N = (b - a).cross(c - a).normalized();
+            const Vec3 centre = (a + b + c) / 3.0;
+            if (N.dot(eye - centre) < 0) N = -N;
+            if (N.dot(eye - centre) <= 0) continue;  // edge-on
+            const Color at_centre = direct(s, mat, centre, N);
+            for (int u = 0; u <= 6; ++u)
+                for (int v = 0; u + v <= 6; ++v) {
+                    const Vec3 P = a + (b - a) * (u / 6.0) + (c - a) * (v / 6.0);
+                    worst = std::max(worst, (direct(s, mat, P, N) - at_centre).abs().maxCoeff());
+                }
+        }
+        INFO(name << ": sampled worst " << worst << ", bound " << bound);
+        CHECK(worst <= bound);
+        CHECK(bound <= 3 * worst);
+    }
 }

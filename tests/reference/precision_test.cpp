@@ -44,7 +44,9 @@ Errors errors(const reference::PovrayResult& r) {
 
 }  // namespace
 
-TEST_CASE("povray precision: exposure-scaled 16-bit PNG keeps values above 1 to k/131070") {
+TEST_CASE(
+    "povray precision: exposure-scaled 16-bit PNG keeps values above 1 to k/131070, and "
+    "reaches a third of it") {
     const scene::Scene s = scene::parse_scene(kBright, "bright.json", ".");
     const reference::PovrayResult r = test::render_pov(s);
     const Errors e = errors(r);
@@ -56,7 +58,9 @@ TEST_CASE("povray precision: exposure-scaled 16-bit PNG keeps values above 1 to 
     CHECK(r.precision_bound ==
           Approx(e.max_value * (1 + std::ldexp(1.0, -9)) / 131070).epsilon(1e-3));
     CHECK(e.max_abs <= r.precision_bound + 1e-6 * e.max_value);  // float colours inside POV-Ray
-    CHECK(e.max_abs >= 0.25 * r.precision_bound);  // the quantisation is real, and as stated
+    // The quantisation is real, and the stated bound within 3x of it (the rule
+    // tests/reference/bounds_test.cpp holds every bounded row to).
+    CHECK(e.max_abs >= r.precision_bound / 3);
     const auto& row = r.fidelity.entries.back();
     CHECK(row.feature == "output.precision");
     CHECK(row.bound->value == r.precision_bound);
