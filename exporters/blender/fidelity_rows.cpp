@@ -257,6 +257,7 @@ struct SmoothMeshBound {
     /// silhouette (so on pixels validate holds to this row's bound).
     std::size_t bent_inside = 0;
     std::size_t bent_band = 0;  ///< ... and those within the silhouette band
+    bool over_budget = false;   ///< the search stopped at kBendingBudget (treated as bent)
     double quantisation = 0;    ///< |Blender − native| from the 16-bit normals alone
 };
 
@@ -265,12 +266,18 @@ struct SmoothMeshBound {
 /// sampling's slack (samples ~0.15 px apart on silhouette triangles here).
 constexpr double kBandPixels = 0.85;
 
+/// Distance evaluations (sample × silhouette edge) a mesh may cost before its
+/// search stops: a large OBJ is then treated as one Cycles may bend.
+constexpr double kBendingBudget = 5e7;
+
 /// Counts where ensure_valid_reflection may act: on a 20×20 barycentric grid
 /// per triangle, the interpolated normal's margin below 0.01 (slack between
-/// samples), split by distance to the silhouette.
+/// samples), split by distance to the silhouette; stops at the first point
+/// inside the band.
 void count_bending(const scene::TriangleMesh& m, const Projector& to_image, SmoothMeshBound& out) {
     std::vector<std::array<Eigen::Vector2d, 2>> edges;
     bool edges_ready = false;
+    double cost = 0;
     constexpr int kGrid = 20;
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
         const auto& tri = m.triangles[t];
@@ -291,6 +298,12 @@ void count_bending(const scene::TriangleMesh& m, const Projector& to_image, Smoo
                 double d = std::numeric_limits<double>::infinity();
                 for (const auto& e : edges) d = std::min(d, segment_distance(p, e[0], e[1]));
                 (d < kBandPixels ? out.bent_band : out.bent_inside) += 1;
+                cost += double(edges.size());
+                if (out.bent_inside > 0) return;
+                if (cost > kBendingBudget) {
+                    out.over_budget = true;
+                    return;
+                }
             }
     }
 }
@@ -438,16 +451,21 @@ void Rows::mesh(int index, const scene::TriangleMesh& world, scene::Shading mode
                     "triangle from the angles its vertices' N.L and highlight span)",
                     kCustomNormalTurn, b.quantisation),
         Bound{b.quantisation, BoundKind::absolute}};
-    if (b.bent_inside > 0) {
+    if (b.bent_inside > 0 || b.over_budget) {
         e.why += fmt::format(
             "; and Cycles 3.4 turns a normal towards the face where the view reflected about "
-            "it would go below the surface (ensure_valid_reflection), which this camera makes "
-            "possible at {} sampled points of this mesh >= {} px inside its silhouette "
+            "it would go below the surface (ensure_valid_reflection), which this camera {} "
             "(grazing views, internal silhouettes): bound {:g} absolute, measured on the "
-            "built-in teapot-phong at 256x256 ({:g} on interior pixels); not tight: the "
+            "built-in teapot-phong at 256x256 ({:g} on interior pixels, off creases and shadow "
+            "edges); not tight: the "
             "bending's effect is not derived, so another mesh or camera may stay far below "
             "that measurement",
-            b.bent_inside, kBandPixels, kSmoothMeshBound, kSmoothMeshMeasured);
+            b.over_budget ? std::string("may make possible inside the silhouette band (the "
+                                        "search stopped at its budget: a large mesh)")
+                          : fmt::format("makes possible at sampled points of this mesh >= {} "
+                                        "px inside its silhouette",
+                                        kBandPixels),
+            kSmoothMeshBound, kSmoothMeshMeasured);
         e.bound->value = std::max(b.quantisation, kSmoothMeshBound);
     } else {
         e.why += fmt::format(

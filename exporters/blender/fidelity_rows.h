@@ -15,7 +15,7 @@ namespace shadecheck::exporters::blender {
 /// bounds_test.cpp and meshes_test.cpp hold it). Meshes it cannot act on get
 /// a bound derived from the 16-bit custom normals instead.
 inline constexpr double kSmoothMeshBound = 2e-2;
-inline constexpr double kSmoothMeshMeasured = 1.5e-2;
+inline constexpr double kSmoothMeshMeasured = 1.03e-2;
 
 class Rows {
   public:

@@ -40,6 +40,8 @@ TEST_CASE(
         if (s.name == "teapot-phong") {
             CHECK(row->bound->value == exporters::blender::kSmoothMeshBound);
             CHECK(a.max_interior >= exporters::blender::kSmoothMeshBound / 3);
+            // The measurement the row states is the one made here.
+            CHECK(a.max_interior == Approx(exporters::blender::kSmoothMeshMeasured).epsilon(0.2));
         } else {
             CHECK(row->why.find("ensure_valid_reflection can act only within") !=
                   std::string::npos);
