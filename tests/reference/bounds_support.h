@@ -60,32 +60,40 @@ inline std::vector<bool> lit_mask(const renderer::Render& light_only_native) {
     return m;
 }
 
-/// Interior pixels of `row`'s subject (an object's own pixels, the pixels a
-/// light reaches given `lit`, else every pixel) less the pixels of other
-/// objects whose own row is approximate or unsupported: their errors are
-/// those rows' to answer for.
-inline std::vector<bool> row_region(const exporters::FidelityTable& t,
+/// Interior pixels of `row`'s subject (an object's own pixels, a material's
+/// objects' pixels, the pixels a light reaches given `lit`, else every pixel)
+/// less the pixels of other objects (or materials) whose own row is
+/// approximate or unsupported: their errors are those rows' to answer for.
+inline std::vector<bool> row_region(const scene::Scene& s, const exporters::FidelityTable& t,
                                     const exporters::FidelityEntry& row,
                                     const renderer::Render& native,
                                     const std::vector<bool>& interior,
                                     const std::vector<bool>* lit) {
-    std::vector<bool> owned_elsewhere(1);  // by object id
+    // By object id (object i is id i + 1).
+    const auto objects_of = [&](const exporters::FidelityEntry& e) {
+        std::vector<bool> ids(s.objects.size() + 1);
+        const int o = subject_index(e.subject, "objects"),
+                  m = subject_index(e.subject, "materials");
+        for (std::size_t i = 0; i < s.objects.size(); ++i)
+            ids[i + 1] = int(i) == o || (m >= 0 && s.objects[i].material == m);
+        return ids;
+    };
+    std::vector<bool> owned_elsewhere(s.objects.size() + 1);
     for (const exporters::FidelityEntry& e : t.entries) {
-        const int o = subject_index(e.subject, "objects");
-        if (o < 0 || &e == &row || e.status == exporters::Fidelity::exact) continue;
-        if (owned_elsewhere.size() <= std::size_t(o + 1))
-            owned_elsewhere.resize(std::size_t(o + 2));
-        owned_elsewhere[std::size_t(o + 1)] = true;
+        if (&e == &row || e.status == exporters::Fidelity::exact) continue;
+        const std::vector<bool> ids = objects_of(e);
+        for (std::size_t i = 0; i < ids.size(); ++i)
+            owned_elsewhere[i] = owned_elsewhere[i] || ids[i];
     }
-    const int object = subject_index(row.subject, "objects");
+    const std::vector<bool> own = objects_of(row);
+    const bool restricted = std::find(own.begin(), own.end(), true) != own.end();
     std::vector<bool> region(interior.size());
     for (std::size_t p = 0; p < region.size(); ++p) {
         const auto id = std::size_t(native.object_id[p]);
-        bool in = interior[p];
-        if (object >= 0) in = in && id == std::size_t(object + 1);
+        const bool mine = id < own.size() && own[id];
+        bool in = interior[p] && (!restricted || mine);
         if (lit) in = in && (*lit)[p];
-        if (id < owned_elsewhere.size() && owned_elsewhere[id] && id != std::size_t(object + 1))
-            in = false;
+        if (id < owned_elsewhere.size() && owned_elsewhere[id] && !mine) in = false;
         region[p] = in;
     }
     return region;
@@ -217,16 +225,17 @@ inline std::vector<std::string> check_scene_bounds(const scene::Scene& s,
         if (const auto it = light_natives.find(k); it != light_natives.end()) {
             const auto& [n, lit] = it->second;
             m = measure(*row->bound, n, light_refs.at(k).image,
-                        row_region(t, *row, n, interior, &lit));
+                        row_region(s, t, *row, n, interior, &lit));
             precision = light_refs.at(k).precision;
         } else if (k >= 0) {
             const std::vector<bool> lit =
                 lit_mask(render_native(light_only(s, k), std::nullopt, scene::Method::raytrace));
             m = measure(*row->bound, native, ref.image,
-                        row_region(t, *row, native, interior, &lit));
+                        row_region(s, t, *row, native, interior, &lit));
         } else {
-            std::vector<bool> region = row_region(t, *row, native, interior, nullptr);
-            if (subject_index(row->subject, "objects") < 0)
+            std::vector<bool> region = row_region(s, t, *row, native, interior, nullptr);
+            if (subject_index(row->subject, "objects") < 0 &&
+                subject_index(row->subject, "materials") < 0)
                 for (std::size_t p = 0; p < region.size(); ++p)
                     region[p] = region[p] && !isolated[p];
             m = measure(*row->bound, native, ref.image, region);
