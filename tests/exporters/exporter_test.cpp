@@ -81,8 +81,10 @@ TEST_CASE("povray export: orthographic cameras give the seen height and width, n
 
 TEST_CASE("povray export: every built-in scene gets the verdict its features deserve") {
     const std::map<std::string, Fidelity> expected = {
-        {"attenuation-quadratic", Fidelity::approximate},  // c2 and c3 both non-zero
-        {"teapot-flat", Fidelity::approximate},            // per face against per pixel
+        {"attenuation-quadratic", Fidelity::approximate},        // c2 and c3 both non-zero
+        {"attenuation-quadratic-clamp", Fidelity::approximate},  // POV-Ray has no min(., 1)
+        {"specular-coloured", Fidelity::approximate},  // highlights take the light's colour
+        {"teapot-flat", Fidelity::approximate},        // per face against per pixel
         {"tessellated-sphere-flat", Fidelity::approximate},
         {"classroom", Fidelity::unsupported},  // a Gouraud sphere
         {"teapot-gouraud", Fidelity::unsupported},
