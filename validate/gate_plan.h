@@ -80,9 +80,12 @@ GatePlan plan_uniform(double abs, double rel, double interior_percent, double ba
                       const SubjectMaps& subjects, const std::string& source);
 
 /// The band cap of a comparison judged by fidelity tables, % of the band's
-/// pixels. Measured on the built-in suite at full size: at most 5.6%
-/// (lambert-sphere against Blender: the tessellated silhouette), so 15%.
-inline constexpr double kBandPercentFidelity = 15.0;
+/// pixels. Band pixels are judged by their region's thresholds, which are
+/// derived for interior pixels only: on a tessellated sphere's silhouette
+/// the facets are seen at grazing angles. Measured on the built-in suite at
+/// full size with the derived bounds: at most 15.0% (coloured-lights against
+/// Blender, 142 of 944 band pixels), so 30%.
+inline constexpr double kBandPercentFidelity = 30.0;
 
 /// One region's measurement.
 struct RegionOutcome {
