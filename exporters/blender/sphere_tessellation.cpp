@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "exporters/lobe.h"
 #include "exporters/povray/fade.h"
 #include "scene/tessellate.h"
 
@@ -44,22 +45,6 @@ double pixels_per_unit(const scene::Scene& s, double z) {
 double shell_reach(double r, double depth, double cos_a) {
     const double disc = r * r * cos_a * cos_a - (2 * r * depth - depth * depth);
     return disc >= 0 ? r * cos_a - std::sqrt(disc) : 2 * r * cos_a;
-}
-
-/// max(cos θ, 0)^m on θ ∈ [0, π], decreasing.
-double lobe(double theta, double m) {
-    return std::pow(std::max(std::cos(std::clamp(theta, 0.0, std::numbers::pi)), 0.0), m);
-}
-
-/// The largest change of max(cos θ, 0)^m when θ moves by at most dtheta
-/// (monotone, so the larger of the two one-sided steps).
-double lobe_change(double theta, double dtheta, double m) {
-    const double here = lobe(theta, m);
-    return std::max(lobe(theta - dtheta, m) - here, here - lobe(theta + dtheta, m));
-}
-
-double angle(const Vec3& a, const Vec3& b) {
-    return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 /// The native equation at a point P with unit normal N seen along V

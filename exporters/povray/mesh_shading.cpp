@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "exporters/lobe.h"
 #include "exporters/povray/fade.h"
 
 namespace shadecheck::exporters::povray {
@@ -41,22 +42,6 @@ Face face_at(const scene::TriangleMesh& m, std::size_t t, const Vec3& eye, const
     const Vec3 V = orthographic ? Vec3(-forward) : Vec3((eye - f.c).normalized());
     if (f.N.dot(V) < 0) f.N = -f.N;
     return f;
-}
-
-/// max(cos θ, 0)^m on θ ∈ [0, π], decreasing.
-double lobe(double theta, double m) {
-    return std::pow(std::max(std::cos(std::clamp(theta, 0.0, std::numbers::pi)), 0.0), m);
-}
-
-/// The largest change of max(cos θ, 0)^m when θ moves by at most dtheta
-/// (monotone, so the larger of the two one-sided steps).
-double lobe_change(double theta, double dtheta, double m) {
-    const double here = lobe(theta, m);
-    return std::max(lobe(theta - dtheta, m) - here, here - lobe(theta + dtheta, m));
-}
-
-double angle(const Vec3& a, const Vec3& b) {
-    return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 /// One light's bound on |term(x) − term(centroid)| over the face, per colour

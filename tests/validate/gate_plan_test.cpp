@@ -54,6 +54,17 @@ exporters::FidelityEntry approx(const std::string& subject, double bound,
             exporters::Bound{bound, kind}};
 }
 
+/// The largest |closed form − render| over the pixels the closed form covers.
+double worst_on_covered(const GouraudReference& g, const renderer::Render& r) {
+    double worst = 0;
+    for (std::size_t p = 0; p < g.covered.size(); ++p)
+        if (g.covered[p])
+            for (std::size_t c = 0; c < 3; ++c)
+                worst =
+                    std::max(worst, double(std::abs(g.image.pixels[3 * p + c] - r.rgb[3 * p + c])));
+    return worst;
+}
+
 }  // namespace
 
 TEST_CASE("gates per region: an object's bound applies only to its own pixels") {
@@ -208,13 +219,7 @@ TEST_CASE("closed-form Gouraud: equals native Gouraud on the Gouraud scenes' mes
         const renderer::Render native = renderer::render(s, o);
         const GouraudReference g = gouraud_closed_form(s, native);
         CHECK(g.pixels > 1000);
-        double worst = 0;
-        for (std::size_t p = 0; p < g.covered.size(); ++p)
-            if (g.covered[p])
-                for (int c = 0; c < 3; ++c)
-                    worst = std::max(worst, double(std::abs(g.image.pixels[3 * p + std::size_t(c)] -
-                                                            native.rgb[3 * p + std::size_t(c)])));
-        CHECK(worst <= 2e-5);
+        CHECK(worst_on_covered(g, native) <= 2e-5);
     }
 }
 
@@ -234,13 +239,7 @@ TEST_CASE(
     const renderer::Render phong = renderer::render(s, o);
     const GouraudReference g = gouraud_closed_form(g_scene, phong);
     REQUIRE(g.pixels > 1000);
-    double worst = 0;
-    for (std::size_t p = 0; p < g.covered.size(); ++p)
-        if (g.covered[p])
-            for (int c = 0; c < 3; ++c)
-                worst = std::max(worst, double(std::abs(g.image.pixels[3 * p + std::size_t(c)] -
-                                                        phong.rgb[3 * p + std::size_t(c)])));
-    CHECK(worst > 1e-3);
+    CHECK(worst_on_covered(g, phong) > 1e-3);
 }
 
 TEST_CASE("closed-form Gouraud: a scene without Gouraud meshes has nothing to check") {
