@@ -162,3 +162,6 @@ target_compile_definitions(blender_tests PRIVATE
   SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(blender_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+
+# The mutation bench's snippets still occur exactly once each (bench/mutation_score.py --check).
+add_test(NAME bench.mutants_apply COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/mutation_score.py --check --source ${PROJECT_SOURCE_DIR})
