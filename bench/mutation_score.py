@@ -313,12 +313,16 @@ def as_number(v):
 def metric_values(results):
     """(scene, comparison, mask, metric) -> value, for the metrics that bound
     the change of an image from below: |Δ MAE|, |Δ RMSE| and |Δ max abs| of a
-    comparison are each at most max |mutant − baseline| of its images."""
+    comparison over all pixels are each at most max |mutant − baseline| of its
+    images (the triangle inequality)."""
     out = {}
     for s in (results or {}).get("scenes", []):
         for c in s.get("comparisons", []):
             masks = ((c.get("metrics") or {}).get("masks")) or []
-            for m in masks:
+            # Only the mask of every pixel: the others come from the native
+            # render's object ids, normals and shadows, which a renderer mutant
+            # can move without changing any compared image.
+            for m in (m for m in masks if m.get("name") == "all"):
                 key = (s.get("name"), c.get("id"), m.get("name"))
                 out[key + ("mae",)] = as_number(m.get("mae"))
                 out[key + ("rmse",)] = as_number(m.get("rmse"))
@@ -398,6 +402,31 @@ def exr_effect(binary, base_out, mutant_out, workdir, jobs):
             if e > worst:
                 worst, where = e, rel[:-4].replace(os.sep, ": ", 1)
     return worst, where
+
+
+def native_renders(binary, src, dest, jobs):
+    """Every suite scene rendered by the native ray tracer (the reference
+    method) into DEST/NAME/native.raytrace.exr: without --keep-exr, the one
+    way to see a renderer mutant's effect on an image that the suite compares
+    only with an equally mutated one (a Gouraud scene's raster and ray-traced
+    images share their vertex colours)."""
+    if os.path.isdir(dest):
+        shutil.rmtree(dest)
+    scenes = sorted(f for f in os.listdir(os.path.join(src, "scenes")) if f.endswith(".json"))
+
+    def one(f):
+        name = f[:-5]
+        os.makedirs(os.path.join(dest, "scenes", name), exist_ok=True)
+        out = os.path.join(dest, "scenes", name, "native.raytrace.exr")
+        cmd = [binary, "render", os.path.join(src, "scenes", f), "-o", out, "--method",
+               "raytrace", "-q"]
+        r = run(cmd)
+        if r.returncode != 0:  # a scene asking for shadow maps: validate renders it with rays
+            r = run(cmd + ["--shadows", "ray"])
+        return r.returncode == 0
+
+    with concurrent.futures.ThreadPoolExecutor(max(1, jobs)) as pool:
+        return sum(pool.map(one, scenes))
 
 
 # --- the report ------------------------------------------------------------------
@@ -544,6 +573,10 @@ def run_all(a, source, mutants):
         rows = failing_rows(base)
         raise Failure(f"the baseline validate must pass, it exited {code}"
                       + (": " + "; ".join(rows[:10]) if rows else "") + f"\n{tail(output, 20)}")
+    base_native = os.path.join(runs, "baseline-native")
+    if not keep_exr:
+        log("baseline native renders (the effect of renderer mutants without --keep-exr)")
+        native_renders(binary, src, base_native, a.jobs)
     skipped = [r.get("name") for r in base.get("renderers", []) if r.get("status") != "available"]
     info = {
         "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"),
@@ -553,8 +586,10 @@ def run_all(a, source, mutants):
         "effect_text": (
             "max |mutant − baseline| over every render of every scene (`--keep-exr`)"
             if keep_exr else
-            "`--keep-exr` is not in this build: a lower bound from results.json, the largest "
-            "change of a comparison's MAE, RMSE or max abs (each at most max |mutant − baseline|)"),
+            "`--keep-exr` is not in this build, so a lower bound: the largest change of a "
+            "comparison's MAE, RMSE or max abs in results.json (each at most max |mutant − "
+            "baseline| of its images) and, for mutants in renderer/, max |mutant − baseline| "
+            "of every scene's native ray-traced image (`shadecheck render --method raytrace`)"),
         "renderers_skipped": skipped,
         "setup_seconds": setup_seconds, "baseline_seconds": baseline_seconds,
         "seconds": 0.0, "mutants_seconds": 0.0,
@@ -565,7 +600,7 @@ def run_all(a, source, mutants):
     for k, m in enumerate(mutants, 1):
         row = {"name": m["name"], "area": m["area"], "file": m["file"], "status": "",
                "exit_code": None, "caught": False, "caught_by": [], "effect": None,
-               "effect_where": "", "note": "", "build_seconds": 0.0, "validate_seconds": 0.0}
+               "effect_where": "", "native_effect": None, "note": "", "build_seconds": 0.0, "validate_seconds": 0.0}
         log(f"[{k}/{len(mutants)}] {m['name']} ({m['file']})")
         cache = None
         try:
@@ -593,6 +628,14 @@ def run_all(a, source, mutants):
                             binary, base_out, out, scratch, a.jobs)
                     else:
                         row["effect"], row["effect_where"] = metric_effect(base, res)
+                        if m["file"].startswith("renderer/"):
+                            native_out = os.path.join(runs, f"native-{k:02d}")
+                            native_renders(binary, src, native_out, a.jobs)
+                            e, where = exr_effect(binary, base_native, native_out, scratch, a.jobs)
+                            shutil.rmtree(native_out, ignore_errors=True)
+                            if e > row["effect"]:
+                                row["effect"], row["effect_where"] = e, where
+                            row["native_effect"] = e
                     shutil.rmtree(out, ignore_errors=True)
         finally:
             if cache and cache != baseline_cache:
