@@ -6,7 +6,7 @@ add_library(shadecheck_validate STATIC
   cache.cpp
   compare_step.cpp
   gate_plan.cpp
-  gouraud_check.cpp
+  closed_form_shading.cpp
   scene_job.cpp
   coverage.cpp
   chart.cpp

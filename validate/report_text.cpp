@@ -35,7 +35,7 @@ std::string renderer_cell(const Json& scene, const std::string& renderer) {
     for (const Json& c : scene.value("comparisons", Json::array())) {
         const std::string id = c.value("id", "");
         const bool mine = renderer == "native" ? id.rfind("native.raytrace--native", 0) == 0 ||
-                                                     id == "native.raytrace--closed-form.gouraud"
+                                                     id.rfind("native.raytrace--closed-form.", 0) == 0
                                                : id == "native.raytrace--" + renderer;
         if (!mine) continue;
         const std::string v = c.value("verdict", "");

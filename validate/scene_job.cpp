@@ -12,9 +12,9 @@
 #include "renderer/image_io.h"
 #include "scene/error.h"
 #include "scene/loader.h"
+#include "validate/closed_form_shading.h"
 #include "validate/context.h"
 #include "validate/coverage.h"
-#include "validate/gouraud_check.h"
 
 namespace shadecheck::validate {
 
@@ -184,8 +184,9 @@ struct SceneRun {
     std::string raytrace_error;                  ///< why it did not
     std::vector<float> ids;                      ///< object ids with edges marked
     SubjectMaps subjects;
-    std::vector<int> reached;  ///< lights whose reach is in subjects.reach
-    std::vector<std::string> features;  ///< scene_features(s): what the scene exercises
+    std::vector<int> reached;                    ///< lights whose reach is in subjects.reach
+    std::vector<std::string> features;           ///< scene_features(s): what the scene exercises
+    std::optional<renderer::Render> unshadowed;  ///< see unshadowed_native()
 
     /// The renderer under validation (options.native_render, else renderer::render).
     renderer::Render native(const scene::Scene& scene, const renderer::RenderOptions& o) const {
@@ -198,7 +199,9 @@ struct SceneRun {
     void native_comparisons();
     void reference_comparison(ReferenceState& r, std::optional<renderer::Render>& as_phong,
                               std::vector<std::pair<std::string, ReferenceRender>>& refs);
-    void gouraud_comparison();
+    /// Native raytrace without shadows (rendered once, when the scene casts any).
+    const renderer::Render* unshadowed_native();
+    void closed_form_comparison(scene::Shading mode);
     const SubjectMaps& subjects_for(const std::vector<const exporters::FidelityTable*>& tables);
     Json verdict() const;
 };
@@ -279,8 +282,9 @@ void SceneRun::native_comparisons() {
         if (id == "native.raytrace") continue;
         const GatePlan plan =
             id == "native.raster-map" ? shadow_map_plan(subjects) : method_plan(subjects);
-        Json rec = compare_record(c, "native.raytrace--" + id, "native.raytrace", to_image(*raytrace), id,
-                                  to_image(img), ids, plan, true, dir + "/native.raytrace--" + id);
+        Json rec =
+            compare_record(c, "native.raytrace--" + id, "native.raytrace", to_image(*raytrace), id,
+                           to_image(img), ids, plan, true, dir + "/native.raytrace--" + id);
         rec["features_checked"] = comparison_coverage(features, id, nullptr, false);
         comparisons.push_back(rec);
     }
@@ -291,62 +295,70 @@ void SceneRun::native_comparisons() {
                                                      raytrace_error));
 }
 
-void SceneRun::gouraud_comparison() {
-    if (!raytrace || !has_gouraud(s)) return;
-    const std::string id = "closed-form.gouraud", cid = "native.raytrace--" + id;
+const renderer::Render* SceneRun::unshadowed_native() {
+    if (!casts_shadows(s)) return raytrace;
+    if (!unshadowed) {
+        renderer::RenderOptions ro;
+        ro.method = scene::Method::raytrace, ro.shadows = scene::ShadowMode::none;
+        unshadowed = native(s, ro);
+        renders.push_back({{"id", "native.raytrace-unshadowed"},
+                           {"renderer", "native"},
+                           {"method", "raytrace"},
+                           {"shading", scene::to_string(s.render.shading)},
+                           {"shadows", "none"},
+                           {"status", "ok"},
+                           {"seconds", unshadowed->seconds},
+                           {"image", write_preview(c, to_image(*unshadowed),
+                                                   dir + "/native.raytrace-unshadowed.png")}});
+    }
+    return &*unshadowed;
+}
+
+void SceneRun::closed_form_comparison(scene::Shading mode) {
+    if (!raytrace || !has_shading(s, mode)) return;
+    const std::string name = scene::to_string(mode),
+                      Name = mode == scene::Shading::flat ? "Flat" : "Gouraud";
+    const std::string id = "closed-form." + name, cid = "native.raytrace--" + id;
     // The check has no shadows: compare with a native render that has none either.
-    const renderer::Render* a = raytrace;
-    std::string a_id = "native.raytrace";
-    std::optional<renderer::Render> unshadowed;
+    const std::string a_id = casts_shadows(s) ? "native.raytrace-unshadowed" : "native.raytrace";
     try {
-        if (casts_shadows(s)) {
-            renderer::RenderOptions ro;
-            ro.method = scene::Method::raytrace, ro.shadows = scene::ShadowMode::none;
-            unshadowed = native(s, ro);
-            a = &*unshadowed, a_id = "native.raytrace-unshadowed";
-            renders.push_back(
-                {{"id", a_id},
-                 {"renderer", "native"},
-                 {"method", "raytrace"},
-                 {"shading", scene::to_string(s.render.shading)},
-                 {"shadows", "none"},
-                 {"status", "ok"},
-                 {"seconds", unshadowed->seconds},
-                 {"image", write_preview(c, to_image(*unshadowed), dir + "/" + a_id + ".png")}});
-        }
-        const GouraudReference g = gouraud_closed_form(s, *a);
+        const renderer::Render* a = unshadowed_native();
+        const ClosedFormShading g = closed_form_shading(s, *a, mode);
         std::size_t inside = 0;  // covered pixels off the edge band
-        for (std::size_t p = 0; p < g.covered.size(); ++p) inside += g.covered[p] && !subjects.band[p];
+        for (std::size_t p = 0; p < g.covered.size(); ++p)
+            inside += g.covered[p] && !subjects.band[p];
         if (inside == 0) {
             comparisons.push_back(skipped_comparison(
                 cid, a_id, id, "SKIPPED",
-                g.pixels == 0 ? std::string("no pixel of a Gouraud-shaded mesh is visible: nothing to check")
-                              : fmt::format("all {} pixels of the Gouraud meshes lie on the edge band: the image "
-                                            "is too small to check them",
-                                            g.pixels)));
+                g.pixels == 0
+                    ? fmt::format("no pixel of a {}-shaded mesh is visible: nothing to check", name)
+                    : fmt::format("all {} pixels of the {} meshes lie on the edge band: the image "
+                                  "is too small to check them",
+                                  g.pixels, name)));
             return;
         }
         renders.push_back({{"id", id},
                            {"renderer", "closed-form"},
                            {"method", "raytrace visibility"},
-                           {"shading", "gouraud (from its definition)"},
+                           {"shading", name + " (from its definition)"},
                            {"status", "ok"},
                            {"pixels", g.pixels},
                            {"image", write_preview(c, g.image, dir + "/" + id + ".png")}});
-        GatePlan plan = plan_uniform(
+        const GatePlan plan = plan_uniform(
             2e-5, 2e-5, 0, kBandPercentFidelity, subjects,
-            "closed-form Gouraud (2e-5 absolute and relative on the Gouraud meshes' pixels)");
+            fmt::format("closed-form {} (2e-5 absolute and relative on the {} meshes' pixels)",
+                        name, name));
         Json rec = compare_record(c, cid, a_id, to_image(*a), id, g.image, ids, plan, true,
                                   dir + "/" + cid, &g.covered);
         rec["reason"] =
-            fmt::format("Gouraud meshes ({} pixels): ", g.pixels) + rec.value("reason", "");
-        // It checks Gouraud's interpolation of the vertex colours and nothing else
-        // (the equation at the vertices is the renderer's own).
-        rec["features_checked"] = {{"shading.gouraud", "exact"}};
+            fmt::format("{} meshes ({} pixels): ", Name, g.pixels) + rec.value("reason", "");
+        // It checks how the mode places the equation (face centroid, vertex
+        // normals, interpolation) and nothing else: the equation is the renderer's own.
+        rec["features_checked"] = {{"shading." + name, "exact"}};
         comparisons.push_back(rec);
     } catch (const std::exception& e) {
         comparisons.push_back(skipped_comparison(
-            cid, a_id, id, "ERROR", std::string("closed-form Gouraud failed: ") + e.what()));
+            cid, a_id, id, "ERROR", fmt::format("closed-form {} failed: {}", name, e.what())));
     }
 }
 
@@ -476,7 +488,8 @@ Json run_scene(Context& c, const fs::path& file) {
     if (c.native) {
         run.native_renders();
         run.native_comparisons();
-        run.gouraud_comparison();
+        run.closed_form_comparison(scene::Shading::flat);
+        run.closed_form_comparison(scene::Shading::gouraud);
     }
     // References, each against native raytrace, then pairwise (informational).
     std::vector<std::pair<std::string, ReferenceRender>> refs;

@@ -106,9 +106,12 @@ FadeMapping one_term(double c1, double cp, double p, bool clamped, const Distanc
     return m;
 }
 
-/// The largest relative difference between POV-Ray's fade and the native
-/// f_att, sampled at 1025 log-spaced distances over the reach.
-double sampled_relative_error(const LightFade& fade, const scene::Attenuation& a,
+/// The largest relative difference between the one-power model the fade is
+/// meant to give, 1/(c1 + b·d^p) (fade_test pins that the written fade gives
+/// it), and the native f_att, sampled at 1025 log-spaced distances over the
+/// reach. Computed from the model, never read back from the written fade,
+/// so that a fade written wrong cannot widen its own bound.
+double sampled_relative_error(double c1, double b, double p, const scene::Attenuation& a,
                               const DistanceRange& reach) {
     if (reach.max <= 0) return 0.0;  // no geometry: nothing is lit
     const double lo = std::max(reach.min, 1e-6 * reach.max), hi = std::max(reach.max, lo);
@@ -117,7 +120,7 @@ double sampled_relative_error(const LightFade& fade, const scene::Attenuation& a
     for (int k = 0; k <= n; ++k) {
         const double d = lo * std::pow(hi / lo, double(k) / n);
         const double ref = native_attenuation(a, d);
-        worst = std::max(worst, std::abs(fade.at(d) - ref) / ref);
+        worst = std::max(worst, std::abs(1.0 / (c1 + b * std::pow(d, p)) - ref) / ref);
     }
     return worst;
 }
@@ -135,7 +138,9 @@ FadeMapping fitted(const scene::Attenuation& a, const DistanceRange& reach,
         p = (a.c2 + 2 * a.c3 * d1) / (a.c2 + a.c3 * d1);  // the local log-log slope
     const double b = d1 > 0 ? g(d1) / std::pow(d1, p) : a.c3;
     FadeMapping m = one_term(a.c1, b, p, true, reach, subject, "attenuation.quadratic");
-    const double err = sampled_relative_error(m.fade, a, reach);
+    // The model's error, plus the tiny c1' that stands in for c1 = 0 (zero when c1 > 0).
+    const double err = sampled_relative_error(a.c1, b, p, a, reach) +
+                       fade_distance(a.c1, b, p, reach).relative_error;
     m.entry.status = std::isfinite(err) ? Fidelity::approximate : Fidelity::unsupported;
     m.entry.bound =
         std::isfinite(err) ? std::optional<Bound>(Bound{err, BoundKind::relative}) : std::nullopt;

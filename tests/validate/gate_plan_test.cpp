@@ -1,15 +1,16 @@
 // Gates per region (validate/gate_plan.h): a bound applies only where its
 // subject is, bounds are never summed across objects, the edge band is
 // counted apart with a cap; and the closed-form Gouraud check
-// (validate/gouraud_check.h) agrees with native Gouraud and sees a wrong one.
+// (validate/closed_form_shading.h) agree with native flat and Gouraud and
+// see a wrong one.
 #include <catch2/catch.hpp>
 
 #include "compare/masks.h"
 #include "exporters/blender/exporter.h"
 #include "renderer/render.h"
 #include "scene/loader.h"
+#include "validate/closed_form_shading.h"
 #include "validate/gate_plan.h"
-#include "validate/gouraud_check.h"
 
 using namespace shadecheck;
 using namespace shadecheck::validate;
@@ -55,7 +56,7 @@ exporters::FidelityEntry approx(const std::string& subject, double bound,
 }
 
 /// The largest |closed form − render| over the pixels the closed form covers.
-double worst_on_covered(const GouraudReference& g, const renderer::Render& r) {
+double worst_on_covered(const ClosedFormShading& g, const renderer::Render& r) {
     double worst = 0;
     for (std::size_t p = 0; p < g.covered.size(); ++p)
         if (g.covered[p])
@@ -212,12 +213,12 @@ TEST_CASE("closed-form Gouraud: equals native Gouraud on the Gouraud scenes' mes
         INFO(name);
         scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json");
         s.image.width = 128, s.image.height = 96;
-        REQUIRE(has_gouraud(s));
+        REQUIRE(has_shading(s, scene::Shading::gouraud));
         renderer::RenderOptions o;
         o.method = scene::Method::raytrace;
         o.shadows = scene::ShadowMode::none;
         const renderer::Render native = renderer::render(s, o);
-        const GouraudReference g = gouraud_closed_form(s, native);
+        const ClosedFormShading g = closed_form_shading(s, native, scene::Shading::gouraud);
         CHECK(g.pixels > 1000);
         CHECK(worst_on_covered(g, native) <= 2e-5);
     }
@@ -237,12 +238,33 @@ TEST_CASE(
     scene::Scene g_scene = s;
     g_scene.render.shading = scene::Shading::gouraud;
     const renderer::Render phong = renderer::render(s, o);
-    const GouraudReference g = gouraud_closed_form(g_scene, phong);
+    const ClosedFormShading g = closed_form_shading(g_scene, phong, scene::Shading::gouraud);
     REQUIRE(g.pixels > 1000);
     CHECK(worst_on_covered(g, phong) > 1e-3);
 }
 
 TEST_CASE("closed-form Gouraud: a scene without Gouraud meshes has nothing to check") {
     const scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/phong-m3.json");
-    CHECK_FALSE(has_gouraud(s));
+    CHECK_FALSE(has_shading(s, scene::Shading::gouraud));
+    CHECK_FALSE(has_shading(s, scene::Shading::flat));
+}
+
+TEST_CASE(
+    "closed-form flat: equals native flat on the flat scenes' meshes, and differs from Gouraud") {
+    for (const char* name : {"tessellated-sphere-flat", "teapot-flat"}) {
+        INFO(name);
+        scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json");
+        s.image.width = 128, s.image.height = 96;
+        REQUIRE(has_shading(s, scene::Shading::flat));
+        renderer::RenderOptions o;
+        o.method = scene::Method::raytrace;
+        o.shadows = scene::ShadowMode::none;
+        const renderer::Render native = renderer::render(s, o);
+        const ClosedFormShading g = closed_form_shading(s, native, scene::Shading::flat);
+        CHECK(g.pixels > 1000);
+        CHECK(worst_on_covered(g, native) <= 2e-5);
+        o.shading = scene::Shading::gouraud;
+        for (auto& obj : s.objects) obj.shading.reset();
+        CHECK(worst_on_covered(g, renderer::render(s, o)) > 1e-3);
+    }
 }

@@ -74,3 +74,23 @@ TEST_CASE("validate: the right Gouraud passes the closed-form Gouraud check") {
     CHECK(validate::exit_code(r) == 0);
     CHECK(verdicts(r, "teapot-gouraud")["native.raytrace--closed-form.gouraud"] == "PASS");
 }
+
+TEST_CASE(
+    "validate: flat lit at a corner instead of the centroid fails the closed-form flat check") {
+    // The renderer under test moves every flat face's lighting point: the
+    // references see it only within the flat bound, the closed form exactly.
+    const auto dir = test::scratch("wrong-flat");
+    auto o = native_only(dir, "tessellated-sphere-flat");
+    o.native_render = [](const scene::Scene& s, const renderer::RenderOptions& ro) {
+        scene::Scene gouraud = s;  // per-vertex lighting: corners, not centroids
+        gouraud.render.shading = scene::Shading::gouraud;
+        for (auto& obj : gouraud.objects) obj.shading.reset();
+        return renderer::render(gouraud, ro);
+    };
+    const Json r = validate::run_validate(o);
+    CHECK(validate::exit_code(r) == 2);
+    CHECK(verdicts(r, "tessellated-sphere-flat")["native.raytrace--closed-form.flat"] == "FAILURE");
+    const Json ok = validate::run_validate(native_only(test::scratch("right-flat"), "teapot-flat"));
+    CHECK(validate::exit_code(ok) == 0);
+    CHECK(verdicts(ok, "teapot-flat")["native.raytrace--closed-form.flat"] == "PASS");
+}

@@ -1,6 +1,7 @@
-// The closed-form Gouraud check (gouraud_check.h): Gouraud evaluated from its
-// definition at each pixel, apart from the renderer's shading path.
-#include "validate/gouraud_check.h"
+// The closed-form flat and Gouraud checks (closed_form_shading.h): each mode
+// evaluated from its definition at each pixel, apart from the renderer's
+// shading path.
+#include "validate/closed_form_shading.h"
 
 #include <cmath>
 
@@ -15,26 +16,31 @@ namespace shadecheck::validate {
 
 namespace {
 
-/// The colour of one pixel on triangle `t` of a Gouraud mesh, hit at weights (b1, b2).
-Color gouraud_pixel(const renderer::World& world, const renderer::MeshInstance& inst,
-                    std::uint32_t t, double b1, double b2) {
+/// The colour of one pixel on triangle `t` of a flat or Gouraud mesh, hit at weights (b1, b2).
+Color shaded_pixel(const renderer::World& world, const renderer::MeshInstance& inst,
+                   std::uint32_t t, double b1, double b2, scene::Shading mode) {
     const scene::TriangleMesh& mesh = inst.mesh;
     const auto& tri = mesh.triangles[t];
     const Vec3 &p0 = mesh.positions[tri[0]], &p1 = mesh.positions[tri[1]],
                &p2 = mesh.positions[tri[2]];
     const double b0 = 1.0 - b1 - b2;
     const Vec3 P = b0 * p0 + b1 * p1 + b2 * p2;
-    // The side the eye sees, from the counter-clockwise face normal.
+    // The side the eye sees, from the counter-clockwise face normal: one sign
+    // over the whole plane of the triangle.
     const Vec3 cross = (p1 - p0).cross(p2 - p0);
     const Vec3 Ng = cross.norm() > 0 ? Vec3(cross.normalized()) : Vec3(Vec3::Zero());
     const double side = Ng.dot(world.camera().to_viewer(P)) < 0 ? -1.0 : 1.0;
     const scene::Material& material = world.material(inst, t);
-    const double weight[3] = {b0, b1, b2};
     Color I = Color::Zero();
-    for (int c = 0; c < 3; ++c) {
-        const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[std::size_t(c)]] : Ng;
-        I += weight[c] *
-             renderer::evaluate_at(world, material, mesh.positions[tri[std::size_t(c)]], side * N);
+    if (mode == scene::Shading::flat) {
+        I = renderer::evaluate_at(world, material, (p0 + p1 + p2) / 3.0, side * Ng);
+    } else {
+        const double weight[3] = {b0, b1, b2};
+        for (std::size_t c = 0; c < 3; ++c) {
+            const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]] : Ng;
+            I += weight[c] *
+                 renderer::evaluate_at(world, material, mesh.positions[tri[c]], side * N);
+        }
     }
     const auto& cue = world.scene().depth_cue;
     return cue ? renderer::apply_depth_cue(*cue, I, world.camera().view_depth(P)) : I;
@@ -42,20 +48,21 @@ Color gouraud_pixel(const renderer::World& world, const renderer::MeshInstance& 
 
 }  // namespace
 
-bool has_gouraud(const scene::Scene& s) {
+bool has_shading(const scene::Scene& s, scene::Shading mode) {
     const renderer::World world(s, s.render.shading);
     for (const auto& m : world.meshes())
-        if (!m.analytic && m.shading == scene::Shading::gouraud) return true;
+        if (!m.analytic && m.shading == mode) return true;
     return false;
 }
 
-GouraudReference gouraud_closed_form(const scene::Scene& s, const renderer::Render& native) {
+ClosedFormShading closed_form_shading(const scene::Scene& s, const renderer::Render& native,
+                                      scene::Shading mode) {
     const renderer::World world(s, s.render.shading);
     const renderer::raytrace::Bvh bvh(world);
     const renderer::raster::VisibilityBuffer vis = renderer::raytrace::trace_primary(world, bvh);
     const int W = s.image.width, H = s.image.height;
     const std::size_t n = std::size_t(W) * std::size_t(H);
-    GouraudReference out;
+    ClosedFormShading out;
     std::vector<float> rgb(native.rgb.begin(), native.rgb.end());
     out.covered.assign(n, 0);
     renderer::parallel_chunks(0, H, 1, [&](int j) {
@@ -64,8 +71,8 @@ GouraudReference gouraud_closed_form(const scene::Scene& s, const renderer::Rend
             const renderer::SurfaceHit& hit = vis.hits[p];
             if (!std::isfinite(vis.depth[p]) || hit.primitive >= world.triangle_count()) continue;
             const renderer::PrimitiveRef ref = world.resolve(hit.primitive);
-            if (ref.mesh->analytic || ref.mesh->shading != scene::Shading::gouraud) continue;
-            const Color I = gouraud_pixel(world, *ref.mesh, ref.triangle, hit.b1, hit.b2);
+            if (ref.mesh->analytic || ref.mesh->shading != mode) continue;
+            const Color I = shaded_pixel(world, *ref.mesh, ref.triangle, hit.b1, hit.b2, mode);
             for (int c = 0; c < 3; ++c) rgb[3 * p + std::size_t(c)] = float(I[c]);
             out.covered[p] = 1;
         }

@@ -1,0 +1,49 @@
+#pragma once
+/// The closed-form checks of flat and Gouraud shading. POV-Ray and Cycles
+/// interpolate normals, so they cannot check Gouraud shading (they are
+/// compared with native "as Phong"), and they shade a flat face per pixel,
+/// so they check native flat only within a derived bound. These checks
+/// evaluate each mode from its definition, apart from the renderer's shading
+/// path, for every pixel whose primary ray (the ray tracer's visibility) hits
+/// a mesh shaded that way:
+///
+/// - flat: the unshadowed equation (renderer/illumination.h, evaluate_at)
+///   once per face, at its centroid, with the face normal turned to the side
+///   the eye sees;
+/// - Gouraud: the unshadowed equation at each of the triangle's three
+///   vertices with that vertex's own normal (the face normal where the mesh
+///   has none), negated when the eye sees the triangle's back, and the three
+///   colours weighted by the hit's barycentric coordinates;
+///
+/// depth cue applied at the pixel's depth. They catch what the shared path
+/// could get wrong without the references seeing it: a vertex lit with
+/// another vertex's normal, swapped weights, the wrong side, a face lit at a
+/// corner instead of its centroid, one mode in place of the other.
+#include <cstdint>
+#include <vector>
+
+#include "compare/image.h"
+#include "renderer/render.h"
+#include "scene/scene.h"
+
+namespace shadecheck::validate {
+
+/// Whether any mesh object of the scene is shaded `mode` (flat or gouraud),
+/// as the renderer resolves the scene's and the objects' shading.
+bool has_shading(const scene::Scene& s, scene::Shading mode);
+
+struct ClosedFormShading {
+    /// RGB, the scene's size. Outside `covered` it holds `native`'s own values
+    /// (not compared: they only keep the error maps quiet there).
+    compare::Image image;
+    std::vector<std::uint8_t> covered;  ///< 1 where a mesh shaded `mode` is seen
+    std::size_t pixels = 0;             ///< covered pixels
+};
+
+/// The closed-form image of the meshes of `s` shaded `mode` (flat or
+/// gouraud), without shadows (shadows are checked by the references), to be
+/// compared with a native raytrace without shadows.
+ClosedFormShading closed_form_shading(const scene::Scene& s, const renderer::Render& native,
+                                      scene::Shading mode);
+
+}  // namespace shadecheck::validate
