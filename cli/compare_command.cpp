@@ -56,11 +56,13 @@ void write_reports(const CompareArgs& a, const cmp::CompareResult& r, const cmp:
         std::error_code ec;
         std::filesystem::create_directories(a.maps, ec);
         if (ec)
-            throw cmp::Error(cmp::ErrorKind::io, fmt::format("{}: cannot create the --maps folder: {}",
-                                                             a.maps, ec.message()));
+            throw cmp::Error(
+                cmp::ErrorKind::io,
+                fmt::format("{}: cannot create the --maps folder: {}", a.maps, ec.message()));
         cmp::write_error_maps(r, a.maps, scale);
     }
-    if (!a.junit.empty()) cmp::write_junit(a.junit, "shadecheck.compare", {cmp::junit_case(r, "compare", a.name)});
+    if (!a.junit.empty())
+        cmp::write_junit(a.junit, "shadecheck.compare", {cmp::junit_case(r, "compare", a.name)});
 }
 
 int run_compare(CompareArgs a) {
@@ -71,21 +73,24 @@ int run_compare(CompareArgs a) {
         cmp::require_comparable(ia, ib);
         cmp::CompareOptions o = a.options;
         o.flip = !a.no_flip, o.ssim = !a.no_ssim, o.shift = !a.no_shift;
-        if (!a.mask.empty()) o.user_mask = cmp::mask_from_values(plane_of_size(a.mask, "", ia, "--mask"));
+        if (!a.mask.empty())
+            o.user_mask = cmp::mask_from_values(plane_of_size(a.mask, "", ia, "--mask"));
         if (!a.object_id.empty()) {
             o.object_id = plane_of_size(a.object_id, "objectId", ia, "--object-id");
             o.object_id_source = "--object-id " + a.object_id;
         }
         const cmp::CompareResult r = cmp::compare_images(ia, ib, o, gates_from(a));
         const std::string summary = cmp::text_summary(r);
-        std::cout << (a.quiet ? summary.substr(summary.rfind('\n', summary.size() - 2) + 1) : summary);
+        std::cout << (a.quiet ? summary.substr(summary.rfind('\n', summary.size() - 2) + 1)
+                              : summary);
         write_reports(a, r, ia, ib);
         return int(r.evaluation.verdict);
     } catch (const cmp::Error& e) {
         std::cerr << "shadecheck compare: error: " << e.what() << "\n";
         if (!a.junit.empty()) {
             try {
-                cmp::write_junit(a.junit, "shadecheck.compare", {cmp::junit_error_case("compare", a.name, e.what())});
+                cmp::write_junit(a.junit, "shadecheck.compare",
+                                 {cmp::junit_error_case("compare", a.name, e.what())});
             } catch (const cmp::Error& e2) {
                 std::cerr << "shadecheck compare: error: " << e2.what() << "\n";
             }
@@ -135,9 +140,10 @@ void add_gate_options(CLI::App* cmd, CompareArgs& a) {
     };
     for (const Flag& f : flags)
         cmd->add_option(std::string("--") + f.key, *f.value, f.help)->transform(gate_value(f.key));
-    cmd->add_option("--mask-gate", a.mask_gates,
-                    "Per-mask gate MASK:KEY=VALUE[,KEY=VALUE...], e.g. interior:fail=1e-5,fail-percent=0; "
-                    "masks all interior silhouette background lit shadowed; starts from the global gate")
+    cmd->add_option(
+           "--mask-gate", a.mask_gates,
+           "Per-mask gate MASK:KEY=VALUE[,KEY=VALUE...], e.g. interior:fail=1e-5,fail-percent=0; "
+           "masks all interior silhouette background lit shadowed; starts from the global gate")
         ->check([](const std::string& spec) {
             try {
                 cmp::GateSet scratch;
@@ -147,7 +153,8 @@ void add_gate_options(CLI::App* cmd, CompareArgs& a) {
             }
             return std::string();
         });
-    cmd->add_flag("--allow-nonfinite", a.allow_nonfinite, "Do not fail on NaN/Inf pixels (still reported)");
+    cmd->add_flag("--allow-nonfinite", a.allow_nonfinite,
+                  "Do not fail on NaN/Inf pixels (still reported)");
 }
 
 }  // namespace
@@ -155,18 +162,26 @@ void add_gate_options(CLI::App* cmd, CompareArgs& a) {
 Run add_compare_command(CLI::App& app) {
     auto a = std::make_shared<CompareArgs>();
     CLI::App* cmd = app.add_subcommand(
-        "compare", "Compare image B against reference A (exit 0 pass, 1 warn, 2 fail, 3 mismatch, 4 I/O)");
+        "compare",
+        "Compare image B against reference A (exit 0 pass, 1 warn, 2 fail, 3 mismatch, 4 I/O)");
     cmd->add_option("a", a->a, "Reference image (EXR, PNG, HDR, TIFF, ...)")->required();
     cmd->add_option("b", a->b, "Image to check against A")->required();
-    cmd->add_option("--channels", a->channels, "Channels to compare (default: the R, G, B, A, Y present)")->delimiter(',');
+    cmd->add_option("--channels", a->channels,
+                    "Channels to compare (default: the R, G, B, A, Y present)")
+        ->delimiter(',');
     add_gate_options(cmd, *a);
-    cmd->add_option("--mask", a->mask, "User mask image: compare only pixels whose first channel > 0.5");
-    cmd->add_option("--object-id", a->object_id, "Object-id image (channel objectId, else the first) for the masks");
-    cmd->add_option("--ignore-edges", a->options.ignore_edges, "Leave out pixels within N px of a silhouette");
-    cmd->add_option("--relative-floor", a->options.relative_floor, "Relative error is |B-A|/max(|A|, floor) (default 0.01)");
+    cmd->add_option("--mask", a->mask,
+                    "User mask image: compare only pixels whose first channel > 0.5");
+    cmd->add_option("--object-id", a->object_id,
+                    "Object-id image (channel objectId, else the first) for the masks");
+    cmd->add_option("--ignore-edges", a->options.ignore_edges,
+                    "Leave out pixels within N px of a silhouette");
+    cmd->add_option("--relative-floor", a->options.relative_floor,
+                    "Relative error is |B-A|/max(|A|, floor) (default 0.01)");
     cmd->add_option("--psnr-peak", a->options.psnr_peak, "PSNR peak value (default 1.0)");
     cmd->add_option("--ppd", a->options.ppd, "FLIP pixels per degree (default 67.02)");
-    cmd->add_option("--flip-exposure", a->options.flip_exposure, "EV of the fixed tone map of HDR inputs for FLIP and SSIM (default 0)");
+    cmd->add_option("--flip-exposure", a->options.flip_exposure,
+                    "EV of the fixed tone map of HDR inputs for FLIP and SSIM (default 0)");
     cmd->add_flag("--no-flip", a->no_flip, "Skip FLIP");
     cmd->add_flag("--no-ssim", a->no_ssim, "Skip SSIM");
     cmd->add_flag("--no-shift", a->no_shift, "Skip the shift estimate");

@@ -24,9 +24,11 @@ int run_merge(const MergeArgs& a) {
 
 Run add_merge_command(CLI::App& app) {
     auto args = std::make_shared<MergeArgs>();
-    CLI::App* cmd = app.add_subcommand("merge", "Join the output folders of validate shards into one report");
+    CLI::App* cmd =
+        app.add_subcommand("merge", "Join the output folders of validate shards into one report");
     cmd->add_option("dirs", args->dirs, "Output folders of `validate --shard K/N`")->required();
-    cmd->add_option("--out", args->out, "Output folder of the merged report")->capture_default_str();
+    cmd->add_option("--out", args->out, "Output folder of the merged report")
+        ->capture_default_str();
     cmd->add_option("--junit", args->junit, "JUnit XML file (default: OUT/junit.xml)");
     cmd->add_flag("--allow-partial", args->allow_partial,
                   "Merge even when a shard is missing (a warning, not an error)");

@@ -32,7 +32,8 @@ std::vector<std::string> split(const std::string& s) {
     std::size_t start = 0;
     while (start <= s.size()) {
         const auto comma = s.find(',', start);
-        const std::string part = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        const std::string part =
+            s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
         if (!part.empty()) out.push_back(part);
         if (comma == std::string::npos) break;
         start = comma + 1;
@@ -45,13 +46,16 @@ int run_validate(const ValidateArgs& a) {
     for (const auto& s : a.scenes) o.scenes.emplace_back(s);
     o.scenes_dir = a.scenes_dir;
     o.renderers = split(a.renderers);
-    if (o.renderers.empty()) throw Error("--renderers: expected a comma-separated list, got nothing");
+    if (o.renderers.empty())
+        throw Error("--renderers: expected a comma-separated list, got nothing");
     o.allow_missing = a.allow_missing;
     o.out = a.out;
     o.junit = a.junit;
     // Refused before the run, not after it: a JUnit file whose folder is missing.
-    if (!o.junit.empty() && !o.junit.parent_path().empty() && !std::filesystem::is_directory(o.junit.parent_path()))
-        throw Error(fmt::format("--junit {}: the folder {} does not exist", a.junit, o.junit.parent_path().string()));
+    if (!o.junit.empty() && !o.junit.parent_path().empty() &&
+        !std::filesystem::is_directory(o.junit.parent_path()))
+        throw Error(fmt::format("--junit {}: the folder {} does not exist", a.junit,
+                                o.junit.parent_path().string()));
     o.jobs = a.jobs;
     o.shard = validate::parse_shard(a.shard);
     o.use_cache = !a.no_cache;
@@ -100,14 +104,16 @@ Run add_validate_command(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--shard", args->shard, "Run shard K of N (deterministic), e.g. 2/3")
         ->capture_default_str();
-    cmd->add_flag("--no-cache", args->no_cache, "Render every reference again; read and write no cache");
+    cmd->add_flag("--no-cache", args->no_cache,
+                  "Render every reference again; read and write no cache");
     cmd->add_option("--cache-dir", args->cache_dir,
                     "Reference cache (default: $XDG_CACHE_HOME/shadecheck or ~/.cache/shadecheck)");
     cmd->add_option("--povray", args->povray, "POV-Ray executable (default: povray on PATH)");
     cmd->add_option("--blender", args->blender, "Blender executable (default: blender on PATH)");
     cmd->add_option("--timeout", args->timeout, "Seconds allowed per reference process")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--max-height", args->max_height, "Scale every scene down to this height (0: as is)")
+    cmd->add_option("--max-height", args->max_height,
+                    "Scale every scene down to this height (0: as is)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-chart", args->no_chart, "Skip the speed-against-accuracy study");
     cmd->add_flag("--no-atlas", args->no_atlas, "Skip the failure atlas");

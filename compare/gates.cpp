@@ -14,9 +14,12 @@ namespace shadecheck::compare {
 
 std::string to_string(Verdict v) {
     switch (v) {
-        case Verdict::pass: return "PASS";
-        case Verdict::warn: return "WARNING";
-        case Verdict::fail: return "FAILURE";
+        case Verdict::pass:
+            return "PASS";
+        case Verdict::warn:
+            return "WARNING";
+        case Verdict::fail:
+            return "FAILURE";
     }
     return "?";
 }
@@ -78,13 +81,13 @@ void check_level(Evaluation& ev, const MaskResult& m, const Level& l) {
     const std::string mask = m.name, lvl = l.name;
     if (const OverCount* o = find_over(m.metrics, l.index)) {
         const bool bad = o->percent > l.percent;
-        ev.checks.push_back({mask, lvl, bad ? l.verdict : Verdict::pass, o->percent, l.percent,
-                             fmt::format("{}: {} of {} pixels ({:.4g}%) have |B-A| > {:g}{} "
-                                         "(--{}-percent {:g})",
-                                         mask, o->pixels, m.metrics.pixels, o->percent,
-                                         l.threshold,
-                                         l.relative > 0 ? fmt::format(" and relative > {:g}", l.relative) : "",
-                                         lvl, l.percent)});
+        ev.checks.push_back(
+            {mask, lvl, bad ? l.verdict : Verdict::pass, o->percent, l.percent,
+             fmt::format("{}: {} of {} pixels ({:.4g}%) have |B-A| > {:g}{} "
+                         "(--{}-percent {:g})",
+                         mask, o->pixels, m.metrics.pixels, o->percent, l.threshold,
+                         l.relative > 0 ? fmt::format(" and relative > {:g}", l.relative) : "", lvl,
+                         l.percent)});
     }
     if (l.hard < Gate::off) {
         const double v = m.metrics.max_abs.error;
@@ -95,8 +98,9 @@ void check_level(Evaluation& ev, const MaskResult& m, const Level& l) {
     }
     if (l.flip < Gate::off && m.flip_mean) {
         const double v = *m.flip_mean;
-        ev.checks.push_back({mask, lvl + "-flip", v > l.flip ? l.verdict : Verdict::pass, v, l.flip,
-                             fmt::format("{}: mean FLIP {:.4g} vs --{}-flip {:g}", mask, v, lvl, l.flip)});
+        ev.checks.push_back(
+            {mask, lvl + "-flip", v > l.flip ? l.verdict : Verdict::pass, v, l.flip,
+             fmt::format("{}: mean FLIP {:.4g} vs --{}-flip {:g}", mask, v, lvl, l.flip)});
     }
 }
 
@@ -204,10 +208,12 @@ Evaluation evaluate(const CompareResult& result, const GateSet& gates) {
             continue;
         }
         if (!usable(ev, name, gate, *m)) continue;
-        check_level(ev, *m, {Verdict::fail, "fail", 0, gate.fail, gate.fail_percent, gate.hard_fail,
-                             gate.fail_relative, gate.fail_flip});
-        check_level(ev, *m, {Verdict::warn, "warn", 1, gate.warn, gate.warn_percent, gate.hard_warn,
-                             gate.warn_relative, gate.warn_flip});
+        check_level(ev, *m,
+                    {Verdict::fail, "fail", 0, gate.fail, gate.fail_percent, gate.hard_fail,
+                     gate.fail_relative, gate.fail_flip});
+        check_level(ev, *m,
+                    {Verdict::warn, "warn", 1, gate.warn, gate.warn_percent, gate.hard_warn,
+                     gate.warn_relative, gate.warn_flip});
     }
     if (const MaskResult* all = find_mask(result, "all")) {
         const std::size_t bad = all->metrics.nonfinite_a + all->metrics.nonfinite_b;

@@ -14,7 +14,7 @@ namespace shadecheck::compare {
 struct CompareResult;
 
 enum class Verdict { pass = 0, warn = 1, fail = 2 };  ///< also the exit codes
-std::string to_string(Verdict v);                       ///< "PASS", "WARNING", "FAILURE"
+std::string to_string(Verdict v);                     ///< "PASS", "WARNING", "FAILURE"
 
 /// One mask's thresholds. A value "exceeds" T when |b − a| > T and, if the
 /// relative limit R > 0, also |b − a| / max(|a|, floor) > R. The mask fails

@@ -51,7 +51,8 @@ struct ReferenceOutcome {
     /// Gouraud is the only unsupported feature: the renderer shaded those
     /// meshes with Phong, so compare with a native render that does the same.
     bool gouraud_as_phong = false;
-    std::string gouraud_reason;  ///< the reference's unsupported-Gouraud rows, when compared as Phong
+    std::string
+        gouraud_reason;  ///< the reference's unsupported-Gouraud rows, when compared as Phong
 };
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s);
 

@@ -21,7 +21,9 @@ namespace {
 Json read_results(const fs::path& dir) {
     const fs::path file = dir / "results.json";
     std::ifstream in(file);
-    if (!in) throw Error(fmt::format("{}: no results.json (is this a validate output folder?)", dir.string()));
+    if (!in)
+        throw Error(
+            fmt::format("{}: no results.json (is this a validate output folder?)", dir.string()));
     try {
         std::stringstream ss;
         ss << in.rdbuf();
@@ -39,7 +41,9 @@ void copy_tree(const fs::path& from, const fs::path& to) {
     if (!fs::is_directory(from, ec)) return;
     fs::create_directories(to);
     fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
-    if (ec) throw Error(fmt::format("{}: cannot copy into {}: {}", from.string(), to.string(), ec.message()));
+    if (ec)
+        throw Error(
+            fmt::format("{}: cannot copy into {}: {}", from.string(), to.string(), ec.message()));
 }
 
 /// A renderer's status over all shards: available wins (with its version);
@@ -48,12 +52,19 @@ Json merge_renderers(const std::vector<Json>& docs) {
     Json out = Json::array();
     for (const Json& d : docs)
         for (const Json& r : d.value("renderers", Json::array())) {
-            auto it = std::find_if(out.begin(), out.end(), [&](const Json& o) { return o["name"] == r["name"]; });
-            if (it == out.end()) { out.push_back(r); continue; }
-            if (r.value("status", "") == "available" && it->value("status", "") != "available") *it = r;
-            else if (r.value("status", "") == "available" && r.value("version", "") != it->value("version", ""))
-                throw Error(fmt::format("shards used different {} versions: {} and {}", r.value("name", ""),
-                                        r.value("version", ""), it->value("version", "")));
+            auto it = std::find_if(out.begin(), out.end(),
+                                   [&](const Json& o) { return o["name"] == r["name"]; });
+            if (it == out.end()) {
+                out.push_back(r);
+                continue;
+            }
+            if (r.value("status", "") == "available" && it->value("status", "") != "available")
+                *it = r;
+            else if (r.value("status", "") == "available" &&
+                     r.value("version", "") != it->value("version", ""))
+                throw Error(fmt::format("shards used different {} versions: {} and {}",
+                                        r.value("name", ""), r.value("version", ""),
+                                        it->value("version", "")));
         }
     return out;
 }
@@ -114,8 +125,8 @@ Json merge_results(const std::vector<fs::path>& dirs, const fs::path& out, const
             for (Json& item : docs[k][part]) {
                 const std::size_t index = item.value("suite_index", std::size_t(0));
                 if (!seen.insert(index).second)
-                    throw Error(fmt::format("{}: {} '{}' is also in another shard", dirs[k].string(), part,
-                                            item.value("name", "")));
+                    throw Error(fmt::format("{}: {} '{}' is also in another shard",
+                                            dirs[k].string(), part, item.value("name", "")));
                 items.push_back(std::move(item));
             }
         const Json run = docs[k].value("run", Json::object());

@@ -18,7 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string& esc_id(const std::string& s) { return s; }  // names are [A-Za-z0-9_.-]
+const std::string& esc_id(const std::string& s) {
+    return s;
+}  // names are [A-Za-z0-9_.-]
 
 constexpr const char* kStyle = R"CSS(
 body{font:14px/1.4 system-ui,sans-serif;margin:1em 2em;color:#222}
@@ -31,12 +33,15 @@ section{border-top:2px solid #ddd;margin-top:1.5em}small{color:#555}code{font-si
 )CSS";
 
 std::string head(const std::string& title) {
-    return fmt::format("<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<script>{}</script>\n"
-                       "<title>{}</title><style>{}</style></head>\n<body>\n",
-                       compare::html_health_script(), html_escape(title), kStyle);
+    return fmt::format(
+        "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<script>{}</script>\n"
+        "<title>{}</title><style>{}</style></head>\n<body>\n",
+        compare::html_health_script(), html_escape(title), kStyle);
 }
 
-std::string tail() { return "<pre id=\"errors\"></pre>\n</body></html>\n"; }
+std::string tail() {
+    return "<pre id=\"errors\"></pre>\n</body></html>\n";
+}
 
 std::string num(const Json& v) {
     if (v.is_number()) return fmt::format("{:.3g}", v.get<double>());
@@ -45,7 +50,8 @@ std::string num(const Json& v) {
 }
 
 std::string verdict_span(const std::string& v) {
-    return fmt::format("<span class=\"{}\">{}</span>", html_escape(v), html_escape(v.empty() ? "–" : v));
+    return fmt::format("<span class=\"{}\">{}</span>", html_escape(v),
+                       html_escape(v.empty() ? "–" : v));
 }
 
 const Json* find_mask(const Json& cmp, const std::string& name) {
@@ -61,7 +67,8 @@ std::string metric(const Json* mask, const std::string& path) {
     std::size_t start = 0;
     while (start <= path.size()) {
         const auto dot = path.find('.', start);
-        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        const std::string key =
+            path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
         if (!j->is_object() || !j->contains(key)) return "–";
         j = &(*j)[key];
         if (dot == std::string::npos) break;
@@ -76,28 +83,33 @@ std::string renderers_block(const Json& results) {
     for (const Json& r : results.value("renderers", Json::array())) {
         const std::string name = r.value("name", "");
         if (r.value("status", "") == "available")
-            s += fmt::format("<b>{}</b> {} · ", html_escape(name), html_escape(r.value("version", "")));
+            s += fmt::format("<b>{}</b> {} · ", html_escape(name),
+                             html_escape(r.value("version", "")));
         else if (r.value("status", "") == "missing")
-            banners += fmt::format("<div class=\"banner\">MISSING <b>{}</b>: {} — it was asked for, so every "
-                                   "comparison with it is an ERROR (--allow-missing skips it).</div>\n",
-                                   html_escape(name), html_escape(r.value("reason", "")));
+            banners += fmt::format(
+                "<div class=\"banner\">MISSING <b>{}</b>: {} — it was asked for, so every "
+                "comparison with it is an ERROR (--allow-missing skips it).</div>\n",
+                html_escape(name), html_escape(r.value("reason", "")));
         else
-            banners += fmt::format("<div class=\"banner\">SKIPPED <b>{}</b>: {} — no comparison against it "
-                                   "passed; every scene shows it as skipped.</div>\n",
-                                   html_escape(name), html_escape(r.value("reason", "")));
+            banners += fmt::format(
+                "<div class=\"banner\">SKIPPED <b>{}</b>: {} — no comparison against it "
+                "passed; every scene shows it as skipped.</div>\n",
+                html_escape(name), html_escape(r.value("reason", "")));
     }
     return s + "</p>\n" + banners;
 }
 
 std::string summary_rows(const Json& results) {
     std::vector<std::string> names;
-    for (const Json& r : results.value("renderers", Json::array())) names.push_back(r.value("name", ""));
+    for (const Json& r : results.value("renderers", Json::array()))
+        names.push_back(r.value("name", ""));
     std::string s = "<table><tr><th>scene</th>";
     for (const auto& n : names) s += "<th>" + html_escape(n) + "</th>";
     s += "<th>verdict</th><th>reason</th></tr>\n";
     for (const Json& scene : results.value("scenes", Json::array())) {
         const std::string name = scene.value("name", "?");
-        s += fmt::format("<tr><td><a href=\"#scene-{}\">{}</a></td>", esc_id(name), html_escape(name));
+        s += fmt::format("<tr><td><a href=\"#scene-{}\">{}</a></td>", esc_id(name),
+                         html_escape(name));
         for (const auto& n : names) {
             std::string v;
             for (const Json& c : scene.value("comparisons", Json::array())) {
@@ -109,7 +121,8 @@ std::string summary_rows(const Json& results) {
             }
             s += "<td>" + verdict_span(v) + "</td>";
         }
-        s += fmt::format("<td>{}</td><td><small>{}</small></td></tr>\n", verdict_span(scene.value("verdict", "")),
+        s += fmt::format("<td>{}</td><td><small>{}</small></td></tr>\n",
+                         verdict_span(scene.value("verdict", "")),
                          html_escape(scene.value("reason", "")));
     }
     return s + "</table>\n";
@@ -118,13 +131,15 @@ std::string summary_rows(const Json& results) {
 std::string render_cell(const Json& r) {
     std::string s = fmt::format("<b>{}</b>", html_escape(r.value("id", "")));
     if (r.contains("image"))
-        s += fmt::format("<br><img class=\"r\" src=\"{}\" alt=\"{}\">", html_escape(r["image"].get<std::string>()),
-                         html_escape(r.value("id", "")));
+        s +=
+            fmt::format("<br><img class=\"r\" src=\"{}\" alt=\"{}\">",
+                        html_escape(r["image"].get<std::string>()), html_escape(r.value("id", "")));
     if (r.contains("seconds")) s += fmt::format("<br><small>{:.3f} s", r["seconds"].get<double>());
     if (r.contains("cache")) s += " · cache " + html_escape(r["cache"].get<std::string>());
     if (r.contains("seconds")) s += "</small>";
     if (r.value("status", "ok") != "ok")
-        s += fmt::format("<br>{} <small>{}</small>", verdict_span(r.value("status", "") == "error" ? "ERROR" : "SKIPPED"),
+        s += fmt::format("<br>{} <small>{}</small>",
+                         verdict_span(r.value("status", "") == "error" ? "ERROR" : "SKIPPED"),
                          html_escape(r.value("reason", "")));
     return s;
 }
@@ -134,18 +149,26 @@ std::string render_cell(const Json& r) {
 std::string matrix(const Json& scene) {
     std::vector<const Json*> axes;
     for (const Json& r : scene["renders"])
-        if (r.value("id", "") == "native.raytrace" || r.value("renderer", "") != "native") axes.push_back(&r);
+        if (r.value("id", "") == "native.raytrace" || r.value("renderer", "") != "native")
+            axes.push_back(&r);
     std::string s = "<table><tr><th></th>";
     for (const Json* a : axes) s += "<th>" + html_escape(a->value("id", "")) + "</th>";
     s += "</tr>\n";
     for (std::size_t i = 0; i < axes.size(); ++i) {
         s += "<tr><th>" + html_escape(axes[i]->value("id", "")) + "</th>";
         for (std::size_t j = 0; j < axes.size(); ++j) {
-            if (i == j) { s += "<td>" + render_cell(*axes[i]) + "</td>"; continue; }
-            if (j < i) { s += "<td></td>"; continue; }
+            if (i == j) {
+                s += "<td>" + render_cell(*axes[i]) + "</td>";
+                continue;
+            }
+            if (j < i) {
+                s += "<td></td>";
+                continue;
+            }
             const std::string a = axes[i]->value("id", ""), b = axes[j]->value("id", "");
             const Json* found = nullptr;
-            // native.raytrace-as-phong stands in for native.raytrace where a reference has no Gouraud
+            // native.raytrace-as-phong stands in for native.raytrace where a reference has no
+            // Gouraud
             auto same = [](std::string x, const std::string& y) {
                 if (x.rfind("native.raytrace", 0) == 0) x = "native.raytrace";
                 return x == y;
@@ -154,7 +177,10 @@ std::string matrix(const Json& scene) {
                 if ((same(c.value("a", ""), a) && same(c.value("b", ""), b)) ||
                     (same(c.value("a", ""), b) && same(c.value("b", ""), a)))
                     found = &c;
-            if (!found) { s += "<td>–</td>"; continue; }
+            if (!found) {
+                s += "<td>–</td>";
+                continue;
+            }
             s += "<td>" + verdict_span(found->value("verdict", ""));
             if (found->contains("maps"))
                 s += fmt::format("<br><img class=\"m\" src=\"{}\" alt=\"|B-A|\">",
@@ -167,16 +193,19 @@ std::string matrix(const Json& scene) {
 }
 
 std::string comparisons_table(const Json& scene) {
-    std::string s = "<table><tr><th>comparison (A vs B)</th><th>verdict</th><th>tolerance</th>"
-                    "<th>interior max</th><th>all max</th><th>% of pixels over the gate</th><th>PSNR</th><th>SSIM</th>"
-                    "<th>FLIP mean</th><th>maps: |B−A|, B−A, FLIP</th></tr>\n";
+    std::string s =
+        "<table><tr><th>comparison (A vs B)</th><th>verdict</th><th>tolerance</th>"
+        "<th>interior max</th><th>all max</th><th>% of pixels over the "
+        "gate</th><th>PSNR</th><th>SSIM</th>"
+        "<th>FLIP mean</th><th>maps: |B−A|, B−A, FLIP</th></tr>\n";
     for (const Json& c : scene["comparisons"]) {
         const Json* all = find_mask(c, "all");
         const Json* interior = find_mask(c, "interior");
         std::string over = "–";
         if (all && all->contains("over"))
             for (const Json& o : (*all)["over"]) {
-                over = num(o.value("percent", Json())) + "% &gt; " + num(o.value("threshold", Json()));
+                over =
+                    num(o.value("percent", Json())) + "% &gt; " + num(o.value("threshold", Json()));
                 break;
             }
         // One line per region: its thresholds, its pixels over them, its worst error.
@@ -185,14 +214,16 @@ std::string comparisons_table(const Json& scene) {
             tol.clear();
             for (const Json& g : c["gates"]["regions"]) {
                 if (g.value("pixels", 0) == 0 && g.value("band_pixels", 0) == 0) continue;
-                tol += fmt::format("{}{}: &le; {} abs / {} rel, {} of {} over, max {}", tol.empty() ? "" : "<br>",
-                                   html_escape(g.value("name", "")), num(g["abs"]), num(g["rel"]),
-                                   g.value("over", 0), g.value("pixels", 0), num(g["max_abs"]));
+                tol += fmt::format("{}{}: &le; {} abs / {} rel, {} of {} over, max {}",
+                                   tol.empty() ? "" : "<br>", html_escape(g.value("name", "")),
+                                   num(g["abs"]), num(g["rel"]), g.value("over", 0),
+                                   g.value("pixels", 0), num(g["max_abs"]));
             }
             const Json& band = c["gates"]["band"];
-            tol += fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>", band.value("over", 0),
-                               band.value("pixels", 0), num(band["cap_percent"]),
-                               html_escape(c["gates"].value("source", "")));
+            tol +=
+                fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>",
+                            band.value("over", 0), band.value("pixels", 0),
+                            num(band["cap_percent"]), html_escape(c["gates"].value("source", "")));
         }
         std::string maps;
         if (c.contains("maps"))
@@ -200,12 +231,13 @@ std::string comparisons_table(const Json& scene) {
                 if (c["maps"].contains(k))
                     maps += fmt::format("<img class=\"m\" src=\"{}\" alt=\"{}\"> ",
                                         html_escape(c["maps"][k].get<std::string>()), k);
-        s += fmt::format("<tr><td>{} vs {}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                         "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                         html_escape(c.value("a", "")), html_escape(c.value("b", "")),
-                         html_escape(c.value("reason", "")), verdict_span(c.value("verdict", "")), tol,
-                         metric(interior, "max_abs.error"), metric(all, "max_abs.error"), over,
-                         metric(all, "psnr_db"), metric(all, "ssim"), metric(all, "flip.mean"), maps);
+        s += fmt::format(
+            "<tr><td>{} vs {}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+            "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            html_escape(c.value("a", "")), html_escape(c.value("b", "")),
+            html_escape(c.value("reason", "")), verdict_span(c.value("verdict", "")), tol,
+            metric(interior, "max_abs.error"), metric(all, "max_abs.error"), over,
+            metric(all, "psnr_db"), metric(all, "ssim"), metric(all, "flip.mean"), maps);
     }
     return s + "</table>\n";
 }
@@ -214,25 +246,29 @@ std::string terms_block(const Json& scene) {
     std::string s;
     for (const Json& r : scene["renders"])
         for (const Json& t : r.value("terms", Json::array()))
-            s += fmt::format("<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
-                             "<figcaption>{} {}</figcaption></figure>",
-                             html_escape(t.value("image", "")), html_escape(t.value("name", "")),
-                             html_escape(r.value("id", "")), html_escape(t.value("name", "")));
+            s += fmt::format(
+                "<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
+                "<figcaption>{} {}</figcaption></figure>",
+                html_escape(t.value("image", "")), html_escape(t.value("name", "")),
+                html_escape(r.value("id", "")), html_escape(t.value("name", "")));
     return s.empty() ? "" : "<h4>Per-term images (linear, summed to the render)</h4>\n" + s + "\n";
 }
 
 std::string scene_section(const Json& scene) {
     const std::string name = scene.value("name", "?");
-    std::string s = fmt::format("<section id=\"scene-{}\"><h2>{} {}</h2>\n<p><small>{} · {}x{} · validates: {}</small></p>\n",
-                                esc_id(name), html_escape(name), verdict_span(scene.value("verdict", "")),
-                                html_escape(scene.value("reason", "")), scene.value("width", 0),
-                                scene.value("height", 0),
-                                html_escape(scene.value("validates", Json::array()).dump()));
+    std::string s = fmt::format(
+        "<section id=\"scene-{}\"><h2>{} {}</h2>\n<p><small>{} · {}x{} · validates: "
+        "{}</small></p>\n",
+        esc_id(name), html_escape(name), verdict_span(scene.value("verdict", "")),
+        html_escape(scene.value("reason", "")), scene.value("width", 0), scene.value("height", 0),
+        html_escape(scene.value("validates", Json::array()).dump()));
     if (!scene.contains("renders") || scene["renders"].empty()) return s + "</section>\n";
     s += "<h4>Renderers (diagonal) and pairwise |B−A| (upper triangle)</h4>\n" + matrix(scene);
     s += "<h4>Native methods</h4><p>";
     for (const Json& r : scene["renders"])
-        if (r.value("renderer", "") == "native") s += "<span style=\"display:inline-block;margin-right:1em\">" + render_cell(r) + "</span>";
+        if (r.value("renderer", "") == "native")
+            s += "<span style=\"display:inline-block;margin-right:1em\">" + render_cell(r) +
+                 "</span>";
     s += "</p>\n" + terms_block(scene) + "<h4>Comparisons</h4>\n" + comparisons_table(scene);
     return s + "</section>\n";
 }
@@ -245,9 +281,11 @@ std::string charts_block(const Json& results) {
         s += fmt::format("<h3>{} {}</h3><p><small>{}</small></p>\n", html_escape(name),
                          verdict_span(c.value("verdict", "")), html_escape(c.value("reason", "")));
         if (c.contains("svg"))
-            s += fmt::format("<img src=\"{}\" alt=\"{} chart\" style=\"max-width:100%\"><br><a href=\"{}\">{}</a>\n",
-                             html_escape(c["svg"].get<std::string>()), html_escape(name),
-                             html_escape(c.value("csv", "")), html_escape(c.value("csv", "")));
+            s += fmt::format(
+                "<img src=\"{}\" alt=\"{} chart\" style=\"max-width:100%\"><br><a "
+                "href=\"{}\">{}</a>\n",
+                html_escape(c["svg"].get<std::string>()), html_escape(name),
+                html_escape(c.value("csv", "")), html_escape(c.value("csv", "")));
     }
     return s + "</section>\n";
 }
@@ -257,10 +295,11 @@ void write_index(const Json& results, const fs::path& out) {
     const std::string verdict = exit_code(results) == 0 ? "PASS" : "FAILURE";
     s += fmt::format("<h1>shadecheck validate: {}</h1>\n", verdict_span(verdict));
     s += renderers_block(results);
-    s += "<p><a href=\"atlas.html\">Failure atlas</a> · <a href=\"results.json\">results.json</a> · "
-         "<a href=\"junit.xml\">junit.xml</a> · <a href=\"summary.txt\">summary.txt</a> · "
-         "<a href=\"coverage.md\">coverage of the model</a> · "
-         "<a href=\"#charts\">speed against accuracy</a></p>\n";
+    s +=
+        "<p><a href=\"atlas.html\">Failure atlas</a> · <a href=\"results.json\">results.json</a> · "
+        "<a href=\"junit.xml\">junit.xml</a> · <a href=\"summary.txt\">summary.txt</a> · "
+        "<a href=\"coverage.md\">coverage of the model</a> · "
+        "<a href=\"#charts\">speed against accuracy</a></p>\n";
     s += "<pre>" + html_escape(summary_table(results)) + "</pre>\n";
     s += summary_rows(results) + charts_block(results);
     for (const Json& scene : results.value("scenes", Json::array())) s += scene_section(scene);
@@ -269,20 +308,23 @@ void write_index(const Json& results, const fs::path& out) {
 
 void write_atlas_page(const Json& results, const fs::path& out) {
     std::string s = head("shadecheck validate: failure atlas");
-    s += "<h1>Failure atlas</h1>\n<p>Each regime drives a method into the place where theory says it "
+    s += "<h1>Failure atlas</h1>\n<p>Each regime drives a method into the place where theory says "
+         "it "
          "fails, and checks that the failure is the expected one (and never a crash or a NaN). "
          "<a href=\"index.html\">back to the report</a></p>\n";
     for (const Json& a : results.value("atlas", Json::array())) {
-        s += fmt::format("<section id=\"atlas-{}\"><h2>{} {}</h2>\n<p>{}</p>\n<p><b>Expected:</b> {}<br>"
-                         "<b>Measured:</b> {}</p>\n",
-                         esc_id(a.value("name", "")), html_escape(a.value("title", a.value("name", ""))),
-                         verdict_span(a.value("verdict", "")), html_escape(a.value("why", "")),
-                         html_escape(a.value("expected", "")), html_escape(a.value("reason", "")));
+        s += fmt::format(
+            "<section id=\"atlas-{}\"><h2>{} {}</h2>\n<p>{}</p>\n<p><b>Expected:</b> {}<br>"
+            "<b>Measured:</b> {}</p>\n",
+            esc_id(a.value("name", "")), html_escape(a.value("title", a.value("name", ""))),
+            verdict_span(a.value("verdict", "")), html_escape(a.value("why", "")),
+            html_escape(a.value("expected", "")), html_escape(a.value("reason", "")));
         for (const Json& img : a.value("images", Json::array()))
-            s += fmt::format("<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
-                             "<figcaption>{}</figcaption></figure>\n",
-                             html_escape(img.value("file", "")), html_escape(img.value("label", "")),
-                             html_escape(img.value("label", "")));
+            s += fmt::format(
+                "<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
+                "<figcaption>{}</figcaption></figure>\n",
+                html_escape(img.value("file", "")), html_escape(img.value("label", "")),
+                html_escape(img.value("label", "")));
         s += "</section>\n";
     }
     compare::write_text_file(out / "atlas.html", s + tail());

@@ -49,7 +49,8 @@ Shard parse_shard(const std::string& text) {
         if (used != n_text.size() || k < 1 || n < 1 || k > n) throw std::invalid_argument("range");
         return {k, n};
     } catch (const std::exception&) {
-        throw Error(fmt::format("--shard: expected K/N with 1 <= K <= N (e.g. 2/3), got '{}'", text));
+        throw Error(
+            fmt::format("--shard: expected K/N with 1 <= K <= N (e.g. 2/3), got '{}'", text));
     }
 }
 
@@ -59,14 +60,17 @@ fs::path default_cache_dir(const fs::path& out) {
     return out / ".cache";
 }
 
-std::vector<std::string> chart_studies() { return {"tessellated-sphere", "teapot"}; }
+std::vector<std::string> chart_studies() {
+    return {"tessellated-sphere", "teapot"};
+}
 
 namespace {
 
 std::vector<fs::path> scenes_in(const fs::path& dir) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
-        throw Error(fmt::format("{}: built-in scene folder not found (use --scenes-dir)", dir.string()));
+        throw Error(
+            fmt::format("{}: built-in scene folder not found (use --scenes-dir)", dir.string()));
     std::vector<fs::path> out;
     for (const auto& e : fs::directory_iterator(dir))
         if (e.is_regular_file() && e.path().extension() == ".json") out.push_back(e.path());
@@ -81,7 +85,8 @@ std::vector<Item> suite_items(const ValidateOptions& o) {
     const bool builtin = o.scenes.empty();
     for (const fs::path& f : builtin ? scenes_in(o.scenes_dir) : o.scenes) {
         std::error_code ec;
-        if (!fs::is_regular_file(f, ec)) throw Error(fmt::format("{}: no such scene file", f.string()));
+        if (!fs::is_regular_file(f, ec))
+            throw Error(fmt::format("{}: no such scene file", f.string()));
         items.push_back({"scene", f.stem().string(), f});
     }
     if (builtin && o.chart)
@@ -145,7 +150,8 @@ void probe_renderers(Context& c, const ValidateOptions& o) {
     refs.push_back(make_blender(bl));
     c.native = std::find(o.renderers.begin(), o.renderers.end(), "native") != o.renderers.end();
     for (auto& r : refs) {
-        if (std::find(o.renderers.begin(), o.renderers.end(), r->name()) == o.renderers.end()) continue;
+        if (std::find(o.renderers.begin(), o.renderers.end(), r->name()) == o.renderers.end())
+            continue;
         ReferenceState st;
         try {
             st.version = r->probe();
@@ -222,7 +228,8 @@ Json run_item(Context& c, const Item& item) {
 Json run_validate(const ValidateOptions& o) {
     for (const std::string& r : o.renderers)
         if (r != "native" && r != "povray" && r != "blender")
-            throw Error(fmt::format("--renderers: expected native, povray or blender, got '{}'", r));
+            throw Error(
+                fmt::format("--renderers: expected native, povray or blender, got '{}'", r));
     const std::vector<Item> all = suite_items(o);
     check_suite(all, o);
     create_output_folder(o.out, "output");
@@ -244,8 +251,11 @@ Json run_validate(const ValidateOptions& o) {
             try {
                 records[k] = run_item(c, item);
             } catch (const std::exception& e) {
-                records[k] = {{"name", item.name}, {"verdict", "ERROR"}, {"reason", e.what()},
-                              {"renders", Json::array()}, {"comparisons", Json::array()}};
+                records[k] = {{"name", item.name},
+                              {"verdict", "ERROR"},
+                              {"reason", e.what()},
+                              {"renders", Json::array()},
+                              {"comparisons", Json::array()}};
             }
             records[k]["kind"] = item.kind;
             records[k]["suite_index"] = mine[k].first;
@@ -263,18 +273,23 @@ Json run_validate(const ValidateOptions& o) {
     if (c.native) renderers.push_back({{"name", "native"}, {"status", "available"}});
     for (const auto& r : c.references) {
         const char* status = r.available ? "available" : o.allow_missing ? "skipped" : "missing";
-        Json j = {{"name", r.ref->name()}, {"label", r.ref->label()}, {"status", status},
+        Json j = {{"name", r.ref->name()},
+                  {"label", r.ref->label()},
+                  {"status", status},
                   {"required", !o.allow_missing}};
-        if (r.available) j["version"] = r.version, j["exporter_version"] = r.ref->exporter_version();
-        else j["reason"] = r.reason + (o.allow_missing ? " (--allow-missing: skipped)" : kRequired);
+        if (r.available)
+            j["version"] = r.version, j["exporter_version"] = r.ref->exporter_version();
+        else
+            j["reason"] = r.reason + (o.allow_missing ? " (--allow-missing: skipped)" : kRequired);
         renderers.push_back(j);
     }
     results["renderers"] = renderers;
-    results["run"] = {{"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)},
-                      {"jobs", jobs},
-                      {"cache", o.use_cache ? cache_root.string() : "off"},
-                      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
-                      {"warnings", c.warnings}};
+    results["run"] = {
+        {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)},
+        {"jobs", jobs},
+        {"cache", o.use_cache ? cache_root.string() : "off"},
+        {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+        {"warnings", c.warnings}};
     results["suite_size"] = all.size();
     Json scenes = Json::array(), charts = Json::array(), atlas = Json::array();
     for (Json& r : records) {
@@ -298,8 +313,9 @@ int exit_code(const Json& results) {
 }
 
 Json without_run_details(Json j) {
-    static const std::vector<std::string> drop = {"seconds", "render_seconds", "cache", "run",
-                                                  "created_unix", "trace_seconds", "pareto", "warnings"};
+    static const std::vector<std::string> drop = {"seconds", "render_seconds", "cache",
+                                                  "run",     "created_unix",   "trace_seconds",
+                                                  "pareto",  "warnings"};
     if (j.is_object()) {
         for (const std::string& k : drop) j.erase(k);
         // compare's own timing and the chart's measured times

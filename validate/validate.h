@@ -42,7 +42,7 @@ struct ValidateOptions {
     int jobs = 0;                 ///< scenes in flight; 0: hardware threads
     Shard shard;
     bool use_cache = true;
-    std::filesystem::path cache_dir;  ///< empty: default_cache_dir()
+    std::filesystem::path cache_dir;        ///< empty: default_cache_dir()
     std::filesystem::path povray, blender;  ///< executables; empty: PATH
     double timeout_seconds = 600;           ///< per reference process
     /// Scale every scene to this image height (keeping the aspect ratio); 0 keeps
@@ -57,7 +57,8 @@ struct ValidateOptions {
     int chart_height = 0;             ///< 0: 160
     /// The native renderer under validation (empty: renderer::render). Tests
     /// put a failing or a wrong renderer here to show that validate sees it.
-    std::function<renderer::Render(const scene::Scene&, const renderer::RenderOptions&)> native_render;
+    std::function<renderer::Render(const scene::Scene&, const renderer::RenderOptions&)>
+        native_render;
     /// Progress lines ("[3/23] phong-m3: povray"); called from worker threads, serialised.
     std::function<void(const std::string&)> progress;
 };

@@ -24,7 +24,9 @@ Result run(const std::string& args) {
     return shadecheck::test::run_program(SHADECHECK_BINARY, args, scratch());
 }
 
-std::string scene_path(const std::string& name) { return std::string(SHADECHECK_SCENES) + "/" + name; }
+std::string scene_path(const std::string& name) {
+    return std::string(SHADECHECK_SCENES) + "/" + name;
+}
 
 }  // namespace
 
@@ -46,8 +48,8 @@ TEST_CASE("cli: --help works for the command and every subcommand") {
 
 TEST_CASE("cli: render writes a linear EXR and a PNG and reports method, shading and time") {
     const fs::path exr = scratch() / "phong.exr", png = scratch() / "phong.png";
-    const Result r = run("render '" + scene_path("phong-m11.json") + "' -o '" + exr.string() + "' --png '" +
-                         png.string() + "' --display log");
+    const Result r = run("render '" + scene_path("phong-m11.json") + "' -o '" + exr.string() +
+                         "' --png '" + png.string() + "' --display log");
     INFO(r.err);
     CHECK(r.exit_code == 0);
     CHECK(fs::file_size(exr) > 0);
@@ -57,16 +59,20 @@ TEST_CASE("cli: render writes a linear EXR and a PNG and reports method, shading
 
 TEST_CASE("cli: render --shading auto says what it chose for each mesh, and why") {
     const fs::path exr = scratch() / "teapot.exr";
-    const std::string scene = std::string(SHADECHECK_TEST_DATA) + "/scenes/teapot_default_shading.json";
+    const std::string scene =
+        std::string(SHADECHECK_TEST_DATA) + "/scenes/teapot_default_shading.json";
     const Result r = run("render '" + scene + "' -o '" + exr.string() + "' --shading auto");
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::Contains("objects[0] (teapot): auto -> "));
     // An object's own shading wins over --shading, and the output says so.
-    const Result own = run("render '" + scene_path("teapot-phong.json") + "' -o '" + exr.string() + "' --shading flat");
+    const Result own = run("render '" + scene_path("teapot-phong.json") + "' -o '" + exr.string() +
+                           "' --shading flat");
     CHECK_THAT(own.out, Catch::Contains("keeps its own shading 'phong'"));
 }
 
-TEST_CASE("cli: every malformed scene exits non-zero with one line naming its JSON path, and writes nothing") {
+TEST_CASE(
+    "cli: every malformed scene exits non-zero with one line naming its JSON path, and writes "
+    "nothing") {
     const fs::path dir = fs::path(SHADECHECK_TEST_DATA) / "malformed";
     std::ifstream list(dir / "expected.tsv");
     REQUIRE(list);
@@ -90,7 +96,9 @@ TEST_CASE("cli: every malformed scene exits non-zero with one line naming its JS
     CHECK(count >= 25);
 }
 
-TEST_CASE("cli: a missing scene file and an unwritable output folder are one-line errors with no file left") {
+TEST_CASE(
+    "cli: a missing scene file and an unwritable output folder are one-line errors with no file "
+    "left") {
     Result r = run("render /no/such/scene.json -o '" + (scratch() / "x.exr").string() + "'");
     CHECK(r.exit_code != 0);
     CHECK_THAT(r.err, Catch::Contains("/no/such/scene.json"));
@@ -101,7 +109,9 @@ TEST_CASE("cli: a missing scene file and an unwritable output folder are one-lin
     CHECK(!fs::exists(out));
 }
 
-TEST_CASE("cli: an output folder that cannot be created is a one-line error (exit 1), for every command") {
+TEST_CASE(
+    "cli: an output folder that cannot be created is a one-line error (exit 1), for every "
+    "command") {
     // A path through a regular file: no user, root included, can create it.
     const fs::path file = scratch() / "a-file";
     std::ofstream(file) << "x";
@@ -109,7 +119,8 @@ TEST_CASE("cli: an output folder that cannot be created is a one-line error (exi
     const std::string scene = "'" + scene_path("ambient-only.json") + "'";
     for (const std::string& args :
          {"validate " + scene + " --renderers native --no-cache --out '" + bad + "'",
-          "export povray " + scene + " -o '" + bad + "'", "export blender " + scene + " -o '" + bad + "'"}) {
+          "export povray " + scene + " -o '" + bad + "'",
+          "export blender " + scene + " -o '" + bad + "'"}) {
         INFO(args);
         const Result r = run(args);
         CHECK(r.exit_code == 1);
@@ -119,17 +130,22 @@ TEST_CASE("cli: an output folder that cannot be created is a one-line error (exi
     CHECK(!fs::exists(file / "out"));
 }
 
-TEST_CASE("cli: a JUnit file in a missing folder is refused before the run (exit 1), and merge's is an error, not a bug") {
+TEST_CASE(
+    "cli: a JUnit file in a missing folder is refused before the run (exit 1), and merge's is an "
+    "error, not a bug") {
     const fs::path dir = scratch();
     const std::string scene = "'" + scene_path("ambient-only.json") + "'";
-    const Result v = run("validate " + scene + " --renderers native --out '" + (dir / "v").string() +
-                         "' --junit /no/such/dir/x.xml");
+    const Result v = run("validate " + scene + " --renderers native --out '" +
+                         (dir / "v").string() + "' --junit /no/such/dir/x.xml");
     INFO(v.err);
     CHECK(v.exit_code == 1);
-    CHECK_THAT(v.err, Catch::Contains("--junit /no/such/dir/x.xml: the folder /no/such/dir does not exist"));
+    CHECK_THAT(v.err, Catch::Contains(
+                          "--junit /no/such/dir/x.xml: the folder /no/such/dir does not exist"));
     CHECK(!fs::exists(dir / "v" / "results.json"));
-    // merge writes its JUnit at the end: the failure is an I/O error (exit 1), not "internal error" (70).
-    const Result ok = run("validate " + scene + " --renderers native --out '" + (dir / "s").string() + "'");
+    // merge writes its JUnit at the end: the failure is an I/O error (exit 1), not "internal error"
+    // (70).
+    const Result ok =
+        run("validate " + scene + " --renderers native --out '" + (dir / "s").string() + "'");
     REQUIRE(ok.exit_code == 0);
     const Result m = run("merge '" + (dir / "s").string() + "' --out '" + (dir / "m").string() +
                          "' --junit /no/such/dir/x.xml");
@@ -139,15 +155,19 @@ TEST_CASE("cli: a JUnit file in a missing folder is refused before the run (exit
 }
 
 TEST_CASE("cli: an unknown option value is refused before any work") {
-    const Result r = run("render '" + scene_path("ambient-only.json") + "' -o x.exr --shading glossy");
+    const Result r =
+        run("render '" + scene_path("ambient-only.json") + "' -o x.exr --shading glossy");
     CHECK(r.exit_code != 0);
     CHECK_THAT(r.err, Catch::Contains("--shading"));
 }
 
-TEST_CASE("cli: validate renders the built-in suite natively into the output folder and prints the table") {
+TEST_CASE(
+    "cli: validate renders the built-in suite natively into the output folder and prints the "
+    "table") {
     const fs::path out = scratch() / "report";
-    const Result r = run("validate --renderers native --no-chart --no-atlas --max-height 32 --out '" +
-                         out.string() + "'");
+    const Result r =
+        run("validate --renderers native --no-chart --no-atlas --max-height 32 --out '" +
+            out.string() + "'");
     INFO(r.err);
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::Contains("classroom") && Catch::Contains("verdict"));

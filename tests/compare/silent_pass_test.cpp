@@ -98,7 +98,8 @@ TEST_CASE("gates: --ignore-edges wider than the image leaves 'all' empty, which 
         Catch::Contains("compared no pixels") && Catch::Contains("within 100 px of a silhouette"));
 }
 
-TEST_CASE("gates: a per-mask gate on an empty interior fails; an empty mask without a gate does not") {
+TEST_CASE(
+    "gates: a per-mask gate on an empty interior fails; an empty mask without a gate does not") {
     // No object covers a pixel: every id is 0, so interior and silhouette are empty.
     cmp::Image a = constant(16, 16, 0.2f);
     a.object_id = std::vector<float>(256, 0.0f);
@@ -127,7 +128,8 @@ TEST_CASE("gates: a mask whose every pixel is NaN compared no pixels, even with 
                Catch::Contains("none of its 16 pixels is finite"));
 }
 
-TEST_CASE("gates: a NaN threshold set through the library fails its gate instead of passing everything") {
+TEST_CASE(
+    "gates: a NaN threshold set through the library fails its gate instead of passing everything") {
     const cmp::Image a = constant(4, 4, 0.5f), b = constant(4, 4, 0.9f);
     cmp::GateSet g;
     g.masks["all"].fail = std::numeric_limits<double>::quiet_NaN();
@@ -137,7 +139,9 @@ TEST_CASE("gates: a NaN threshold set through the library fails its gate instead
     CHECK_THAT(find_check(r, "all", "gate")->message, Catch::Contains("fail is NaN"));
 }
 
-TEST_CASE("gates: a gate value that could never fail is refused; inf and off keep their documented meaning") {
+TEST_CASE(
+    "gates: a gate value that could never fail is refused; inf and off keep their documented "
+    "meaning") {
     for (const char* key :
          {"fail", "warn", "fail-percent", "warn-percent", "hard-fail", "hard-warn", "fail-relative",
           "warn-relative", "fail-flip", "warn-flip"}) {
@@ -183,10 +187,9 @@ TEST_CASE("gates: a gate value that could never fail is refused; inf and off kee
 TEST_CASE("compare cli: --fail nan is a usage error before any work, never a WARNING or PASS") {
     const std::string ab = failing_pair();
     REQUIRE(run(ab + " --fail 1e-3").exit_code == 2);  // what NaN turned into a pass
-    for (const char* flags :
-         {"--fail nan", "--warn nan --fail 1", "--fail-percent nan --fail 1e-3", "--hard-fail nan",
-          "--fail-relative nan", "--fail-flip nan", "--mask-gate all:fail=nan",
-          "--mask-gate interior:warn=NaN"}) {
+    for (const char* flags : {"--fail nan", "--warn nan --fail 1", "--fail-percent nan --fail 1e-3",
+                              "--hard-fail nan", "--fail-relative nan", "--fail-flip nan",
+                              "--mask-gate all:fail=nan", "--mask-gate interior:warn=NaN"}) {
         INFO(flags);
         const Result r = run(ab + " " + flags + " --json " + path("nan.json"));
         CHECK(r.exit_code == 105);  // CLI11's validation error: docs/cli.md
@@ -196,12 +199,12 @@ TEST_CASE("compare cli: --fail nan is a usage error before any work, never a WAR
     }
 }
 
-TEST_CASE("compare cli: an infinite --fail, --warn or percentage is refused; --hard-fail inf is off") {
+TEST_CASE(
+    "compare cli: an infinite --fail, --warn or percentage is refused; --hard-fail inf is off") {
     const std::string ab = failing_pair();
-    for (const char* flags :
-         {"--fail inf", "--warn inf --fail 1", "--fail-percent inf --fail 1e-3",
-          "--fail-relative inf --fail 1e-3", "--fail-percent 150 --fail 1e-3",
-          "--mask-gate all:fail=off"}) {
+    for (const char* flags : {"--fail inf", "--warn inf --fail 1", "--fail-percent inf --fail 1e-3",
+                              "--fail-relative inf --fail 1e-3", "--fail-percent 150 --fail 1e-3",
+                              "--mask-gate all:fail=off"}) {
         INFO(flags);
         const Result r = run(ab + " " + flags);
         CHECK(r.exit_code == 105);
@@ -213,7 +216,8 @@ TEST_CASE("compare cli: an infinite --fail, --warn or percentage is refused; --h
           0);
 }
 
-TEST_CASE("compare cli: an all-black --mask or a huge --ignore-edges fails (exit 2) naming the mask") {
+TEST_CASE(
+    "compare cli: an all-black --mask or a huge --ignore-edges fails (exit 2) naming the mask") {
     const std::string ab = failing_pair();
     const Result black = run(ab + " --fail 1 --warn 1 --mask " + path("black.exr"));
     INFO(black.out << black.err);

@@ -71,7 +71,9 @@ const Json* renderer(const Json& doc, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("validate: two scenes with one name are refused before anything runs, naming both files and the name") {
+TEST_CASE(
+    "validate: two scenes with one name are refused before anything runs, naming both files and "
+    "the name") {
     const fs::path dir = scratch("duplicate");
     const fs::path a = copy_scene("ambient-only", dir / "suite" / "a.json");
     const fs::path b = copy_scene("ambient-only", dir / "suite" / "b.json");
@@ -119,7 +121,9 @@ TEST_CASE("validate: an empty --scenes-dir is bad input (exit 1), not a pass ove
     CHECK(!fs::exists(out));
 }
 
-TEST_CASE("validate: a shard count larger than the suite is bad input in every shard; N equal to it runs") {
+TEST_CASE(
+    "validate: a shard count larger than the suite is bad input in every shard; N equal to it "
+    "runs") {
     const fs::path dir = scratch("shard-count");
     copy_scene("ambient-only", dir / "suite" / "ambient-only.json");
     copy_scene("lambert-sphere", dir / "suite" / "lambert-sphere.json");
@@ -142,7 +146,9 @@ TEST_CASE("validate: a shard count larger than the suite is bad input in every s
     }
 }
 
-TEST_CASE("validate: a renderer the run asks for that is missing makes each comparison with it an ERROR (exit 2)") {
+TEST_CASE(
+    "validate: a renderer the run asks for that is missing makes each comparison with it an ERROR "
+    "(exit 2)") {
     const fs::path dir = scratch("missing-renderer");
     const fs::path out = dir / "out";
     // The default set (native, povray, blender) with both references missing.
@@ -183,7 +189,8 @@ TEST_CASE("validate: a renderer the run asks for that is missing makes each comp
     CHECK_THAT(slurp(out / "junit.xml"), Catch::Contains("errors=\"4\""));
 }
 
-TEST_CASE("validate: with --allow-missing a missing renderer is a loud SKIPPED and the run exits 0") {
+TEST_CASE(
+    "validate: with --allow-missing a missing renderer is a loud SKIPPED and the run exits 0") {
     const fs::path dir = scratch("allow-missing");
     const fs::path out = dir / "out";
     const Result r =
@@ -210,12 +217,16 @@ TEST_CASE("validate: with --allow-missing a missing renderer is a loud SKIPPED a
     CHECK(results(dir / "native")["renderers"].size() == 1);
 }
 
-TEST_CASE("validate: a chart that lacks a required renderer's point is an ERROR, even in a shard with no scene") {
+TEST_CASE(
+    "validate: a chart that lacks a required renderer's point is an ERROR, even in a shard with no "
+    "scene") {
     const fs::path dir = scratch("chart");
     copy_scene("tessellated-sphere-phong", dir / "suite" / "tessellated-sphere-phong.json");
-    // Items: the scene, then the charts tessellated-sphere and teapot; shard 2/3 is the first chart.
+    // Items: the scene, then the charts tessellated-sphere and teapot; shard 2/3 is the first
+    // chart.
     const std::string base = "validate --scenes-dir " + quoted(dir / "suite") +
-                             " --renderers native,povray --povray " + quoted(dir / "no-such-povray") +
+                             " --renderers native,povray --povray " +
+                             quoted(dir / "no-such-povray") +
                              " --no-cache --no-atlas --max-height 16 --jobs 2 -q --shard 2/3";
     const Result r = run(base + " --out " + quoted(dir / "required"), dir);
     INFO(r.out << r.err);

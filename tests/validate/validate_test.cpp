@@ -6,8 +6,8 @@
 #include <regex>
 #include <set>
 
-#include "reference/linear_image.h"
 #include "compare/sha256.h"
+#include "reference/linear_image.h"
 #include "tests/validate/validate_support.h"
 #include "tests/validate/xml_check.h"
 
@@ -24,7 +24,9 @@ const std::set<std::string> kVerdicts = {"PASS", "WARNING", "FAILURE", "SKIPPED"
 
 }  // namespace
 
-TEST_CASE("validate: results.json carries every metric and verdict, and each renderer has a verdict with a reason") {
+TEST_CASE(
+    "validate: results.json carries every metric and verdict, and each renderer has a verdict with "
+    "a reason") {
     if (!test::have_povray()) return;
     const auto dir = test::scratch("results");
     auto o = test::small_options(dir / "out", dir / "cache");
@@ -47,25 +49,28 @@ TEST_CASE("validate: results.json carries every metric and verdict, and each ren
             if (c["verdict"] == "SKIPPED" || c["verdict"] == "ERROR") continue;
             // What the comparison checked, feature by feature (the coverage table's source).
             if (c["gating"] == true) CHECK(c.contains("features_checked"));
-            for (const char* k : {"abs", "rel", "band_percent", "interior_percent", "source"}) CHECK(c["tolerance"].contains(k));
+            for (const char* k : {"abs", "rel", "band_percent", "interior_percent", "source"})
+                CHECK(c["tolerance"].contains(k));
             // Gates per region: every region says its thresholds, its pixels and its worst error.
             REQUIRE(c.contains("gates"));
             CHECK(c["gates"]["regions"][0]["name"] == "exact");
             for (const Json& g : c["gates"]["regions"])
-                for (const char* k : {"name", "abs", "rel", "pixels", "over", "band_pixels", "band_over", "max_abs",
-                                      "max_relative", "verdict"})
+                for (const char* k : {"name", "abs", "rel", "pixels", "over", "band_pixels",
+                                      "band_over", "max_abs", "max_relative", "verdict"})
                     CHECK(g.contains(k));
             std::set<std::string> masks;
             for (const Json& m : c["metrics"]["masks"]) {
                 masks.insert(m["name"].get<std::string>());
-                for (const char* k : {"mae", "rmse", "psnr_db", "max_abs", "mean_relative", "max_relative", "over",
-                                      "ssim", "flip", "mean_signed", "pixels"})
+                for (const char* k :
+                     {"mae", "rmse", "psnr_db", "max_abs", "mean_relative", "max_relative", "over",
+                      "ssim", "flip", "mean_signed", "pixels"})
                     CHECK(m.contains(k));
             }
             CHECK(masks == std::set<std::string>{"all", "interior", "silhouette", "background"});
             CHECK(c["metrics"].contains("checks"));
             CHECK(c["metrics"].contains("diagnostics"));
-            for (const char* k : {"abs", "signed"}) CHECK(fs::exists(dir / "out" / c["maps"][k].get<std::string>()));
+            for (const char* k : {"abs", "signed"})
+                CHECK(fs::exists(dir / "out" / c["maps"][k].get<std::string>()));
         }
         CHECK(compared.count("native.raytrace--native.raster"));
         CHECK(compared.count("native.raytrace--povray"));
@@ -76,7 +81,8 @@ TEST_CASE("validate: results.json carries every metric and verdict, and each ren
     for (const Json& c : tg["comparisons"])
         if (c["id"] == "native.raytrace--povray") {
             CHECK(c["a"] == "native.raytrace-as-phong");
-            CHECK_THAT(c["reason"].get<std::string>(), Catch::StartsWith("Gouraud not checked by POV-Ray"));
+            CHECK_THAT(c["reason"].get<std::string>(),
+                       Catch::StartsWith("Gouraud not checked by POV-Ray"));
             CHECK(c["not_checked"] == Json::array({"shading.gouraud"}));
         } else if (c["id"] == "native.raytrace--closed-form.gouraud") {
             // ... and checked by the closed form instead.
@@ -90,14 +96,18 @@ TEST_CASE("validate: results.json carries every metric and verdict, and each ren
     for (const auto& n : kSuite) CHECK_THAT(summary, Catch::Contains(n));
     CHECK_THAT(summary, Catch::Contains("-> PASS"));
     // The Gouraud row against POV-Ray is never a plain pass.
-    CHECK_THAT(summary, Catch::Contains("pass*") && Catch::Contains("Gouraud was not checked by that renderer"));
+    CHECK_THAT(summary, Catch::Contains("pass*") &&
+                            Catch::Contains("Gouraud was not checked by that renderer"));
 }
 
-TEST_CASE("validate: junit.xml parses as JUnit, with one testcase per comparison and skips as <skipped>") {
+TEST_CASE(
+    "validate: junit.xml parses as JUnit, with one testcase per comparison and skips as "
+    "<skipped>") {
     if (!test::have_povray()) return;
     const auto dir = test::scratch("junit");
     auto o = test::small_options(dir / "out", dir / "cache");
-    o.scenes = {fs::path(SHADECHECK_SCENES) / "ambient-only.json", fs::path(SHADECHECK_SCENES) / "phong-m3.json"};
+    o.scenes = {fs::path(SHADECHECK_SCENES) / "ambient-only.json",
+                fs::path(SHADECHECK_SCENES) / "phong-m3.json"};
     o.renderers = {"native", "povray", "blender"};
     o.blender = dir / "no-such-blender";  // a missing renderer: with --allow-missing, a loud skip
     o.allow_missing = true;
@@ -117,7 +127,8 @@ TEST_CASE("validate: junit.xml parses as JUnit, with one testcase per comparison
             ++n;
             for (const test::XmlNode& x : tc.children) {
                 sk += x.name == "skipped", f += x.name == "failure";
-                if (x.name == "skipped") CHECK_THAT(x.attributes.at("message"), Catch::Contains("Blender"));
+                if (x.name == "skipped")
+                    CHECK_THAT(x.attributes.at("message"), Catch::Contains("Blender"));
             }
         }
         CHECK(suite.attributes.at("tests") == std::to_string(n));
@@ -128,10 +139,12 @@ TEST_CASE("validate: junit.xml parses as JUnit, with one testcase per comparison
     CHECK(cases == comparisons);
     CHECK(skipped == 2);  // Blender, once per scene
     CHECK(root.attributes.at("tests") == std::to_string(cases));
-    // Loud: the renderer is listed as skipped with the reason, the summary says so, and the exit is not a failure.
+    // Loud: the renderer is listed as skipped with the reason, the summary says so, and the exit is
+    // not a failure.
     bool listed = false;
     for (const Json& x : r["renderers"])
-        if (x["name"] == "blender") listed = x["status"] == "skipped" && !x["reason"].get<std::string>().empty();
+        if (x["name"] == "blender")
+            listed = x["status"] == "skipped" && !x["reason"].get<std::string>().empty();
     CHECK(listed);
     CHECK_THAT(validate::summary_table(r), Catch::Contains("SKIPPED blender"));
     CHECK(validate::exit_code(r) == 0);
@@ -185,7 +198,8 @@ TEST_CASE("validate: shards 1/3, 2/3 and 3/3 merged give the same results as one
     CHECK(test::slurp(dir / "merged" / "summary.txt").find("-> PASS") != std::string::npos);
     for (const Json& s : merged["scenes"])
         for (const Json& c : s["comparisons"])
-            if (c.contains("maps")) CHECK(fs::exists(dir / "merged" / c["maps"]["abs"].get<std::string>()));
+            if (c.contains("maps"))
+                CHECK(fs::exists(dir / "merged" / c["maps"]["abs"].get<std::string>()));
     // The same shard twice is refused.
     CHECK_THROWS_WITH(validate::merge_results({parts[0], parts[0]}, dir / "twice"),
                       Catch::Contains("also in another shard"));
