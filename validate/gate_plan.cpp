@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <stdexcept>
 
 namespace shadecheck::validate {
 
@@ -146,6 +148,11 @@ GatePlan plan_from_fidelity(const std::vector<const exporters::FidelityTable*>& 
         // A relative bound is a maximum found by sampling (the POV-Ray fade fit:
         // 1025 distances) and meets the output quantisation on top: 1% of it as margin.
         g.rel *= 1.01;
+        if (plan.regions.size() > std::numeric_limits<std::uint16_t>::max())
+            throw std::length_error(
+                fmt::format("more than {} combinations of fidelity rows in one image: too many to "
+                            "gate per region",
+                            std::numeric_limits<std::uint16_t>::max()));
         plan.regions.push_back(std::move(g));
         const auto id = std::uint16_t(plan.regions.size() - 1);
         classes.emplace(rows, id);
