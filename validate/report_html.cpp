@@ -55,8 +55,9 @@ std::string verdict_span(const std::string& v) {
 }
 
 const Json* find_mask(const Json& cmp, const std::string& name) {
-    if (!cmp.contains("metrics")) return nullptr;
-    for (const Json& m : cmp["metrics"].value("masks", Json::array()))
+    // A reference into the document, never into a copy (value() copies).
+    if (!cmp.contains("metrics") || !cmp["metrics"].contains("masks")) return nullptr;
+    for (const Json& m : cmp["metrics"]["masks"])
         if (m.value("name", "") == name) return &m;
     return nullptr;
 }

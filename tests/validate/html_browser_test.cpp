@@ -25,6 +25,7 @@ constexpr int kSkip = 77;
 
 using shadecheck::test::attribute;
 using shadecheck::test::find_chromium;
+using Json = shadecheck::validate::Json;
 
 std::string dump_dom(const std::string& chromium, const fs::path& page, const fs::path& profile) {
     return shadecheck::test::dump_dom(chromium, page, profile, 10000);
@@ -32,10 +33,12 @@ std::string dump_dom(const std::string& chromium, const fs::path& page, const fs
 
 /// The page's own health record: all of at least `min_images` images loaded, no errors.
 bool healthy(const std::string& dom, const std::string& label, int min_images) {
-    const std::string loaded = attribute(dom, "data-images-loaded"), errors = attribute(dom, "data-errors");
+    const std::string loaded = attribute(dom, "data-images-loaded"),
+                      errors = attribute(dom, "data-errors");
     std::smatch m;
     std::string error_text;
-    if (std::regex_search(dom, m, std::regex("<pre id=\"errors\">([^<]*)</pre>"))) error_text = m[1];
+    if (std::regex_search(dom, m, std::regex("<pre id=\"errors\">([^<]*)</pre>")))
+        error_text = m[1];
     std::cout << label << ": images loaded " << loaded << ", errors " << errors
               << (error_text.empty() ? "" : "\n" + error_text) << "\n";
     const auto slash = loaded.find('/');
@@ -60,16 +63,20 @@ int main() {
             std::cout << "SKIPPED: " << what << " not found (SHADECHECK_ALLOW_SKIP=1)\n";
             return kSkip;
         }
-        std::cerr << "FAILED: " << what << " not found: install it (make deps), or set SHADECHECK_ALLOW_SKIP=1\n";
+        std::cerr << "FAILED: " << what
+                  << " not found: install it (make deps), or set SHADECHECK_ALLOW_SKIP=1\n";
         return 1;
     }
-    const fs::path dir = fs::temp_directory_path() / ("shadecheck-validate-browser-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("shadecheck-validate-browser-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     // A small built-in-like suite: two scenes, the chart bases, the real atlas.
     const fs::path suite = dir / "suite";
     fs::create_directories(suite);
-    for (const char* n : {"shadow-sphere-on-plane", "teapot-gouraud", "tessellated-sphere-phong", "teapot-phong"})
-        fs::copy_file(fs::path(SHADECHECK_SCENES) / (std::string(n) + ".json"), suite / (std::string(n) + ".json"));
+    for (const char* n :
+         {"shadow-sphere-on-plane", "teapot-gouraud", "tessellated-sphere-phong", "teapot-phong"})
+        fs::copy_file(fs::path(SHADECHECK_SCENES) / (std::string(n) + ".json"),
+                      suite / (std::string(n) + ".json"));
     fs::create_directory_symlink(fs::path(SHADECHECK_SCENES) / "atlas", suite / "atlas");
     shadecheck::validate::ValidateOptions o;
     o.scenes_dir = suite;
@@ -93,12 +100,37 @@ int main() {
             std::cerr << "FAILED: " << svg << " missing from the report\n";
             ok = false;
         }
+    // Every compared row's metric cells hold numbers (they once all read "–":
+    // find_mask returned a pointer into a copy). Rows with three "–" cells in a
+    // row may only be comparisons without metrics (skipped or in error).
+    const Json results = Json::parse([&] {
+        std::ifstream r(o.out / "results.json");
+        std::stringstream t;
+        t << r.rdbuf();
+        return t.str();
+    }());
+    std::size_t without_metrics = 0;
+    for (const Json& sc : results["scenes"])
+        for (const Json& c : sc["comparisons"]) without_metrics += !c.contains("metrics");
+    const std::regex dashes("<td>–</td><td>–</td><td>–</td>");
+    const auto dashed = std::size_t(std::distance(
+        std::sregex_iterator(page.begin(), page.end(), dashes), std::sregex_iterator()));
+    if (dashed != without_metrics) {
+        std::cerr << "FAILED: " << dashed << " comparison rows show no metrics, " << without_metrics
+                  << " comparisons have none\n";
+        ok = false;
+    }
     // Negative control: a missing image and a throwing script must both be seen.
-    std::string broken = std::regex_replace(page, std::regex("src=\"scenes/[^\"]*povray.png\""), "src=\"missing.png\"");
-    broken = std::regex_replace(broken, std::regex("</body>"), "<script>undefined_function();</script></body>");
+    std::string broken = std::regex_replace(page, std::regex("src=\"scenes/[^\"]*povray.png\""),
+                                            "src=\"missing.png\"");
+    broken = std::regex_replace(broken, std::regex("</body>"),
+                                "<script>undefined_function();</script></body>");
     std::ofstream(o.out / "broken.html") << broken;
-    const bool broken_ok = healthy(dump_dom(chromium, o.out / "broken.html", dir / "p3"), "broken control", 1);
-    if (!ok) std::cerr << "FAILED: the report did not load cleanly in " << chromium << " (" << dir << ")\n";
+    const bool broken_ok =
+        healthy(dump_dom(chromium, o.out / "broken.html", dir / "p3"), "broken control", 1);
+    if (!ok)
+        std::cerr << "FAILED: the report did not load cleanly in " << chromium << " (" << dir
+                  << ")\n";
     if (broken_ok) std::cerr << "FAILED: the broken control page was not detected\n";
     if (ok && !broken_ok) fs::remove_all(dir);
     return ok && !broken_ok ? 0 : 1;
