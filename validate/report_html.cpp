@@ -196,19 +196,23 @@ std::string matrix(const Json& scene) {
 std::string comparisons_table(const Json& scene) {
     std::string s =
         "<table><tr><th>comparison (A vs B)</th><th>verdict</th><th>tolerance</th>"
-        "<th>interior max</th><th>all max</th><th>% of pixels over the "
-        "gate</th><th>PSNR</th><th>SSIM</th>"
+        "<th>interior max</th><th>all max</th><th>pixels over their region's gate</th>"
+        "<th>PSNR</th><th>SSIM</th>"
         "<th>FLIP mean</th><th>maps: |B−A|, B−A, FLIP</th></tr>\n";
     for (const Json& c : scene["comparisons"]) {
         const Json* all = find_mask(c, "all");
         const Json* interior = find_mask(c, "interior");
+        // Pixels over their own region's thresholds (band included), of all compared.
         std::string over = "–";
-        if (all && all->contains("over"))
-            for (const Json& o : (*all)["over"]) {
-                over =
-                    num(o.value("percent", Json())) + "% &gt; " + num(o.value("threshold", Json()));
-                break;
+        if (c.contains("gates")) {
+            std::size_t n = 0, bad = 0;
+            for (const Json& g : c["gates"]["regions"]) {
+                n += g.value("pixels", std::size_t(0)) + g.value("band_pixels", std::size_t(0));
+                bad += g.value("over", std::size_t(0)) + g.value("band_over", std::size_t(0));
             }
+            if (n > 0)
+                over = fmt::format("{} of {} ({:.3g}%)", bad, n, 100.0 * double(bad) / double(n));
+        }
         // One line per region: its thresholds, its pixels over them, its worst error.
         std::string tol = "–";
         if (c.contains("gates")) {
