@@ -99,7 +99,7 @@ TEST_CASE("gates: --ignore-edges wider than the image leaves 'all' empty, which 
 }
 
 TEST_CASE(
-    "gates: a per-mask gate on an empty interior fails; an empty mask without a gate does not") {
+    "gates: a per-mask gate on an empty interior fails, an empty mask without a gate does not") {
     // No object covers a pixel: every id is 0, so interior and silhouette are empty.
     cmp::Image a = constant(16, 16, 0.2f);
     a.object_id = std::vector<float>(256, 0.0f);
@@ -140,7 +140,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "gates: a gate value that could never fail is refused; inf and off keep their documented "
+    "gates: a gate value that could never fail is refused, inf and off keep their documented "
     "meaning") {
     for (const char* key :
          {"fail", "warn", "fail-percent", "warn-percent", "hard-fail", "hard-warn", "fail-relative",
@@ -200,7 +200,7 @@ TEST_CASE("compare cli: --fail nan is a usage error before any work, never a WAR
 }
 
 TEST_CASE(
-    "compare cli: an infinite --fail, --warn or percentage is refused; --hard-fail inf is off") {
+    "compare cli: an infinite --fail, --warn or percentage is refused, --hard-fail inf is off") {
     const std::string ab = failing_pair();
     for (const char* flags : {"--fail inf", "--warn inf --fail 1", "--fail-percent inf --fail 1e-3",
                               "--fail-relative inf --fail 1e-3", "--fail-percent 150 --fail 1e-3",

@@ -95,7 +95,7 @@ TEST_CASE("convergence: against the analytic sphere, flat falls as O(1/N) and Ph
     CHECK(phong_slope == Approx(-2.0).margin(0.3));
 }
 
-TEST_CASE("convergence: Gouraud misses a highlight inside one triangle; Phong catches it") {
+TEST_CASE("convergence: Gouraud misses a highlight inside one triangle, Phong catches it") {
     // A sharp highlight (m = 200, half width ≈ 2.4° of normal) centred at a
     // normal 7° east and 5° north of the view axis: never on a vertex of the
     // 45°, 22.5° or 11.25° grids below.

@@ -178,7 +178,7 @@ TEST_CASE("raster clipping: a camera inside a box sees its walls at every pixel,
         }
 }
 
-TEST_CASE("raster clipping: triangles behind the camera are not drawn; one crossing the eye plane is cut") {
+TEST_CASE("raster clipping: triangles behind the camera are not drawn, one crossing the eye plane is cut") {
     scene::Scene s = test::empty_scene(50, 50);
     const int mat = test::add_material(s, 1, 0, 0, 1);
     s.ambient = Color::Ones();

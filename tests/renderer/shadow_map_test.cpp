@@ -212,7 +212,7 @@ TEST_CASE(
 
 TEST_CASE(
     "shadow map: at bias 0 a plane under a light at 30 degrees elevation acnes on about half of "
-    "its truly lit pixels at every resolution; a bias above the planar bound of 0.71 texel removes "
+    "its truly lit pixels at every resolution, a bias above the planar bound of 0.71 texel removes "
     "it",
     "[shadow-map]") {
     const double e = 30.0 * std::numbers::pi / 180.0;  // light elevation: |Ng·L| = sin(30°) = ½

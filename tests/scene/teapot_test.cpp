@@ -125,7 +125,7 @@ TEST_CASE("teapot: stands on y = 0, 3.15 tall, x from −3 (handle) to 3.43 (spo
 }
 
 TEST_CASE(
-    "teapot: shared patch boundaries coincide; only rim, lid edge, handle and spout "
+    "teapot: shared patch boundaries coincide, only rim, lid edge, handle and spout "
     "ends are open",
     "[teapot]") {
     // From s = 2: at s = 1 each handle half is one flat quad and the two coincide.

@@ -138,7 +138,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "scene_features: an occluder above a point light is beyond it, not a shadow; below it, a "
+    "scene_features: an occluder above a point light is beyond it, not a shadow, below it, a "
     "shadow") {
     const std::string ball_above =
         R"({"shape": "sphere", "center": [0, 3, 0], "radius": 0.8, "material": "grey"})";
@@ -162,7 +162,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "scene_features: two shadow-casting lights each casting a shadow are shadows.multiple_lights; "
+    "scene_features: two shadow-casting lights each casting a shadow are shadows.multiple_lights, "
     "one without shadows makes them mixed") {
     const std::string ball =
         R"({"shape": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "grey"})";
@@ -238,7 +238,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "comparison_coverage: POV-Ray does not check an acting clamp; Blender checks it exactly") {
+    "comparison_coverage: POV-Ray does not check an acting clamp, Blender checks it exactly") {
     const scene::Scene s =
         scene::load_scene(fs::path(SHADECHECK_SCENES) / "attenuation-quadratic-clamp.json");
     const std::vector<std::string> features = validate::scene_features(s);
@@ -299,7 +299,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "comparison_coverage: an approximate row makes a feature 'bound'; no row is 'not checked' yet "
+    "comparison_coverage: an approximate row makes a feature 'bound', no row is 'not checked' yet "
     "supported") {
     shadecheck::exporters::FidelityTable t;
     t.renderer = "blender";
@@ -329,7 +329,7 @@ Json comparison(const std::string& a, const std::string& b, const std::string& v
 }  // namespace
 
 TEST_CASE(
-    "coverage_table: the best status over the suite, with the scenes that reach it; skips check "
+    "coverage_table: the best status over the suite, with the scenes that reach it, skips check "
     "nothing") {
     const Json results = {
         {"format", "shadecheck-validate/1"},

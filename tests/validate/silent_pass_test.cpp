@@ -122,7 +122,7 @@ TEST_CASE("validate: an empty --scenes-dir is bad input (exit 1), not a pass ove
 }
 
 TEST_CASE(
-    "validate: a shard count larger than the suite is bad input in every shard; N equal to it "
+    "validate: a shard count larger than the suite is bad input in every shard, N equal to it "
     "runs") {
     const fs::path dir = scratch("shard-count");
     copy_scene("ambient-only", dir / "suite" / "ambient-only.json");
