@@ -67,7 +67,8 @@ renderer::Render render_tessellated(scene::Scene s, int segments, scene::Shading
 }
 
 Vec3 direction(double longitude_deg, double latitude_deg) {
-    const double lo = longitude_deg * std::numbers::pi / 180, la = latitude_deg * std::numbers::pi / 180;
+    const double lo = longitude_deg * std::numbers::pi / 180,
+                 la = latitude_deg * std::numbers::pi / 180;
     return {std::cos(la) * std::sin(lo), std::sin(la), std::cos(la) * std::cos(lo)};
 }
 
@@ -76,7 +77,8 @@ Vec3 direction(double longitude_deg, double latitude_deg) {
 TEST_CASE("convergence: against the analytic sphere, flat falls as O(1/N) and Phong as O(1/N²)") {
     scene::Scene base = sphere_scene(11);
     base.lights.push_back(test::directional_light(Vec3(-1, -0.6, -1), Color::Constant(0.9)));
-    base.lights.push_back(test::point_light(Vec3(3, 2, 4), Color::Constant(20), scene::AttenuationModel::inverse_square));
+    base.lights.push_back(test::point_light(Vec3(3, 2, 4), Color::Constant(20),
+                                            scene::AttenuationModel::inverse_square));
     scene::Scene analytic = base;
     test::add_sphere(analytic, Vec3::Zero(), 1.0, 0);
     const renderer::Render reference = renderer::render(analytic);
@@ -84,8 +86,10 @@ TEST_CASE("convergence: against the analytic sphere, flat falls as O(1/N) and Ph
     const std::vector<double> levels = {8, 16, 32, 64, 128};
     std::vector<double> flat, phong;
     for (double n : levels) {
-        flat.push_back(compare(render_tessellated(base, int(n), scene::Shading::flat), reference).mean);
-        phong.push_back(compare(render_tessellated(base, int(n), scene::Shading::phong), reference).mean);
+        flat.push_back(
+            compare(render_tessellated(base, int(n), scene::Shading::flat), reference).mean);
+        phong.push_back(
+            compare(render_tessellated(base, int(n), scene::Shading::phong), reference).mean);
         INFO("N " << n << " flat " << flat.back() << " phong " << phong.back());
         CHECK(phong.back() < flat.back());
     }

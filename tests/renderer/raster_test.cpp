@@ -30,7 +30,8 @@ Reference reference_pixel(const scene::Scene& s, const renderer::CameraModel& ca
         const scene::Object& o = s.objects[k];
         if (const auto* sp = std::get_if<scene::Sphere>(&o.shape)) {
             const renderer::SphereGeometry g(o.world_from_object, sp->center, sp->radius);
-            if (auto t = g.intersect(ray, t_min, best)) best = *t, object = int(k), N = g.normal_at(ray.o + *t * ray.d);
+            if (auto t = g.intersect(ray, t_min, best))
+                best = *t, object = int(k), N = g.normal_at(ray.o + *t * ray.d);
             continue;
         }
         const scene::TriangleMesh m = scene::transformed(o.mesh, o.world_from_object);
@@ -69,24 +70,30 @@ scene::Scene analytic_scene(scene::CameraType type) {
     s.camera.height = 5;
     s.ambient = Color(0.1, 0.1, 0.12);
     const int red = test::add_material(s, 0.3, 0.7, 0.5, 11, Color(1, 0.2, 0.1));
-    const int grey = test::add_material(s, 0.2, 0.8, 0.3, 3, Color(0.8, 0.8, 0.8), Color::Ones(), scene::Highlight::blinn);
+    const int grey = test::add_material(s, 0.2, 0.8, 0.3, 3, Color(0.8, 0.8, 0.8), Color::Ones(),
+                                        scene::Highlight::blinn);
     const int blue = test::add_material(s, 0.2, 0.5, 0.6, 30, Color(0.2, 0.3, 1));
     test::add_sphere(s, Vec3(-0.6, 0.5, 0), 1.0, red);
     test::add_plane(s, Vec3(0, -0.5, 0), Vec3(0, 1, 0.1), 8, grey);
     scene::Object& box = test::add_box(s, Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5), blue);
-    box.world_from_object = Eigen::Translation3d(1.3, 0.2, 0.5) * Eigen::AngleAxisd(0.6, Vec3::UnitY()) *
+    box.world_from_object = Eigen::Translation3d(1.3, 0.2, 0.5) *
+                            Eigen::AngleAxisd(0.6, Vec3::UnitY()) *
                             Eigen::AngleAxisd(0.3, Vec3::UnitX());
     scene::Object& ellipsoid = test::add_sphere(s, Vec3::Zero(), 0.5, blue);
-    ellipsoid.world_from_object = Eigen::Translation3d(0.4, 1.6, -1.0) * Eigen::Scaling(1.6, 0.7, 1.0);
-    s.lights.push_back(test::point_light(Vec3(4, 5, 6), Color(30, 30, 28), scene::AttenuationModel::inverse_square));
+    ellipsoid.world_from_object =
+        Eigen::Translation3d(0.4, 1.6, -1.0) * Eigen::Scaling(1.6, 0.7, 1.0);
+    s.lights.push_back(test::point_light(Vec3(4, 5, 6), Color(30, 30, 28),
+                                         scene::AttenuationModel::inverse_square));
     s.lights.push_back(test::directional_light(Vec3(-1, -1, -0.5), Color(0.3, 0.3, 0.4)));
-    s.lights.push_back(test::point_light(Vec3(-3, 1, 3), Color(0.5, 0.4, 0.2), scene::AttenuationModel::quadratic, 0.5, 0.2, 0.05));
+    s.lights.push_back(test::point_light(Vec3(-3, 1, 3), Color(0.5, 0.4, 0.2),
+                                         scene::AttenuationModel::quadratic, 0.5, 0.2, 0.05));
     return s;
 }
 
 }  // namespace
 
-TEST_CASE("raster: an analytic scene equals an independent per-pixel evaluation on interior pixels") {
+TEST_CASE(
+    "raster: an analytic scene equals an independent per-pixel evaluation on interior pixels") {
     for (auto type : {scene::CameraType::perspective, scene::CameraType::orthographic}) {
         scene::Scene s = analytic_scene(type);
         s.depth_cue = scene::DepthCue{4, 9, 1.0, 0.3, Color(0.05, 0.05, 0.1)};
@@ -100,7 +107,8 @@ TEST_CASE("raster: an analytic scene equals an independent per-pixel evaluation 
                 const Reference ref = reference_pixel(s, cam, i, j);
                 REQUIRE(int(r.object_id[std::size_t(j * r.width + i)]) == ref.object + 1);
                 const Color got = renderer::pixel(r, i, j);
-                worst = std::max(worst, ((got - ref.rgb).abs() / ref.rgb.abs().max(1e-3)).maxCoeff());
+                worst =
+                    std::max(worst, ((got - ref.rgb).abs() / ref.rgb.abs().max(1e-3)).maxCoeff());
                 ++checked;
                 objects_seen += ref.object >= 0;
             }
@@ -137,7 +145,9 @@ TEST_CASE("raster fill rule: a screen-covering mesh shades every pixel exactly o
             }
         for (int y = 0; y < ny; ++y)
             for (int x = 0; x < nx; ++x) {
-                const auto v = [&](int dx, int dy) { return std::uint32_t((y + dy) * (nx + 1) + x + dx); };
+                const auto v = [&](int dx, int dy) {
+                    return std::uint32_t((y + dy) * (nx + 1) + x + dx);
+                };
                 if ((x + y + seed) % 2) {
                     mesh.triangles.push_back({v(0, 0), v(1, 0), v(1, 1)});
                     mesh.triangles.push_back({v(0, 0), v(1, 1), v(0, 1)});
@@ -152,8 +162,8 @@ TEST_CASE("raster fill rule: a screen-covering mesh shades every pixel exactly o
         const auto vb = renderer::raster::rasterize(world, &stats);
         std::size_t covered = 0;
         for (const auto& h : vb.hits) covered += h.primitive != renderer::kNoPrimitive;
-        CHECK(covered == vb.hits.size());                 // no gaps
-        CHECK(stats.fragments == vb.hits.size());         // no pixel drawn twice
+        CHECK(covered == vb.hits.size());          // no gaps
+        CHECK(stats.fragments == vb.hits.size());  // no pixel drawn twice
     }
 }
 
@@ -164,7 +174,8 @@ TEST_CASE("raster clipping: a camera inside a box sees its walls at every pixel,
     s.camera.fov_y_deg = 100;
     const int mat = test::add_material(s, 0.2, 0.8, 0.3, 5);
     s.ambient = Color::Constant(0.2);
-    s.lights.push_back(test::point_light(Vec3(0, 0, 0), Color::Constant(2), scene::AttenuationModel::inverse_square));
+    s.lights.push_back(test::point_light(Vec3(0, 0, 0), Color::Constant(2),
+                                         scene::AttenuationModel::inverse_square));
     test::add_box(s, Vec3(-1, -1, -1), Vec3(1, 1, 1), mat);
     const renderer::Render r = renderer::render(s);
     const renderer::CameraModel cam(s.camera, 40, 30);
@@ -174,16 +185,20 @@ TEST_CASE("raster clipping: a camera inside a box sees its walls at every pixel,
             REQUIRE(r.object_id[p] == 1.0f);
             const Color c = renderer::pixel(r, i, j);
             REQUIRE(c.isFinite().all());
-            if (interior(r, i, j)) CHECK(((c - reference_pixel(s, cam, i, j).rgb).abs() <= 1e-5 * c.max(1.0)).all());
+            if (interior(r, i, j))
+                CHECK(((c - reference_pixel(s, cam, i, j).rgb).abs() <= 1e-5 * c.max(1.0)).all());
         }
 }
 
-TEST_CASE("raster clipping: triangles behind the camera are not drawn, one crossing the eye plane is cut") {
+TEST_CASE(
+    "raster clipping: triangles behind the camera are not drawn, one crossing the eye plane is "
+    "cut") {
     scene::Scene s = test::empty_scene(50, 50);
     const int mat = test::add_material(s, 1, 0, 0, 1);
     s.ambient = Color::Ones();
     scene::TriangleMesh behind;
-    behind.positions = {Vec3(-1, -1, 7), Vec3(1, -1, 7), Vec3(0, 1, 7)};  // camera at z = 5 looks to −Z
+    behind.positions = {Vec3(-1, -1, 7), Vec3(1, -1, 7),
+                        Vec3(0, 1, 7)};  // camera at z = 5 looks to −Z
     behind.triangles = {{0, 1, 2}};
     test::add_mesh(s, behind, mat);
     scene::TriangleMesh crossing;  // from behind the eye to well in front of it

@@ -208,19 +208,30 @@ TEST_CASE("gates per region: Blender's floor 15% too dark beside a tessellated s
     CHECK_THAT(out.reason, Catch::StartsWith("exact:"));
 }
 
+namespace {
+
+/// A built-in scene at 128x96, its native raytrace without shadows, and the
+/// closed form of its `mode` meshes, which must equal native there.
+scene::Scene check_closed_form(const char* name, scene::Shading mode, renderer::RenderOptions& o) {
+    INFO(name);
+    scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json");
+    s.image.width = 128, s.image.height = 96;
+    REQUIRE(has_shading(s, mode));
+    o.method = scene::Method::raytrace;
+    o.shadows = scene::ShadowMode::none;
+    const renderer::Render native = renderer::render(s, o);
+    const ClosedFormShading g = closed_form_shading(s, native, mode);
+    CHECK(g.pixels > 1000);
+    CHECK(worst_on_covered(g, native) <= 2e-5);
+    return s;
+}
+
+}  // namespace
+
 TEST_CASE("closed-form Gouraud: equals native Gouraud on the Gouraud scenes' meshes") {
     for (const char* name : {"tessellated-sphere-gouraud", "teapot-gouraud"}) {
-        INFO(name);
-        scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json");
-        s.image.width = 128, s.image.height = 96;
-        REQUIRE(has_shading(s, scene::Shading::gouraud));
         renderer::RenderOptions o;
-        o.method = scene::Method::raytrace;
-        o.shadows = scene::ShadowMode::none;
-        const renderer::Render native = renderer::render(s, o);
-        const ClosedFormShading g = closed_form_shading(s, native, scene::Shading::gouraud);
-        CHECK(g.pixels > 1000);
-        CHECK(worst_on_covered(g, native) <= 2e-5);
+        check_closed_form(name, scene::Shading::gouraud, o);
     }
 }
 
@@ -253,16 +264,10 @@ TEST_CASE(
     "closed-form flat: equals native flat on the flat scenes' meshes, and differs from Gouraud") {
     for (const char* name : {"tessellated-sphere-flat", "teapot-flat"}) {
         INFO(name);
-        scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json");
-        s.image.width = 128, s.image.height = 96;
-        REQUIRE(has_shading(s, scene::Shading::flat));
         renderer::RenderOptions o;
-        o.method = scene::Method::raytrace;
-        o.shadows = scene::ShadowMode::none;
-        const renderer::Render native = renderer::render(s, o);
-        const ClosedFormShading g = closed_form_shading(s, native, scene::Shading::flat);
-        CHECK(g.pixels > 1000);
-        CHECK(worst_on_covered(g, native) <= 2e-5);
+        scene::Scene s = check_closed_form(name, scene::Shading::flat, o);
+        const ClosedFormShading g =
+            closed_form_shading(s, renderer::render(s, o), scene::Shading::flat);
         o.shading = scene::Shading::gouraud;
         for (auto& obj : s.objects) obj.shading.reset();
         CHECK(worst_on_covered(g, renderer::render(s, o)) > 1e-3);
