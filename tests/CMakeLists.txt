@@ -171,3 +171,8 @@ catch_discover_tests(blender_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 
 # The mutation bench's snippets still occur exactly once each (bench/mutation_score.py --check).
 add_test(NAME bench.mutants_apply COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/mutation_score.py --check --source ${PROJECT_SOURCE_DIR})
+
+# A test name with ';' becomes two ctest entries that run no test case (CMake
+# splits lists at ';'): refuse such names.
+add_test(NAME tests.names_have_no_semicolon
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.py ${CMAKE_CURRENT_SOURCE_DIR})
