@@ -48,38 +48,51 @@ Color shaded_pixel(const renderer::World& world, const renderer::MeshInstance& i
 
 }  // namespace
 
-bool has_shading(const scene::Scene& s, scene::Shading mode) {
+std::vector<ClosedFormShading> closed_form_shading(const scene::Scene& s) {
+    // One World and one primary trace serve every mode the scene's meshes use.
     const renderer::World world(s, s.render.shading);
-    for (const auto& m : world.meshes())
-        if (!m.analytic && m.shading == mode) return true;
-    return false;
-}
-
-ClosedFormShading closed_form_shading(const scene::Scene& s, const renderer::Render& native,
-                                      scene::Shading mode) {
-    const renderer::World world(s, s.render.shading);
+    std::vector<ClosedFormShading> out;
+    for (const scene::Shading mode : {scene::Shading::flat, scene::Shading::gouraud})
+        for (const auto& m : world.meshes())
+            if (!m.analytic && m.shading == mode) {
+                out.push_back({mode, {}, {}, 0});
+                break;
+            }
+    if (out.empty()) return out;
     const renderer::raytrace::Bvh bvh(world);
     const renderer::raster::VisibilityBuffer vis = renderer::raytrace::trace_primary(world, bvh);
     const int W = s.image.width, H = s.image.height;
     const std::size_t n = std::size_t(W) * std::size_t(H);
-    ClosedFormShading out;
-    std::vector<float> rgb(native.rgb.begin(), native.rgb.end());
-    out.covered.assign(n, 0);
+    std::vector<std::vector<float>> rgb(out.size(), std::vector<float>(3 * n, 0.0f));
+    for (ClosedFormShading& f : out) f.covered.assign(n, 0);
     renderer::parallel_chunks(0, H, 1, [&](int j) {
         for (int i = 0; i < W; ++i) {
             const std::size_t p = vis.index(i, j);
             const renderer::SurfaceHit& hit = vis.hits[p];
             if (!std::isfinite(vis.depth[p]) || hit.primitive >= world.triangle_count()) continue;
             const renderer::PrimitiveRef ref = world.resolve(hit.primitive);
-            if (ref.mesh->analytic || ref.mesh->shading != mode) continue;
-            const Color I = shaded_pixel(world, *ref.mesh, ref.triangle, hit.b1, hit.b2, mode);
-            for (int c = 0; c < 3; ++c) rgb[3 * p + std::size_t(c)] = float(I[c]);
-            out.covered[p] = 1;
+            if (ref.mesh->analytic) continue;
+            for (std::size_t k = 0; k < out.size(); ++k) {
+                if (ref.mesh->shading != out[k].mode) continue;
+                const Color I =
+                    shaded_pixel(world, *ref.mesh, ref.triangle, hit.b1, hit.b2, out[k].mode);
+                for (int c = 0; c < 3; ++c) rgb[k][3 * p + std::size_t(c)] = float(I[c]);
+                out[k].covered[p] = 1;
+            }
         }
     });
-    for (const std::uint8_t c : out.covered) out.pixels += c;
-    out.image = compare::make_image(W, H, {"R", "G", "B"}, std::move(rgb));
+    for (std::size_t k = 0; k < out.size(); ++k) {
+        for (const std::uint8_t c : out[k].covered) out[k].pixels += c;
+        out[k].image = compare::make_image(W, H, {"R", "G", "B"}, std::move(rgb[k]));
+    }
     return out;
+}
+
+void fill_uncovered(ClosedFormShading& form, const renderer::Render& native) {
+    for (std::size_t p = 0; p < form.covered.size(); ++p)
+        if (!form.covered[p])
+            for (std::size_t c = 0; c < 3; ++c)
+                form.image.pixels[3 * p + c] = native.rgb[3 * p + c];
 }
 
 }  // namespace shadecheck::validate

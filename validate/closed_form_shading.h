@@ -28,22 +28,24 @@
 
 namespace shadecheck::validate {
 
-/// Whether any mesh object of the scene is shaded `mode` (flat or gouraud),
-/// as the renderer resolves the scene's and the objects' shading.
-bool has_shading(const scene::Scene& s, scene::Shading mode);
-
 struct ClosedFormShading {
-    /// RGB, the scene's size. Outside `covered` it holds `native`'s own values
-    /// (not compared: they only keep the error maps quiet there).
+    scene::Shading mode = scene::Shading::gouraud;  ///< flat or gouraud
+    /// RGB, the scene's size, valid where `covered`; 0 elsewhere until
+    /// fill_uncovered() copies a native render's values there.
     compare::Image image;
     std::vector<std::uint8_t> covered;  ///< 1 where a mesh shaded `mode` is seen
     std::size_t pixels = 0;             ///< covered pixels
 };
 
-/// The closed-form image of the meshes of `s` shaded `mode` (flat or
-/// gouraud), without shadows (shadows are checked by the references), to be
-/// compared with a native raytrace without shadows.
-ClosedFormShading closed_form_shading(const scene::Scene& s, const renderer::Render& native,
-                                      scene::Shading mode);
+/// The closed-form images of the meshes of `s`, one per mode (flat, then
+/// gouraud) that some mesh uses as the renderer resolves the scene's and the
+/// objects' shading; empty when no mesh is shaded flat or Gouraud. Without
+/// shadows (shadows are checked by the references): compare with a native
+/// raytrace without shadows.
+std::vector<ClosedFormShading> closed_form_shading(const scene::Scene& s);
+
+/// Copies `native`'s values into the pixels `form` does not cover (they are
+/// not compared: they only keep the error maps quiet there).
+void fill_uncovered(ClosedFormShading& form, const renderer::Render& native);
 
 }  // namespace shadecheck::validate

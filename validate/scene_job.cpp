@@ -201,7 +201,10 @@ struct SceneRun {
                               std::vector<std::pair<std::string, ReferenceRender>>& refs);
     /// Native raytrace without shadows (rendered once, when the scene casts any).
     const renderer::Render* unshadowed_native();
-    void closed_form_comparison(scene::Shading mode);
+    /// The closed-form flat and Gouraud checks of the modes the scene's meshes use.
+    void closed_form_comparisons();
+    void closed_form_comparison(ClosedFormShading& form, const renderer::Render& a,
+                                const std::string& a_id);
     const SubjectMaps& subjects_for(const std::vector<const exporters::FidelityTable*>& tables);
     Json verdict() const;
 };
@@ -314,52 +317,61 @@ const renderer::Render* SceneRun::unshadowed_native() {
     return &*unshadowed;
 }
 
-void SceneRun::closed_form_comparison(scene::Shading mode) {
-    if (!raytrace || !has_shading(s, mode)) return;
-    const std::string name = scene::to_string(mode),
-                      Name = mode == scene::Shading::flat ? "Flat" : "Gouraud";
-    const std::string id = "closed-form." + name, cid = "native.raytrace--" + id;
-    // The check has no shadows: compare with a native render that has none either.
+void SceneRun::closed_form_comparisons() {
+    if (!raytrace) return;
+    // The checks have no shadows: compare with a native render that has none either.
     const std::string a_id = casts_shadows(s) ? "native.raytrace-unshadowed" : "native.raytrace";
+    std::vector<ClosedFormShading> forms;
+    const renderer::Render* a = nullptr;
     try {
-        const renderer::Render* a = unshadowed_native();
-        const ClosedFormShading g = closed_form_shading(s, *a, mode);
-        std::size_t inside = 0;  // covered pixels off the edge band
-        for (std::size_t p = 0; p < g.covered.size(); ++p)
-            inside += g.covered[p] && !subjects.band[p];
-        if (inside == 0) {
-            comparisons.push_back(skipped_comparison(
-                cid, a_id, id, "SKIPPED",
-                g.pixels == 0
-                    ? fmt::format("no pixel of a {}-shaded mesh is visible: nothing to check", name)
-                    : fmt::format("all {} pixels of the {} meshes lie on the edge band: the image "
-                                  "is too small to check them",
-                                  g.pixels, name)));
-            return;
-        }
-        renders.push_back({{"id", id},
-                           {"renderer", "closed-form"},
-                           {"method", "raytrace visibility"},
-                           {"shading", name + " (from its definition)"},
-                           {"status", "ok"},
-                           {"pixels", g.pixels},
-                           {"image", write_preview(c, g.image, dir + "/" + id + ".png")}});
-        const GatePlan plan = plan_uniform(
-            2e-5, 2e-5, 0, kBandPercentFidelity, subjects,
-            fmt::format("closed-form {} (2e-5 absolute and relative on the {} meshes' pixels)",
-                        name, name));
-        Json rec = compare_record(c, cid, a_id, to_image(*a), id, g.image, ids, plan, true,
-                                  dir + "/" + cid, &g.covered);
-        rec["reason"] =
-            fmt::format("{} meshes ({} pixels): ", Name, g.pixels) + rec.value("reason", "");
-        // It checks how the mode places the equation (face centroid, vertex
-        // normals, interpolation) and nothing else: the equation is the renderer's own.
-        rec["features_checked"] = {{"shading." + name, "exact"}};
-        comparisons.push_back(rec);
+        forms = closed_form_shading(s);
+        if (!forms.empty()) a = unshadowed_native();
     } catch (const std::exception& e) {
-        comparisons.push_back(skipped_comparison(
-            cid, a_id, id, "ERROR", fmt::format("closed-form {} failed: {}", name, e.what())));
+        comparisons.push_back(
+            skipped_comparison("native.raytrace--closed-form", a_id, "closed-form", "ERROR",
+                               fmt::format("the closed-form checks failed: {}", e.what())));
+        return;
     }
+    for (ClosedFormShading& g : forms) closed_form_comparison(g, *a, a_id);
+}
+
+void SceneRun::closed_form_comparison(ClosedFormShading& g, const renderer::Render& a,
+                                      const std::string& a_id) {
+    const std::string name = scene::to_string(g.mode),
+                      Name = g.mode == scene::Shading::flat ? "Flat" : "Gouraud";
+    const std::string id = "closed-form." + name, cid = "native.raytrace--" + id;
+    std::size_t inside = 0;  // covered pixels off the edge band
+    for (std::size_t p = 0; p < g.covered.size(); ++p) inside += g.covered[p] && !subjects.band[p];
+    if (inside == 0) {
+        comparisons.push_back(skipped_comparison(
+            cid, a_id, id, "SKIPPED",
+            g.pixels == 0
+                ? fmt::format("no pixel of a {}-shaded mesh is visible: nothing to check", name)
+                : fmt::format("all {} pixels of the {} meshes lie on the edge band: the image "
+                              "is too small to check them",
+                              g.pixels, name)));
+        return;
+    }
+    fill_uncovered(g, a);
+    renders.push_back({{"id", id},
+                       {"renderer", "closed-form"},
+                       {"method", "raytrace visibility"},
+                       {"shading", name + " (from its definition)"},
+                       {"status", "ok"},
+                       {"pixels", g.pixels},
+                       {"image", write_preview(c, g.image, dir + "/" + id + ".png")}});
+    const GatePlan plan = plan_uniform(
+        2e-5, 2e-5, 0, kBandPercentFidelity, subjects,
+        fmt::format("closed-form {} (2e-5 absolute and relative on the {} meshes' pixels)", name,
+                    name));
+    Json rec = compare_record(c, cid, a_id, to_image(a), id, g.image, ids, plan, true,
+                              dir + "/" + cid, &g.covered);
+    rec["reason"] =
+        fmt::format("{} meshes ({} pixels): ", Name, g.pixels) + rec.value("reason", "");
+    // It checks how the mode places the equation (face centroid, vertex
+    // normals, interpolation) and nothing else: the equation is the renderer's own.
+    rec["features_checked"] = {{"shading." + name, "exact"}};
+    comparisons.push_back(rec);
 }
 
 void SceneRun::reference_comparison(ReferenceState& r, std::optional<renderer::Render>& as_phong,
@@ -488,8 +500,7 @@ Json run_scene(Context& c, const fs::path& file) {
     if (c.native) {
         run.native_renders();
         run.native_comparisons();
-        run.closed_form_comparison(scene::Shading::flat);
-        run.closed_form_comparison(scene::Shading::gouraud);
+        run.closed_form_comparisons();
     }
     // References, each against native raytrace, then pairwise (informational).
     std::vector<std::pair<std::string, ReferenceRender>> refs;

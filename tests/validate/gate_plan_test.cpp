@@ -210,17 +210,24 @@ TEST_CASE("gates per region: Blender's floor 15% too dark beside a tessellated s
 
 namespace {
 
+/// The closed form of `s`'s meshes shaded `mode`: it must be the only mode there.
+ClosedFormShading closed_form_of(const scene::Scene& s, scene::Shading mode) {
+    std::vector<ClosedFormShading> forms = closed_form_shading(s);
+    REQUIRE(forms.size() == 1);
+    REQUIRE(forms[0].mode == mode);
+    return std::move(forms[0]);
+}
+
 /// A built-in scene at 128x96, its native raytrace without shadows, and the
 /// closed form of its `mode` meshes, which must equal native there.
 scene::Scene check_closed_form(const char* name, scene::Shading mode, renderer::RenderOptions& o) {
     INFO(name);
     scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/" + name + ".json");
     s.image.width = 128, s.image.height = 96;
-    REQUIRE(has_shading(s, mode));
     o.method = scene::Method::raytrace;
     o.shadows = scene::ShadowMode::none;
     const renderer::Render native = renderer::render(s, o);
-    const ClosedFormShading g = closed_form_shading(s, native, mode);
+    const ClosedFormShading g = closed_form_of(s, mode);
     CHECK(g.pixels > 1000);
     CHECK(worst_on_covered(g, native) <= 2e-5);
     return s;
@@ -249,15 +256,14 @@ TEST_CASE(
     scene::Scene g_scene = s;
     g_scene.render.shading = scene::Shading::gouraud;
     const renderer::Render phong = renderer::render(s, o);
-    const ClosedFormShading g = closed_form_shading(g_scene, phong, scene::Shading::gouraud);
+    const ClosedFormShading g = closed_form_of(g_scene, scene::Shading::gouraud);
     REQUIRE(g.pixels > 1000);
     CHECK(worst_on_covered(g, phong) > 1e-3);
 }
 
 TEST_CASE("closed-form Gouraud: a scene without Gouraud meshes has nothing to check") {
     const scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/phong-m3.json");
-    CHECK_FALSE(has_shading(s, scene::Shading::gouraud));
-    CHECK_FALSE(has_shading(s, scene::Shading::flat));
+    CHECK(closed_form_shading(s).empty());
 }
 
 TEST_CASE(
@@ -266,8 +272,7 @@ TEST_CASE(
         INFO(name);
         renderer::RenderOptions o;
         scene::Scene s = check_closed_form(name, scene::Shading::flat, o);
-        const ClosedFormShading g =
-            closed_form_shading(s, renderer::render(s, o), scene::Shading::flat);
+        const ClosedFormShading g = closed_form_of(s, scene::Shading::flat);
         o.shading = scene::Shading::gouraud;
         for (auto& obj : s.objects) obj.shading.reset();
         CHECK(worst_on_covered(g, renderer::render(s, o)) > 1e-3);
