@@ -335,13 +335,7 @@ SmoothMeshBound smooth_mesh_bound(const scene::Scene& s, int index, const scene:
                 const Vec3& P = m.positions[tri[k]];
                 const Vec3 N = m.normals[tri[k]].normalized();
                 const Vec3 V = ortho ? Vec3(-forward) : Vec3((cam.position - P).normalized());
-                Vec3 L = -l.direction.normalized();
-                double fk = 1;
-                if (l.type == scene::LightType::point) {
-                    const double D = (l.position - P).norm();
-                    L = (l.position - P) / D;
-                    fk = povray::native_attenuation(l.attenuation, D);
-                }
+                const auto [L, fk] = povray::native_light_at(l, P);
                 const double side = N.dot(V) >= 0 ? 1.0 : -1.0;
                 const Vec3 n = side * N;
                 const double phi = angle(n, L);

@@ -53,13 +53,7 @@ Color shade(const scene::Scene& s, const scene::Material& mat, const Vec3& P, co
             const Vec3& V, double z) {
     Color I = s.ambient * mat.ka * mat.Od;
     for (const scene::Light& l : s.lights) {
-        Vec3 L = -l.direction.normalized();
-        double f = 1;
-        if (l.type == scene::LightType::point) {
-            const double D = (l.position - P).norm();
-            L = (l.position - P) / D;
-            f = povray::native_attenuation(l.attenuation, D);
-        }
+        const auto [L, f] = povray::native_light_at(l, P);
         const double nl = N.dot(L);
         if (nl <= 0) continue;
         const double c = mat.highlight == scene::Highlight::phong ? (2 * nl * N - L).dot(V)
@@ -81,13 +75,7 @@ double quantisation_bound(const scene::Scene& s, const scene::Material& mat, con
                           const Vec3& n, const Vec3& V) {
     Color sum = Color::Zero();
     for (const scene::Light& l : s.lights) {
-        Vec3 L = -l.direction.normalized();
-        double f = 1;
-        if (l.type == scene::LightType::point) {
-            const double D = (l.position - p).norm();
-            L = (l.position - p) / D;
-            f = povray::native_attenuation(l.attenuation, D);
-        }
+        const auto [L, f] = povray::native_light_at(l, p);
         const double phi = angle(n, L), d = kCustomNormalTurn;
         const bool phong = mat.highlight == scene::Highlight::phong;
         const double theta = phong ? angle(2 * n.dot(L) * n - L, V) : angle(n, L + V);

@@ -27,6 +27,12 @@ double native_attenuation(const scene::Attenuation& a, double d) {
     return 1.0;
 }
 
+LightAt native_light_at(const scene::Light& light, const Vec3& P) {
+    if (light.type != scene::LightType::point) return {-light.direction.normalized(), 1.0};
+    const double D = (light.position - P).norm();
+    return {(light.position - P) / D, native_attenuation(light.attenuation, D)};
+}
+
 double max_attenuation(const scene::Attenuation& a, const DistanceRange& reach) {
     const double f = native_attenuation(a, reach.min);
     return std::isfinite(f) ? f : std::numeric_limits<double>::infinity();

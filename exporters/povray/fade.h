@@ -46,6 +46,14 @@ FadeMapping map_attenuation(const scene::Attenuation& a, const DistanceRange& re
 /// The native f_att of a point light at distance d (DESIGN.md).
 double native_attenuation(const scene::Attenuation& a, double d);
 
+/// The unit vector from P towards `light` and the native f_att it arrives
+/// with at P (1 for a directional light): what the derived bounds evaluate.
+struct LightAt {
+    Vec3 L;
+    double f_att = 1;
+};
+LightAt native_light_at(const scene::Light& light, const Vec3& P);
+
 /// The largest f_att a point at distance ≥ reach.min can receive (∞ when
 /// unbounded).
 double max_attenuation(const scene::Attenuation& a, const DistanceRange& reach);
