@@ -94,3 +94,27 @@ TEST_CASE(
     CHECK(validate::exit_code(ok) == 0);
     CHECK(verdicts(ok, "teapot-flat")["native.raytrace--closed-form.flat"] == "PASS");
 }
+
+TEST_CASE(
+    "validate: a rasterizer 0.1% too bright, or shadow maps 2e-3 off, fail their method "
+    "comparison") {
+    // The method gates: 1e-5 for raster against raytrace, 1e-3 for shadow maps.
+    for (const auto& [shadows, id] :
+         {std::pair{scene::ShadowMode::ray, "native.raytrace--native.raster"},
+          std::pair{scene::ShadowMode::map, "native.raytrace--native.raster-map"}}) {
+        INFO(id);
+        const auto dir = test::scratch(std::string("wrong-") + id);
+        auto o = native_only(dir, "shadow-sphere-on-plane");
+        const scene::ShadowMode planted = shadows;
+        o.native_render = [planted](const scene::Scene& s, const renderer::RenderOptions& ro) {
+            renderer::Render r = renderer::render(s, ro);
+            if (ro.method == scene::Method::raster && ro.shadows == planted)
+                for (float& v : r.rgb)
+                    v = planted == scene::ShadowMode::map ? v + 2e-3f : v * 1.001f;
+            return r;
+        };
+        const Json r = validate::run_validate(o);
+        CHECK(validate::exit_code(r) == 2);
+        CHECK(verdicts(r, "shadow-sphere-on-plane")[id] == "FAILURE");
+    }
+}
