@@ -33,6 +33,7 @@ find_package(Threads REQUIRED)
 
 include(cmake/warnings.cmake)
 
+add_subdirectory(util)
 add_subdirectory(scene)
 add_subdirectory(renderer)
 add_subdirectory(compare)

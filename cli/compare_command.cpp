@@ -9,7 +9,7 @@
 
 #include "cli/commands.h"
 #include "compare/compare.h"
-#include "compare/error.h"
+#include "util/error.h"
 #include "compare/error_maps.h"
 #include "compare/reports.h"
 
@@ -41,7 +41,7 @@ std::vector<float> plane_of_size(const std::string& file, const std::string& cha
     int w = 0, h = 0;
     std::vector<float> v = cmp::load_plane(file, channel, w, h);
     if (w != like.width || h != like.height)
-        throw cmp::Error(cmp::ErrorKind::mismatch,
+        throw shadecheck::Error(shadecheck::ErrorKind::mismatch,
                          fmt::format("{} {} is {}x{}, the images are {}x{}", what, file, w, h,
                                      like.width, like.height));
     return v;
@@ -56,8 +56,8 @@ void write_reports(const CompareArgs& a, const cmp::CompareResult& r, const cmp:
         std::error_code ec;
         std::filesystem::create_directories(a.maps, ec);
         if (ec)
-            throw cmp::Error(
-                cmp::ErrorKind::io,
+            throw shadecheck::Error(
+                shadecheck::ErrorKind::io,
                 fmt::format("{}: cannot create the --maps folder: {}", a.maps, ec.message()));
         cmp::write_error_maps(r, a.maps, scale);
     }
@@ -85,17 +85,17 @@ int run_compare(CompareArgs a) {
                               : summary);
         write_reports(a, r, ia, ib);
         return int(r.evaluation.verdict);
-    } catch (const cmp::Error& e) {
+    } catch (const shadecheck::Error& e) {
         std::cerr << "shadecheck compare: error: " << e.what() << "\n";
         if (!a.junit.empty()) {
             try {
                 cmp::write_junit(a.junit, "shadecheck.compare",
                                  {cmp::junit_error_case("compare", a.name, e.what())});
-            } catch (const cmp::Error& e2) {
+            } catch (const shadecheck::Error& e2) {
                 std::cerr << "shadecheck compare: error: " << e2.what() << "\n";
             }
         }
-        return e.exit_code();
+        return cmp::exit_code_for(e);
     }
 }
 

@@ -6,7 +6,6 @@
 #include <iostream>
 
 #include "cli/commands.h"
-#include "compare/error.h"
 #include "scene/error.h"
 
 int main(int argc, char** argv) {
@@ -35,10 +34,11 @@ int main(int argc, char** argv) {
     } catch (const shadecheck::Error& e) {
         std::cerr << "shadecheck: error: " << e.what() << "\n";
         return 1;
-    } catch (const shadecheck::compare::Error& e) {
-        // An image that cannot be read or written inside validate or merge
-        // (compare maps its own to 3 and 4): bad input or I/O, not a bug.
-        std::cerr << "shadecheck: error: " << e.what() << "\n";
+    } catch (const std::bad_alloc&) {
+        // Input that asks for more memory than the machine has is bad input,
+        // not a bug: the documented limits are meant to stop it earlier.
+        std::cerr << "shadecheck: error: out of memory (the input needs more memory than is "
+                     "available; see the limits in docs/scene-format.md and docs/cli.md)\n";
         return 1;
     } catch (const std::filesystem::filesystem_error& e) {
         // A folder or file the system refused (permissions, a full disk, a

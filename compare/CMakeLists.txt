@@ -3,7 +3,6 @@
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 add_library(shadecheck_compare STATIC
-  error.cpp
   image.cpp
   colour.cpp
   sha256.cpp
@@ -25,7 +24,7 @@ add_library(shadecheck_compare STATIC
 add_library(shadecheck::compare ALIAS shadecheck_compare)
 target_include_directories(shadecheck_compare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadecheck_compare
-  PUBLIC TBB::tbb
+  PUBLIC TBB::tbb shadecheck::util
   PRIVATE OpenImageIO::OpenImageIO Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
           OpenSSL::Crypto shadecheck::warnings shadecheck::sanitizers)
 # The per-pixel loops (FLIP's colour math, the filters) vectorise only when

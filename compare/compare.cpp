@@ -14,7 +14,7 @@
 #include <tuple>
 
 #include "compare/colour.h"
-#include "compare/error.h"
+#include "util/error.h"
 #include "compare/ssim.h"
 #include "compare/vector_clones.h"
 

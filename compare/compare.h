@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "compare/diagnostics.h"
-#include "compare/error.h"
+#include "util/error.h"
 #include "compare/flip.h"
 #include "compare/gates.h"
 #include "compare/image.h"
@@ -69,5 +69,10 @@ const MaskResult* find_mask(const CompareResult& result, const std::string& name
 /// same size and channels, or a mask has another size.
 CompareResult compare_images(const Image& a, const Image& b, const CompareOptions& options = {},
                              const GateSet& gates = {});
+
+/// `shadecheck compare`'s own exit code for an error, like idiff's: 3 when the
+/// images cannot be compared (ErrorKind::mismatch), 4 for every other failure
+/// to read or write.
+inline int exit_code_for(const Error& e) { return e.kind() == ErrorKind::mismatch ? 3 : 4; }
 
 }  // namespace shadecheck::compare

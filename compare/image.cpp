@@ -10,7 +10,7 @@
 #include <cctype>
 
 #include "compare/colour.h"
-#include "compare/error.h"
+#include "util/error.h"
 #include "compare/sha256.h"
 
 namespace shadecheck::compare {

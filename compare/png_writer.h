@@ -16,11 +16,8 @@ struct Rgb8Image {
     }
 };
 
-/// Writes to a temporary name in the same folder, then renames: a failure
-/// leaves no partial file. Throws Error{io}.
+/// Encodes in memory, then writes with write_text_atomically (util/): a
+/// failure, a full disk included, leaves no partial file. Throws Error{io}.
 void write_png(const std::filesystem::path& file, const Rgb8Image& image);
-
-/// Writes `text` the same way (reports).
-void write_text_file(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace shadecheck::compare

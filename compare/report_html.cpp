@@ -8,7 +8,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "compare/error.h"
+#include "util/atomic_write.h"
+#include "util/error.h"
 #include "compare/error_maps.h"
 #include "compare/reports.h"
 
@@ -168,7 +169,7 @@ void write_html(const std::filesystem::path& dir, const CompareResult& r, const 
     write_png(dir / "b.png", preview(b));
     write_error_maps(r, dir, scale);
     write_json(dir / "result.json", r);
-    write_text_file(dir / "index.html", page(r, scale));
+    write_text_atomically(dir / "index.html", page(r, scale));
 }
 
 namespace {
@@ -209,16 +210,5 @@ constexpr const char* kHealthScript = R"JS(
 
 const char* html_health_script() { return kHealthScript; }
 
-std::string html_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '&') out += "&amp;";
-        else if (c == '<') out += "&lt;";
-        else if (c == '>') out += "&gt;";
-        else if (c == '"') out += "&quot;";
-        else out += c;
-    }
-    return out;
-}
 
 }  // namespace shadecheck::compare

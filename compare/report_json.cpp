@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "util/atomic_write.h"
 #include "compare/colour.h"
 #include "compare/png_writer.h"
 #include "compare/reports.h"
@@ -125,7 +126,7 @@ std::string to_json(const CompareResult& r) {
 }
 
 void write_json(const std::filesystem::path& file, const CompareResult& r) {
-    write_text_file(file, to_json(r));
+    write_text_atomically(file, to_json(r));
 }
 
 }  // namespace shadecheck::compare

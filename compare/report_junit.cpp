@@ -1,26 +1,11 @@
 #include <fmt/format.h>
 
+#include "util/atomic_write.h"
 #include "compare/png_writer.h"
 #include "compare/reports.h"
 
 namespace shadecheck::compare {
 
-std::string xml_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&apos;"; break;
-            default:
-                // XML 1.0 forbids most control characters; keep tab and newline.
-                if (static_cast<unsigned char>(c) >= 0x20 || c == '\n' || c == '\t') out += c;
-        }
-    }
-    return out;
-}
 
 JunitCase junit_case(const CompareResult& r, const std::string& classname, const std::string& name) {
     JunitCase c{classname, name, r.seconds, JunitCase::Status::pass, to_string(r.evaluation.verdict),
@@ -70,7 +55,7 @@ std::string junit_xml(const std::string& suite, const std::vector<JunitCase>& ca
 
 void write_junit(const std::filesystem::path& file, const std::string& suite,
                  const std::vector<JunitCase>& cases) {
-    write_text_file(file, junit_xml(suite, cases));
+    write_text_atomically(file, junit_xml(suite, cases));
 }
 
 }  // namespace shadecheck::compare

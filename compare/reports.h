@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "util/escape.h"
 
 namespace shadecheck::compare {
 
@@ -17,12 +18,6 @@ std::string text_summary(const CompareResult& result);
 /// Infinite numbers (PSNR of identical images, unset limits) are the string "inf".
 std::string to_json(const CompareResult& result);
 void write_json(const std::filesystem::path& file, const CompareResult& result);
-
-/// Text for HTML element content and quoted attributes: & < > " escaped.
-std::string html_escape(const std::string& s);
-/// Text for XML content and attributes: & < > " ' escaped, and the control
-/// characters XML 1.0 forbids (all below 0x20 but tab and newline) dropped.
-std::string xml_escape(const std::string& s);
 
 /// The script every shadecheck HTML page installs first in <head>: it records
 /// the page's health in the DOM for headless tests — data-errors="n" on

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <memory>
 
-#include "compare/error.h"
+#include "util/error.h"
 
 namespace shadecheck::compare {
 

@@ -5,7 +5,7 @@
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
 
-#include "scene/atomic_write.h"
+#include "util/atomic_write.h"
 #include "scene/error.h"
 
 namespace shadecheck::reference {

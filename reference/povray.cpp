@@ -14,7 +14,7 @@
 #include "exporters/povray/vocabulary.h"
 #include "reference/process.h"
 #include "reference/sandbox.h"
-#include "scene/atomic_write.h"
+#include "util/atomic_write.h"
 #include "scene/error.h"
 
 namespace shadecheck::reference {

@@ -3,7 +3,7 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
-#include "scene/atomic_write.h"
+#include "util/atomic_write.h"
 #include "scene/error.h"
 
 namespace shadecheck::renderer {

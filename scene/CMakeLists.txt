@@ -1,6 +1,5 @@
 add_library(shadecheck_scene STATIC
   error.cpp
-  atomic_write.cpp
   scene.cpp
   mesh.cpp
   transform.cpp
@@ -14,6 +13,6 @@ add_library(shadecheck_scene STATIC
 add_library(shadecheck::scene ALIAS shadecheck_scene)
 target_include_directories(shadecheck_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadecheck_scene
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen shadecheck::util
   PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader fmt::fmt
           shadecheck::warnings shadecheck::sanitizers)

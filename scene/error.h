@@ -1,15 +1,9 @@
 #pragma once
-#include <stdexcept>
 #include <string>
 
-namespace shadecheck {
+#include "util/error.h"
 
-/// Any user-facing failure: bad input, I/O, a renderer that cannot run.
-/// The message is one line that says what, where and why.
-class Error : public std::runtime_error {
-public:
-    explicit Error(const std::string& message) : std::runtime_error(message) {}
-};
+namespace shadecheck {
 
 /// Where in a scene file something went wrong. line/column are 1-based, 0 when unknown.
 struct SourceLocation {

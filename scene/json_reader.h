@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/math.h"
+#include "util/suggest.h"
 
 namespace shadecheck::scene {
 
@@ -127,10 +128,6 @@ class JsonNode {
     std::string m_pointer;
 };
 
-/// Levenshtein distance (insertions, deletions, substitutions).
-std::size_t edit_distance(std::string_view a, std::string_view b);
-/// The candidate closest to `word` (first on ties); empty if there are none.
-std::string nearest(std::string_view word, const std::vector<std::string>& candidates);
 /// `parent.key`, or `parent["key"]` when the key is not a plain identifier.
 std::string member_path(const std::string& parent, const std::string& key);
 

@@ -3,6 +3,12 @@ include(Catch)
 add_library(shadecheck_catch_main STATIC catch_main.cpp)
 target_link_libraries(shadecheck_catch_main PUBLIC Catch2::Catch2)
 
+# The utility layer every part uses.
+add_executable(util_tests util/util_test.cpp)
+target_link_libraries(util_tests PRIVATE shadecheck::util shadecheck_catch_main
+  shadecheck::warnings shadecheck::sanitizers)
+catch_discover_tests(util_tests)
+
 # Scene loading, validation and primitives.
 add_executable(scene_tests
   scene/loader_test.cpp

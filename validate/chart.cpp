@@ -10,6 +10,7 @@
 #include <limits>
 #include <span>
 
+#include "util/atomic_write.h"
 #include "compare/png_writer.h"
 #include "scene/loader.h"
 #include "scene/teapot.h"
@@ -259,8 +260,8 @@ std::string svg(const Json& study) {
 void write_charts(const Json& results, const fs::path& out) {
     for (const Json& study : results.value("charts", Json::array())) {
         if (!study.contains("svg")) continue;
-        compare::write_text_file(out / study["svg"].get<std::string>(), svg(study));
-        compare::write_text_file(out / study["csv"].get<std::string>(), csv(study));
+        write_text_atomically(out / study["svg"].get<std::string>(), svg(study));
+        write_text_atomically(out / study["csv"].get<std::string>(), csv(study));
     }
 }
 

@@ -104,6 +104,5 @@ std::vector<Item> atlas_items(const std::filesystem::path& atlas_dir);
 std::vector<std::string> chart_studies();
 
 /// HTML escaping for reports.
-using compare::html_escape;
 
 }  // namespace shadecheck::validate

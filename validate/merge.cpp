@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "scene/atomic_write.h"
+#include "util/atomic_write.h"
 #include "scene/error.h"
 #include "validate/context.h"
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "util/atomic_write.h"
 #include "compare/png_writer.h"
 #include "compare/reports.h"
 #include "validate/context.h"
@@ -308,7 +309,7 @@ void write_index(const Json& results, const fs::path& out) {
     s += "<pre>" + html_escape(summary_table(results)) + "</pre>\n";
     s += summary_rows(results) + charts_block(results);
     for (const Json& scene : results.value("scenes", Json::array())) s += scene_section(scene);
-    compare::write_text_file(out / "index.html", s + tail());
+    write_text_atomically(out / "index.html", s + tail());
 }
 
 void write_atlas_page(const Json& results, const fs::path& out) {
@@ -332,7 +333,7 @@ void write_atlas_page(const Json& results, const fs::path& out) {
                 html_escape(img.value("label", "")));
         s += "</section>\n";
     }
-    compare::write_text_file(out / "atlas.html", s + tail());
+    write_text_atomically(out / "atlas.html", s + tail());
 }
 
 }  // namespace
@@ -343,9 +344,9 @@ void write_charts(const Json& results, const fs::path& out);
 void write_reports(const Json& results, const fs::path& out, const fs::path& junit) {
     fs::create_directories(out);
     write_charts(results, out);
-    compare::write_text_file(out / "results.json", results.dump(2) + "\n");
-    compare::write_text_file(junit.empty() ? out / "junit.xml" : junit, junit_document(results));
-    compare::write_text_file(out / "summary.txt", summary_table(results));
+    write_text_atomically(out / "results.json", results.dump(2) + "\n");
+    write_text_atomically(junit.empty() ? out / "junit.xml" : junit, junit_document(results));
+    write_text_atomically(out / "summary.txt", summary_table(results));
     write_coverage(results, out);
     write_index(results, out);
     write_atlas_page(results, out);

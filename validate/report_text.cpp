@@ -8,7 +8,6 @@
 
 namespace shadecheck::validate {
 
-using compare::xml_escape;
 
 namespace {
 

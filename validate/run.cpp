@@ -12,7 +12,7 @@
 #include <optional>
 #include <thread>
 
-#include "scene/atomic_write.h"
+#include "util/atomic_write.h"
 #include "scene/error.h"
 #include "validate/context.h"
 

@@ -9,7 +9,7 @@
 #include "exporters/blender/fidelity_rows.h"
 #include "exporters/blender/sphere_tessellation.h"
 #include "exporters/povray/mesh_shading.h"
-#include "scene/atomic_write.h"
+#include "util/atomic_write.h"
 #include "scene/error.h"
 
 namespace shadecheck::exporters::blender {

@@ -5,7 +5,7 @@
 
 #include "exporters/povray/context.h"
 #include "exporters/povray/sdl.h"
-#include "scene/atomic_write.h"
+#include "util/atomic_write.h"
 #include "scene/error.h"
 
 namespace shadecheck::exporters::povray {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "compare/error.h"
+#include "util/error.h"
 #include "compare/image.h"
 #include "compare/masks.h"
 

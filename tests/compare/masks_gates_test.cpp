@@ -71,7 +71,7 @@ TEST_CASE("masks: --ignore-edges leaves pixels near silhouettes out of 'all'") {
 TEST_CASE("masks: --ignore-edges without object ids is an input error") {
     cmp::CompareOptions o;
     o.ignore_edges = 2;
-    CHECK_THROWS_AS(cmp::compare_images(constant(8, 8, 0), constant(8, 8, 0), o), cmp::Error);
+    CHECK_THROWS_AS(cmp::compare_images(constant(8, 8, 0), constant(8, 8, 0), o), shadecheck::Error);
 }
 
 TEST_CASE("masks: a user mask restricts every metric to its pixels") {

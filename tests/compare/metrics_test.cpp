@@ -124,12 +124,12 @@ TEST_CASE("metrics: only pixels inside the mask count") {
 TEST_CASE("metrics: a mismatch in size or channels is an error, never padding") {
     const cmp::Image a = constant(4, 4, 0.0f), b = constant(4, 5, 0.0f);
     const cmp::Image grey = cmp::make_image(4, 4, {"Y"}, std::vector<float>(16, 0.0f));
-    CHECK_THROWS_AS(cmp::compare_images(a, b), cmp::Error);
+    CHECK_THROWS_AS(cmp::compare_images(a, b), shadecheck::Error);
     try {
         cmp::compare_images(a, grey);
         FAIL("no error");
-    } catch (const cmp::Error& e) {
-        CHECK(e.exit_code() == 3);
+    } catch (const shadecheck::Error& e) {
+        CHECK(cmp::exit_code_for(e) == 3);
         CHECK_THAT(e.what(), Catch::Contains("channel mismatch"));
     }
 }
