@@ -9,9 +9,9 @@
 
 #include "cli/commands.h"
 #include "compare/compare.h"
-#include "util/error.h"
 #include "compare/error_maps.h"
 #include "compare/reports.h"
+#include "util/error.h"
 
 namespace shadecheck::cli {
 
@@ -26,6 +26,7 @@ struct CompareArgs {
     cmp::CompareOptions options;
     bool allow_nonfinite = false, no_flip = false, no_ssim = false, no_shift = false, quiet = false;
     double scale = 0.0;
+    std::uint64_t max_pixels = cmp::LoadOptions::kDefaultMaxPixels;
 };
 
 cmp::GateSet gates_from(const CompareArgs& a) {
@@ -37,13 +38,14 @@ cmp::GateSet gates_from(const CompareArgs& a) {
 }
 
 std::vector<float> plane_of_size(const std::string& file, const std::string& channel,
-                                 const cmp::Image& like, const char* what) {
+                                 const cmp::Image& like, const char* what,
+                                 std::uint64_t max_pixels) {
     int w = 0, h = 0;
-    std::vector<float> v = cmp::load_plane(file, channel, w, h);
+    std::vector<float> v = cmp::load_plane(file, channel, w, h, max_pixels);
     if (w != like.width || h != like.height)
         throw shadecheck::Error(shadecheck::ErrorKind::mismatch,
-                         fmt::format("{} {} is {}x{}, the images are {}x{}", what, file, w, h,
-                                     like.width, like.height));
+                                fmt::format("{} {} is {}x{}, the images are {}x{}", what, file, w,
+                                            h, like.width, like.height));
     return v;
 }
 
@@ -68,15 +70,16 @@ void write_reports(const CompareArgs& a, const cmp::CompareResult& r, const cmp:
 int run_compare(CompareArgs a) {
     if (a.name.empty()) a.name = a.a + " vs " + a.b;
     try {
-        const cmp::LoadOptions load{a.channels};
+        const cmp::LoadOptions load{a.channels, a.max_pixels};
         const cmp::Image ia = cmp::load_image(a.a, load), ib = cmp::load_image(a.b, load);
         cmp::require_comparable(ia, ib);
         cmp::CompareOptions o = a.options;
         o.flip = !a.no_flip, o.ssim = !a.no_ssim, o.shift = !a.no_shift;
         if (!a.mask.empty())
-            o.user_mask = cmp::mask_from_values(plane_of_size(a.mask, "", ia, "--mask"));
+            o.user_mask =
+                cmp::mask_from_values(plane_of_size(a.mask, "", ia, "--mask", a.max_pixels));
         if (!a.object_id.empty()) {
-            o.object_id = plane_of_size(a.object_id, "objectId", ia, "--object-id");
+            o.object_id = plane_of_size(a.object_id, "objectId", ia, "--object-id", a.max_pixels);
             o.object_id_source = "--object-id " + a.object_id;
         }
         const cmp::CompareResult r = cmp::compare_images(ia, ib, o, gates_from(a));
@@ -166,6 +169,9 @@ Run add_compare_command(CLI::App& app) {
         "Compare image B against reference A (exit 0 pass, 1 warn, 2 fail, 3 mismatch, 4 I/O)");
     cmd->add_option("a", a->a, "Reference image (EXR, PNG, HDR, TIFF, ...)")->required();
     cmd->add_option("b", a->b, "Image to check against A")->required();
+    cmd->add_option("--max-pixels", a->max_pixels,
+                    "Refuse images with more pixels than this before reading them (default 8192^2)")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--channels", a->channels,
                     "Channels to compare (default: the R, G, B, A, Y present)")
         ->delimiter(',');

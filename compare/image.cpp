@@ -8,10 +8,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 
 #include "compare/colour.h"
-#include "util/error.h"
 #include "compare/sha256.h"
+#include "util/error.h"
+#include "util/read_file.h"
 
 namespace shadecheck::compare {
 
@@ -53,7 +55,8 @@ Decode decode_for(const OIIO::ImageSpec& spec, std::vector<std::string>& warning
     if (cs == "linear" || cs == "scene_linear" || cs == "lin_srgb" || cs == "lin_rec709" ||
         cs == "raw" || cs == "acescg")
         return {};
-    if (cs == "srgb" || cs == "srgb_texture" || cs == "srgb_rec709_scene") return {Transfer::srgb, 1.0f, "sRGB"};
+    if (cs == "srgb" || cs == "srgb_texture" || cs == "srgb_rec709_scene")
+        return {Transfer::srgb, 1.0f, "sRGB"};
     if (cs == "rec709") return {Transfer::rec709, 1.0f, "Rec709"};
     if (cs.rfind("gamma", 0) == 0) {
         float g = gamma;
@@ -75,21 +78,42 @@ Decode decode_for(const OIIO::ImageSpec& spec, std::vector<std::string>& warning
 
 float apply(const Decode& d, float v) {
     switch (d.transfer) {
-        case Transfer::srgb: return srgb_to_linear(v);
-        case Transfer::rec709: return rec709_to_linear(v);
-        case Transfer::gamma: return v < 0.0f ? v : std::pow(v, d.gamma);
-        case Transfer::linear: break;
+        case Transfer::srgb:
+            return srgb_to_linear(v);
+        case Transfer::rec709:
+            return rec709_to_linear(v);
+        case Transfer::gamma:
+            return v < 0.0f ? v : std::pow(v, d.gamma);
+        case Transfer::linear:
+            break;
     }
     return v;
 }
 
-std::unique_ptr<OIIO::ImageInput> open_input(const std::filesystem::path& file) {
+std::unique_ptr<OIIO::ImageInput> open_input(const std::filesystem::path& file,
+                                             std::uint64_t max_pixels) {
+    // OpenImageIO would open a FIFO and block, or read /dev/zero without end.
+    check_regular_file(file, "image", std::numeric_limits<std::uintmax_t>::max());
     auto in = OIIO::ImageInput::open(file.string());
     if (!in) {
         std::string why = OIIO::geterror();
         if (why.empty()) why = "not an image OpenImageIO can read";
         throw Error(ErrorKind::io, fmt::format("{}: cannot read: {}", file.string(), why));
     }
+    const OIIO::ImageSpec& spec = in->spec();
+    const std::uint64_t pixels =
+        std::uint64_t(std::max(spec.width, 0)) * std::uint64_t(std::max(spec.height, 0));
+    if (pixels > max_pixels)
+        throw Error(ErrorKind::limit,
+                    fmt::format("{}: the image is {}x{} ({} pixels), more than the limit of {} "
+                                "pixels (raise it with --max-pixels)",
+                                file.string(), spec.width, spec.height, pixels, max_pixels));
+    if (spec.nchannels > LoadOptions::kMaxFileChannels || spec.depth > 1)
+        throw Error(
+            ErrorKind::limit,
+            fmt::format("{}: the image has {} channels and depth {}; at most {} channels "
+                        "of a flat (depth 1) image are read",
+                        file.string(), spec.nchannels, spec.depth, LoadOptions::kMaxFileChannels));
     return in;
 }
 
@@ -98,8 +122,8 @@ std::vector<float> read_all(OIIO::ImageInput& in, const std::filesystem::path& f
     std::vector<float> all(std::size_t(spec.width) * std::size_t(spec.height) *
                            std::size_t(spec.nchannels));
     if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
-        throw Error(ErrorKind::io, fmt::format("{}: cannot read pixels: {}", file.string(),
-                                               in.geterror()));
+        throw Error(ErrorKind::io,
+                    fmt::format("{}: cannot read pixels: {}", file.string(), in.geterror()));
     return all;
 }
 
@@ -123,16 +147,17 @@ std::vector<std::string> pick_channels(const OIIO::ImageSpec& spec, const LoadOp
         for (const auto& name : spec.channelnames)
             if (is_colour_channel(name)) chosen.push_back(name);
     if (chosen.empty())
-        throw Error(ErrorKind::mismatch,
-                    fmt::format("{}: no colour channel (R, G, B, A or Y) among [{}]; use --channels",
-                                path, fmt::join(spec.channelnames, ", ")));
+        throw Error(
+            ErrorKind::mismatch,
+            fmt::format("{}: no colour channel (R, G, B, A or Y) among [{}]; use --channels", path,
+                        fmt::join(spec.channelnames, ", ")));
     return chosen;
 }
 
 }  // namespace
 
 Image load_image(const std::filesystem::path& file, const LoadOptions& options) {
-    auto in = open_input(file);
+    auto in = open_input(file, options.max_pixels);
     const OIIO::ImageSpec spec = in->spec();
     Image img;
     img.width = spec.width;
@@ -164,16 +189,18 @@ Image load_image(const std::filesystem::path& file, const LoadOptions& options) 
             img.pixels[p * nc + k] = alpha ? v : apply(decode, v);
         }
     }
-    if (int c = channel_index(spec, "objectId"); c >= 0) img.object_id = extract(all, spec.nchannels, c, n);
-    if (int c = channel_index(spec, "shadow"); c >= 0) img.shadow = extract(all, spec.nchannels, c, n);
+    if (int c = channel_index(spec, "objectId"); c >= 0)
+        img.object_id = extract(all, spec.nchannels, c, n);
+    if (int c = channel_index(spec, "shadow"); c >= 0)
+        img.shadow = extract(all, spec.nchannels, c, n);
     in->close();
     img.info.sha256 = sha256_file(file);
     return img;
 }
 
 std::vector<float> load_plane(const std::filesystem::path& file, const std::string& channel,
-                              int& width, int& height) {
-    auto in = open_input(file);
+                              int& width, int& height, std::uint64_t max_pixels) {
+    auto in = open_input(file, max_pixels);
     const OIIO::ImageSpec spec = in->spec();
     width = spec.width;
     height = spec.height;
@@ -192,9 +219,9 @@ Image make_image(int width, int height, std::vector<std::string> channels,
     img.info.transfer = "linear";
     img.info.pixel_type = "float";
     if (img.pixels.size() != img.pixel_count() * img.channels.size())
-        throw Error(ErrorKind::mismatch, fmt::format("make_image: {} values for {}x{}x{}",
-                                                     img.pixels.size(), width, height,
-                                                     img.channels.size()));
+        throw Error(ErrorKind::mismatch,
+                    fmt::format("make_image: {} values for {}x{}x{}", img.pixels.size(), width,
+                                height, img.channels.size()));
     return img;
 }
 

@@ -3,6 +3,7 @@
 /// with row 0 at the top, channels interleaved. Files are decoded by the
 /// transfer function their colour space names (sRGB PNG -> linear), so every
 /// metric is computed on scene-referred values.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,12 +13,12 @@ namespace shadecheck::compare {
 
 /// Where an image came from and how it was decoded.
 struct ImageInfo {
-    std::string path;        ///< as given; empty for images made in memory
-    std::string sha256;      ///< hex digest of the file's bytes
-    std::string format;      ///< OIIO format name: "openexr", "png", ...
-    std::string colorspace;  ///< the file's oiio:ColorSpace ("" when untagged)
-    std::string transfer;    ///< the decode applied: "linear", "sRGB", "Rec709", "gamma 2.2"
-    std::string pixel_type;  ///< stored type: "half", "float", "uint8", ...
+    std::string path;               ///< as given; empty for images made in memory
+    std::string sha256;             ///< hex digest of the file's bytes
+    std::string format;             ///< OIIO format name: "openexr", "png", ...
+    std::string colorspace;         ///< the file's oiio:ColorSpace ("" when untagged)
+    std::string transfer;           ///< the decode applied: "linear", "sRGB", "Rec709", "gamma 2.2"
+    std::string pixel_type;         ///< stored type: "half", "float", "uint8", ...
     bool display_referred = false;  ///< integer-coded (LDR) file, decoded from display encoding
     std::vector<std::string> file_channels;  ///< every channel in the file
 };
@@ -44,16 +45,27 @@ struct Image {
 /// the file has (AOVs such as Z, N.X or objectId are never compared).
 struct LoadOptions {
     std::vector<std::string> channels;
+    /// Images larger than this many pixels (width × height of the data
+    /// window) are refused before their pixels are read: 8192² by default
+    /// (`compare --max-pixels`). Each pixel costs about 100 bytes in a comparison.
+    std::uint64_t max_pixels = kDefaultMaxPixels;
+    static constexpr std::uint64_t kDefaultMaxPixels = 8192ull * 8192ull;
+    /// More channels than this in one file are refused (`objectId` and the
+    /// like count too).
+    static constexpr int kMaxFileChannels = 64;
 };
 
-/// Reads and decodes a file. Throws Error{io} when it cannot be read or a
-/// requested channel is missing.
+/// Reads and decodes a file: only a regular file (a FIFO or a device is
+/// refused without blocking), within options.max_pixels. Throws Error{io}
+/// when it cannot be read, Error{limit} when it is too large, Error{mismatch}
+/// when a requested channel is missing.
 Image load_image(const std::filesystem::path& file, const LoadOptions& options = {});
 
 /// Reads a single-channel mask or id image (first channel, or the channel
 /// named `channel` when present), as stored, without colour decoding.
 std::vector<float> load_plane(const std::filesystem::path& file, const std::string& channel,
-                              int& width, int& height);
+                              int& width, int& height,
+                              std::uint64_t max_pixels = LoadOptions::kDefaultMaxPixels);
 
 /// An in-memory linear image (tests, benchmarks).
 Image make_image(int width, int height, std::vector<std::string> channels,

@@ -1,5 +1,7 @@
 // `shadecheck compare` from the outside: every exit code, the reports, the
 // strict input contract.
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 #include <cstdio>
@@ -160,4 +162,44 @@ TEST_CASE("compare cli: --html and --maps write their files, and --help lists th
     const Result help = run("--help");
     CHECK(help.exit_code == 0);
     CHECK_THAT(help.out, Catch::Contains("--mask-gate") && Catch::Contains("--hard-fail"));
+}
+
+TEST_CASE("compare cli: an image over --max-pixels is refused from its header, naming the flag") {
+    const Result r = run(exr("big-a.exr") + " " + exr("big-b.exr") + " --max-pixels 100");
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 4);
+    CHECK_THAT(r.err, Catch::Contains("24x16 (384 pixels), more than the limit of 100 pixels") &&
+                          Catch::Contains("--max-pixels"));
+}
+
+TEST_CASE("compare cli: a FIFO or a device as an input is refused at once, never read") {
+    const fs::path fifo = scratch() / "input.fifo";
+    fs::remove(fifo);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const Result r = run(exr("f-a.exr") + " " + path("input.fifo"));
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 4);
+    CHECK_THAT(r.err, Catch::Contains("input.fifo: cannot read the image: it is a FIFO"));
+    const Result z = run(exr("z-a.exr") + " /dev/zero");
+    INFO(z.out << z.err);
+    CHECK(z.exit_code == 4);
+    CHECK_THAT(z.err, Catch::Contains("/dev/zero: cannot read the image: it is a character device"));
+}
+
+TEST_CASE("compare cli: an output that is a device, a FIFO or a link is refused and left as it was") {
+    const fs::path fifo = scratch() / "out.fifo";
+    fs::remove(fifo);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const fs::path link = scratch() / "out-link.json";
+    fs::remove(link);
+    fs::create_symlink(scratch() / "elsewhere.json", link);
+    for (const fs::path& target : {fifo, link, fs::path("/dev/null")}) {
+        const fs::file_type before = fs::symlink_status(target).type();
+        const Result r = run(exr("o-a.exr") + " " + exr("o-b.exr") + " --json '" + target.string() + "'");
+        INFO(target << r.out << r.err);
+        CHECK(r.exit_code == 4);
+        CHECK_THAT(r.err, Catch::Contains(target.string() + ": cannot write: it is a"));
+        CHECK(fs::symlink_status(target).type() == before);
+    }
+    CHECK(!fs::exists(scratch() / "elsewhere.json"));
 }
