@@ -1,5 +1,6 @@
 add_executable(shadecheck
   main.cpp
+  usage_hints.cpp
   render_command.cpp
   validate_command.cpp
   export_command.cpp

@@ -29,6 +29,11 @@ inline void add_shadows_option(CLI::App* cmd, std::string& shadows, const std::s
     cmd->add_option("--shadows", shadows, help)->check(CLI::IsMember({"ray", "map", "none"}));
 }
 
+/// After a usage error: one "did you mean" line for a misspelt subcommand
+/// (`rendr`) or option (`--ouput`), nearest by edit distance; none when
+/// nothing is close.
+std::vector<std::string> usage_hints(CLI::App& app, int argc, char** argv);
+
 /// Prints one line to stderr for each warning, prefixed "warning: ".
 void print_warnings(const std::vector<std::string>& warnings);
 

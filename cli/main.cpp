@@ -26,7 +26,11 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        const int code = app.exit(e);
+        if (code != 0)
+            for (const std::string& hint : shadecheck::cli::usage_hints(app, argc, argv))
+                std::cerr << hint << "\n";
+        return code;
     }
     try {
         for (auto& [sub, run] : commands)

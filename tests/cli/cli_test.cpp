@@ -175,3 +175,26 @@ TEST_CASE(
     CHECK(fs::exists(out / "results.json"));
     CHECK(fs::exists(out / "summary.txt"));
 }
+
+TEST_CASE("cli: a misspelt command or option gets the nearest real one, with a usage exit code") {
+    struct Case {
+        const char* args;
+        const char* hint;
+    };
+    for (const Case& c :
+         {Case{"rendr x.json", "'rendr' is not a command; did you mean 'render'?"},
+          Case{"render x.json --ouput a.exr", "'--ouput' is not an option; did you mean '--output'?"},
+          Case{"validate --renderrs native", "'--renderrs' is not an option; did you mean '--renderers'?"},
+          Case{"compare a.exr b.exr --fail-percnt 2",
+               "'--fail-percnt' is not an option; did you mean '--fail-percent'?"}}) {
+        const Result r = run(c.args);
+        INFO(c.args << "\n" << r.err);
+        CHECK(r.exit_code >= 103);
+        CHECK(r.exit_code <= 114);
+        CHECK_THAT(r.err, Catch::Contains(c.hint));
+    }
+    // Nothing close: no guess.
+    const Result far = run("frobnicate");
+    CHECK(far.exit_code == 106);
+    CHECK_THAT(far.err, !Catch::Contains("did you mean"));
+}
