@@ -182,3 +182,7 @@ add_test(NAME bench.mutants_apply COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/mu
 # splits lists at ';'): refuse such names.
 add_test(NAME tests.names_have_no_semicolon
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.py ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The layers of docs/design.md: no #include crosses them (compare/ uses only util/, ...).
+add_test(NAME tests.layers_are_respected
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
