@@ -6,7 +6,7 @@ add_library(shadecheck_compare STATIC
   image.cpp
   colour.cpp
   sha256.cpp
-  plane.cpp
+  channel_grid.cpp
   metrics.cpp
   ssim.cpp
   flip.cpp

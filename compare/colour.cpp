@@ -13,7 +13,9 @@ float rec709_to_linear(float v) {
     return v < 0.081f ? v / 4.5f : std::pow((v + 0.099f) / 1.099f, 1.0f / 0.45f);
 }
 
-float tone_map_aces(float linear, float ev) { return aces_curve(linear * std::exp2(ev)); }
+float tone_map_aces(float linear, float ev) {
+    return aces_curve(linear * std::exp2(ev));
+}
 
 namespace {
 
@@ -56,7 +58,9 @@ Rgb8 interpolate(const Stop (&stops)[N], float t) {
 
 }  // namespace
 
-Rgb8 magma(float t) { return interpolate(kMagma, t); }
+Rgb8 magma(float t) {
+    return interpolate(kMagma, t);
+}
 
 Rgb8 diverging(float t) {
     if (!(t == t)) t = 0.0f;

@@ -14,9 +14,9 @@
 #include <tuple>
 
 #include "compare/colour.h"
-#include "util/error.h"
 #include "compare/ssim.h"
 #include "compare/vector_clones.h"
+#include "util/error.h"
 
 namespace shadecheck::compare {
 
@@ -30,21 +30,26 @@ namespace {
 
 void require_size(std::size_t n, const CompareResult& r, const char* what) {
     if (n != std::size_t(r.width) * std::size_t(r.height))
-        throw Error(ErrorKind::mismatch, fmt::format("{} has {} pixels, the images {}x{} = {}",
-                                                     what, n, r.width, r.height,
-                                                     std::size_t(r.width) * std::size_t(r.height)));
+        throw Error(ErrorKind::mismatch,
+                    fmt::format("{} has {} pixels, the images {}x{} = {}", what, n, r.width,
+                                r.height, std::size_t(r.width) * std::size_t(r.height)));
 }
 
 /// "all", then interior/silhouette/background (and lit/shadowed) when object ids exist.
-std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptions& o, CompareResult& r) {
+std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptions& o,
+                              CompareResult& r) {
     const std::size_t n = a.pixel_count();
     if (o.user_mask) require_size(o.user_mask->size(), r, "--mask");
     const std::vector<float>* ids = nullptr;
     const std::vector<float>* shadow = a.shadow ? &*a.shadow : b.shadow ? &*b.shadow : nullptr;
-    if (o.object_id) ids = &*o.object_id, r.mask_source = o.object_id_source;
-    else if (a.object_id) ids = &*a.object_id, r.mask_source = "objectId channel of A";
-    else if (b.object_id) ids = &*b.object_id, r.mask_source = "objectId channel of B";
-    else r.mask_source = "no object ids (no objectId channel in A or B, no --object-id)";
+    if (o.object_id)
+        ids = &*o.object_id, r.mask_source = o.object_id_source;
+    else if (a.object_id)
+        ids = &*a.object_id, r.mask_source = "objectId channel of A";
+    else if (b.object_id)
+        ids = &*b.object_id, r.mask_source = "objectId channel of B";
+    else
+        r.mask_source = "no object ids (no objectId channel in A or B, no --object-id)";
     // Masks are moved, never copied: each copy of a 2048² mask is 4 MB of fresh pages.
     std::vector<Mask> masks;
     masks.push_back({"all", o.user_mask ? "pixels in --mask" : "every pixel",
@@ -58,19 +63,22 @@ std::vector<Mask> build_masks(const Image& a, const Image& b, const CompareOptio
     std::vector<Mask> regions = masks_from_object_id(*ids, a.width, a.height);
     if (shadow) {
         std::vector<Mask> s = masks_from_shadow(*shadow, regions[0]);
-        regions.insert(regions.end(), std::make_move_iterator(s.begin()), std::make_move_iterator(s.end()));
+        regions.insert(regions.end(), std::make_move_iterator(s.begin()),
+                       std::make_move_iterator(s.end()));
     }
     const auto near = o.ignore_edges > 0 ? dilate(regions[1].in, a.width, a.height, o.ignore_edges)
-                                          : std::vector<std::uint8_t>{};
+                                         : std::vector<std::uint8_t>{};
     for (auto& m : regions) {
         if (o.user_mask) m.in = intersect(m.in, *o.user_mask);
         if (o.ignore_edges > 0 && m.name != "silhouette") m.in = subtract(m.in, near);
     }
     if (o.ignore_edges > 0) {
         masks[0].in = subtract(masks[0].in, near);
-        masks[0].description += fmt::format(", less pixels within {} px of a silhouette", o.ignore_edges);
+        masks[0].description +=
+            fmt::format(", less pixels within {} px of a silhouette", o.ignore_edges);
     }
-    masks.insert(masks.end(), std::make_move_iterator(regions.begin()), std::make_move_iterator(regions.end()));
+    masks.insert(masks.end(), std::make_move_iterator(regions.begin()),
+                 std::make_move_iterator(regions.end()));
     return masks;
 }
 
@@ -84,7 +92,8 @@ SHADECHECK_VECTOR_CLONES void to_display(float* v, int n, bool ldr, float scale)
 }
 
 /// sRGB-encoded luminance of display light.
-SHADECHECK_VECTOR_CLONES void luma_row(const float* r, const float* g, const float* b, int n, float* out) {
+SHADECHECK_VECTOR_CLONES void luma_row(const float* r, const float* g, const float* b, int n,
+                                       float* out) {
     for (int i = 0; i < n; ++i) out[i] = linear_to_srgb(luminance(r[i], g[i], b[i]));
 }
 
@@ -112,16 +121,18 @@ struct DisplayTransform {
     /// also writes the sRGB-encoded luminance of rows [y0, y1) into it (the
     /// plane SSIM and the shift estimate use), so that each display value is
     /// computed once.
-    RgbPlanes rows(int y0, int y1, int halo, Plane* luma = nullptr) const {
+    RgbPlanes rows(int y0, int y1, int halo, ChannelGrid* luma = nullptr) const {
         const int w = img.width, h = y1 - y0 + 2 * halo;
         const std::size_t nc = img.channels.size();
-        RgbPlanes out{Plane(w, h), Plane(w, h), Plane(w, h)};
+        RgbPlanes out{ChannelGrid(w, h), ChannelGrid(w, h), ChannelGrid(w, h)};
         for (int y = 0; y < h; ++y) {
-            const std::size_t src = std::size_t(std::clamp(y0 - halo + y, 0, img.height - 1)) * std::size_t(w);
+            const std::size_t src =
+                std::size_t(std::clamp(y0 - halo + y, 0, img.height - 1)) * std::size_t(w);
             const std::size_t dst = std::size_t(y) * std::size_t(w);
             for (int k = 0; k < 3; ++k) {
                 float* row = &out[std::size_t(k)].v[dst];
-                for (int x = 0; x < w; ++x) row[x] = img.pixels[(src + std::size_t(x)) * nc + std::size_t(ch[k])];
+                for (int x = 0; x < w; ++x)
+                    row[x] = img.pixels[(src + std::size_t(x)) * nc + std::size_t(ch[k])];
                 to_display(row, w, ldr, scale);
             }
             if (luma && y >= halo && y < h - halo)
@@ -133,8 +144,8 @@ struct DisplayTransform {
 };
 
 void error_maps(const Image& a, const Image& b, CompareResult& r) {
-    r.abs_error = Plane(a.width, a.height);
-    r.signed_error = Plane(a.width, a.height);
+    r.abs_error = ChannelGrid(a.width, a.height);
+    r.signed_error = ChannelGrid(a.width, a.height);
     const std::size_t nc = a.channels.size();
     tbb::parallel_for(std::size_t(0), a.pixel_count(), [&](std::size_t p) {
         float worst = 0.0f, sign = 0.0f;
@@ -162,29 +173,32 @@ struct MapStats {
 /// 95th percentile from a 10000-bin histogram of [0,1] (maps in [0,1] only:
 /// resolution 1e-4).
 constexpr int kBins = 10000;
-std::vector<MapStats> map_stats(const Plane& map, const std::vector<Mask>& masks, bool p95) {
+std::vector<MapStats> map_stats(const ChannelGrid& map, const std::vector<Mask>& masks, bool p95) {
     std::vector<MapStats> zero(masks.size());
     for (auto& z : zero) z.histogram.assign(p95 ? kBins + 1 : 0, 0);
     tbb::enumerable_thread_specific<std::vector<MapStats>> parts(zero);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, map.v.size(), std::size_t(1) << 16),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<MapStats>& part = parts.local();
-        for (std::size_t m = 0; m < masks.size(); ++m) {
-            MapStats& s = part[m];
-            const std::vector<std::uint8_t>& in = masks[m].in;
-            for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                const float v = map.v[i];
-                if (!in[i] || !std::isfinite(v)) continue;
-                s.sum += v, s.top = std::max(s.top, double(v)), ++s.n;
-                if (p95) ++s.histogram[std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins)];
-            }
-        }
-    });
+                          std::vector<MapStats>& part = parts.local();
+                          for (std::size_t m = 0; m < masks.size(); ++m) {
+                              MapStats& s = part[m];
+                              const std::vector<std::uint8_t>& in = masks[m].in;
+                              for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                                  const float v = map.v[i];
+                                  if (!in[i] || !std::isfinite(v)) continue;
+                                  s.sum += v, s.top = std::max(s.top, double(v)), ++s.n;
+                                  if (p95)
+                                      ++s.histogram[std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins)];
+                              }
+                          }
+                      });
     std::vector<MapStats> out = zero;
     for (const auto& part : parts)
         for (std::size_t m = 0; m < masks.size(); ++m) {
-            out[m].sum += part[m].sum, out[m].top = std::max(out[m].top, part[m].top), out[m].n += part[m].n;
-            for (std::size_t b = 0; b < out[m].histogram.size(); ++b) out[m].histogram[b] += part[m].histogram[b];
+            out[m].sum += part[m].sum, out[m].top = std::max(out[m].top, part[m].top),
+                                       out[m].n += part[m].n;
+            for (std::size_t b = 0; b < out[m].histogram.size(); ++b)
+                out[m].histogram[b] += part[m].histogram[b];
         }
     return out;
 }
@@ -225,7 +239,9 @@ bool is_uniform(const std::vector<float>& v, float& value) {
             }
             return s;
         },
-        [](Scan x, const Scan& y) { return Scan{x.nan || y.nan, x.equal && y.equal}; });
+        [](Scan x, const Scan& y) {
+            return Scan{x.nan || y.nan, x.equal && y.equal};
+        });
     if (scan.nan) {
         const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
         value = *lo;
@@ -252,9 +268,11 @@ void add_findings(const Image& a, const Image& b, CompareResult& r) {
     }
     for (const auto& [img, m, n] : {std::tuple{"A", all.metrics.nonfinite_a, all.metrics.nan_a},
                                     std::tuple{"B", all.metrics.nonfinite_b, all.metrics.nan_b}})
-        if (m) r.findings.push_back(fmt::format("{} has {} pixels with NaN or Inf ({} with NaN); "
-                                                "they are excluded from the metrics",
-                                                img, m, n));
+        if (m)
+            r.findings.push_back(
+                fmt::format("{} has {} pixels with NaN or Inf ({} with NaN); "
+                            "they are excluded from the metrics",
+                            img, m, n));
     if (a.info.transfer != b.info.transfer)
         r.warnings.push_back(fmt::format(
             "transfer functions differ: A ({}) is {}, B ({}) is {}; both were decoded to linear "
@@ -284,23 +302,24 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
 
     const bool ldr = a.info.display_referred && b.info.display_referred;
     r.flip_input = ldr ? "LDR: both inputs display-encoded; their decoded values, clamped to [0,1]"
-                       : fmt::format("HDR: linear values x 2^{:g} (EV {:g}), ACES filmic (Narkowicz "
-                                     "fit, FLIP's 0.6 pre-exposure), clamped to [0,1]",
-                                     o.flip_exposure, o.flip_exposure);
+                       : fmt::format(
+                             "HDR: linear values x 2^{:g} (EV {:g}), ACES filmic (Narkowicz "
+                             "fit, FLIP's 0.6 pre-exposure), clamped to [0,1]",
+                             o.flip_exposure, o.flip_exposure);
     const DisplayTransform da(a, ldr, float(o.flip_exposure)), db(b, ldr, float(o.flip_exposure));
     // The display luminance of A and B: written by the strips FLIP asks for
     // (each row once), or by strips of its own when FLIP is off.
-    Plane la(a.width, a.height), lb(a.width, a.height);
+    ChannelGrid la(a.width, a.height), lb(a.width, a.height);
     if (o.flip)
         r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo, &la); },
-                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo, &lb); }, a.width,
-                          a.height, o.ppd);
+                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo, &lb); },
+                          a.width, a.height, o.ppd);
     else
         for_each_strip(a.height, 128, [&](int y0, int y1) {
             da.rows(y0, y1, 0, &la);
             db.rows(y0, y1, 0, &lb);
         });
-    Plane ssim;
+    ChannelGrid ssim;
     if (o.ssim) ssim = ssim_map(la, lb, 1.0);
     if (o.shift) r.shift = phase_correlation_shift(la, lb);
     error_maps(a, b, r);
@@ -309,15 +328,18 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
     std::vector<const std::vector<std::uint8_t>*> in;
     std::vector<MetricOptions> metric_options;
     for (const Mask& mask : r.mask_images) {
-        const Gate& gate = gates.masks.count(mask.name) ? gates.masks.at(mask.name) : gates.masks.at("all");
+        const Gate& gate =
+            gates.masks.count(mask.name) ? gates.masks.at(mask.name) : gates.masks.at("all");
         MetricOptions mo{o.relative_floor, o.psnr_peak, over_requests(gate)};
         for (double t : o.ladder) mo.over.push_back({t, 0.0});
         in.push_back(&mask.in);
         metric_options.push_back(std::move(mo));
     }
     std::vector<PixelMetrics> metrics = pixel_metrics(a, b, in, metric_options);
-    const std::vector<MapStats> ssim_stats = o.ssim ? map_stats(ssim, r.mask_images, false) : std::vector<MapStats>{};
-    const std::vector<MapStats> flip_stats = o.flip ? map_stats(r.flip, r.mask_images, true) : std::vector<MapStats>{};
+    const std::vector<MapStats> ssim_stats =
+        o.ssim ? map_stats(ssim, r.mask_images, false) : std::vector<MapStats>{};
+    const std::vector<MapStats> flip_stats =
+        o.flip ? map_stats(r.flip, r.mask_images, true) : std::vector<MapStats>{};
     for (std::size_t i = 0; i < r.mask_images.size(); ++i) {
         const Mask& mask = r.mask_images[i];
         MaskResult m{mask.name, mask.description, std::move(metrics[i]), {}, {}, {}, {}};

@@ -5,14 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "compare/channel_grid.h"
 #include "compare/diagnostics.h"
-#include "util/error.h"
 #include "compare/flip.h"
 #include "compare/gates.h"
 #include "compare/image.h"
 #include "compare/masks.h"
 #include "compare/metrics.h"
-#include "compare/plane.h"
+#include "util/error.h"
 
 namespace shadecheck::compare {
 
@@ -29,8 +29,8 @@ struct CompareOptions {
     /// "all", "interior" and "background" (needs object ids).
     int ignore_edges = 0;
     std::optional<std::vector<std::uint8_t>> user_mask;  ///< restricts every mask
-    std::optional<std::vector<float>> object_id;          ///< overrides the inputs' AOVs
-    std::string object_id_source;                          ///< where object_id came from
+    std::optional<std::vector<float>> object_id;         ///< overrides the inputs' AOVs
+    std::string object_id_source;                        ///< where object_id came from
 };
 
 /// Metrics of one mask. ssim/flip are means of their maps over the mask.
@@ -46,19 +46,19 @@ struct CompareResult {
     int width = 0, height = 0;
     std::vector<std::string> channels;
     CompareOptions options;
-    std::string flip_input;   ///< how the display images for FLIP and SSIM were made
-    std::string mask_source;  ///< where the object ids came from, or why there are none
+    std::string flip_input;         ///< how the display images for FLIP and SSIM were made
+    std::string mask_source;        ///< where the object ids came from, or why there are none
     std::vector<MaskResult> masks;  ///< "all" first
     Gain gain;
     Shift shift;
     std::vector<std::string> findings;  ///< gain, shift, NaN/Inf: facts about B vs A
     std::vector<std::string> warnings;  ///< about the inputs (transfer, tags, blank images)
-    GateSet gates;  ///< the gates evaluated
+    GateSet gates;                      ///< the gates evaluated
     Evaluation evaluation;
     double seconds = 0.0;
     // Maps, width x height. abs: max over channels of |b − a| (NaN where a value is not finite);
     // signed: b − a of that channel; flip: the FLIP map (empty if not computed).
-    Plane abs_error, signed_error, flip;
+    ChannelGrid abs_error, signed_error, flip;
     std::vector<std::uint8_t> region;  ///< the "all" mask
     std::vector<Mask> mask_images;     ///< every mask, as used
 };
@@ -73,6 +73,8 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
 /// `shadecheck compare`'s own exit code for an error, like idiff's: 3 when the
 /// images cannot be compared (ErrorKind::mismatch), 4 for every other failure
 /// to read or write.
-inline int exit_code_for(const Error& e) { return e.kind() == ErrorKind::mismatch ? 3 : 4; }
+inline int exit_code_for(const Error& e) {
+    return e.kind() == ErrorKind::mismatch ? 3 : 4;
+}
 
 }  // namespace shadecheck::compare

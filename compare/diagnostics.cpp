@@ -2,13 +2,13 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <complex>
 #include <numbers>
-#include <Eigen/Dense>
 #include <unsupported/Eigen/FFT>
 
 namespace shadecheck::compare {
@@ -88,15 +88,17 @@ void fft2(Grid& g, int w, int h, bool inverse) {
     });
     tbb::parallel_for(0, w, [&](int x) {
         Grid in(static_cast<std::size_t>(h)), out;
-        for (int y = 0; y < h; ++y) in[std::size_t(y)] = g[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+        for (int y = 0; y < h; ++y)
+            in[std::size_t(y)] = g[std::size_t(y) * std::size_t(w) + std::size_t(x)];
         auto& fft = ffts.local();
         inverse ? fft.inv(out, in) : fft.fwd(out, in);
-        for (int y = 0; y < h; ++y) g[std::size_t(y) * std::size_t(w) + std::size_t(x)] = out[std::size_t(y)];
+        for (int y = 0; y < h; ++y)
+            g[std::size_t(y) * std::size_t(w) + std::size_t(x)] = out[std::size_t(y)];
     });
 }
 
 /// Centred crop, mean removed, Hann window; returns false if the crop is flat.
-bool windowed_crop(const Plane& p, int w, int h, Grid& out) {
+bool windowed_crop(const ChannelGrid& p, int w, int h, Grid& out) {
     const int x0 = (p.width - w) / 2, y0 = (p.height - h) / 2;
     double mean = 0;
     for (int y = 0; y < h; ++y)
@@ -104,7 +106,8 @@ bool windowed_crop(const Plane& p, int w, int h, Grid& out) {
     mean /= double(w) * double(h);
     auto hann = [](int n) {
         std::vector<double> v(static_cast<std::size_t>(n));
-        for (int i = 0; i < n; ++i) v[std::size_t(i)] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (i + 0.5) / n);
+        for (int i = 0; i < n; ++i)
+            v[std::size_t(i)] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (i + 0.5) / n);
         return v;
     };
     const std::vector<double> wx = hann(w), wy = hann(h);
@@ -112,7 +115,8 @@ bool windowed_crop(const Plane& p, int w, int h, Grid& out) {
     double energy = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const double v = (double(p(x0 + x, y0 + y)) - mean) * wx[std::size_t(x)] * wy[std::size_t(y)];
+            const double v =
+                (double(p(x0 + x, y0 + y)) - mean) * wx[std::size_t(x)] * wy[std::size_t(y)];
             out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = float(v);
             energy += v * v;
         }
@@ -123,7 +127,8 @@ bool windowed_crop(const Plane& p, int w, int h, Grid& out) {
 /// B' − A ≈ −δ·g + γ·A + β, g the mean of both images' central-difference
 /// gradients; the gain γ and offset β keep a brightness change from reading
 /// as a shift. Least squares over the crop (2-px margin).
-std::pair<double, double> refine(const Plane& a, const Plane& b, int nx, int ny, int x0, int y0, int w, int h) {
+std::pair<double, double> refine(const ChannelGrid& a, const ChannelGrid& b, int nx, int ny, int x0,
+                                 int y0, int w, int h) {
     Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
     Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
     for (int y = std::max(y0, 0) + 2; y < y0 + h - 2; ++y)
@@ -145,7 +150,7 @@ std::pair<double, double> refine(const Plane& a, const Plane& b, int nx, int ny,
 
 }  // namespace
 
-Shift phase_correlation_shift(const Plane& a, const Plane& b) {
+Shift phase_correlation_shift(const ChannelGrid& a, const ChannelGrid& b) {
     Shift s;
     if (a.width < 8 || a.height < 8) return s;
     const int w = smooth_size(std::min(a.width, 512)), h = smooth_size(std::min(a.height, 512));

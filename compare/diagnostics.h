@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "compare/channel_grid.h"
 #include "compare/image.h"
-#include "compare/plane.h"
 
 namespace shadecheck::compare {
 
@@ -31,9 +31,9 @@ Gain least_squares_gain(const Image& a, const Image& b, const std::vector<std::u
 struct Shift {
     bool valid = false;  ///< false for images smaller than 8x8 or without contrast
     double dx = 0.0, dy = 0.0;
-    double peak = 0.0;   ///< height of the correlation peak in [0,1]; < 0.1 is unreliable
+    double peak = 0.0;  ///< height of the correlation peak in [0,1]; < 0.1 is unreliable
     int crop_width = 0, crop_height = 0;
 };
-Shift phase_correlation_shift(const Plane& a, const Plane& b);
+Shift phase_correlation_shift(const ChannelGrid& a, const ChannelGrid& b);
 
 }  // namespace shadecheck::compare

@@ -43,11 +43,13 @@ void draw_text(Rgb8Image& img, int x, int y, const std::string& text) {
 using Colour = std::function<Rgb8(float t)>;  // t in [0,1] along the bar
 
 Rgb8Image with_bar(int w, int h) {
-    Rgb8Image img{w, h + kBar, std::vector<std::uint8_t>(std::size_t(w) * std::size_t(h + kBar) * 3, 0)};
+    Rgb8Image img{w, h + kBar,
+                  std::vector<std::uint8_t>(std::size_t(w) * std::size_t(h + kBar) * 3, 0)};
     return img;
 }
 
-void draw_bar(Rgb8Image& img, int h, const Colour& colour, const std::string& lo, const std::string& hi) {
+void draw_bar(Rgb8Image& img, int h, const Colour& colour, const std::string& lo,
+              const std::string& hi) {
     for (int x = 0; x < img.width; ++x) {
         const Rgb8 c = colour(img.width > 1 ? float(x) / float(img.width - 1) : 0.0f);
         for (int y = h + 2; y < h + 12; ++y) img.set(x, y, c[0], c[1], c[2]);
@@ -56,13 +58,16 @@ void draw_bar(Rgb8Image& img, int h, const Colour& colour, const std::string& lo
     draw_text(img, img.width - 1 - 8 * int(hi.size()), h + 15, hi);
 }
 
-Rgb8Image map_image(const CompareResult& r, const Plane& map, const std::function<Rgb8(float)>& colour) {
+Rgb8Image map_image(const CompareResult& r, const ChannelGrid& map,
+                    const std::function<Rgb8(float)>& colour) {
     Rgb8Image img = with_bar(r.width, r.height);
     for (int y = 0; y < r.height; ++y)
         for (int x = 0; x < r.width; ++x) {
             const std::size_t p = std::size_t(y) * std::size_t(r.width) + std::size_t(x);
             const float v = map.v[p];
-            Rgb8 c = !r.region[p] ? Rgb8{128, 128, 128} : !std::isfinite(v) ? Rgb8{0, 255, 0} : colour(v);
+            Rgb8 c = !r.region[p]        ? Rgb8{128, 128, 128}
+                     : !std::isfinite(v) ? Rgb8{0, 255, 0}
+                                         : colour(v);
             img.set(x, y, c[0], c[1], c[2]);
         }
     return img;
@@ -80,7 +85,8 @@ Rgb8Image preview(const Image& image) {
     const std::size_t nc = image.channels.size();
     for (std::size_t p = 0; p < image.pixel_count(); ++p) {
         bool finite = true;
-        for (int k = 0; k < 3; ++k) finite &= std::isfinite(image.pixels[p * nc + std::size_t(ch[k])]);
+        for (int k = 0; k < 3; ++k)
+            finite &= std::isfinite(image.pixels[p * nc + std::size_t(ch[k])]);
         for (int k = 0; k < 3; ++k) {
             const float v = image.pixels[p * nc + std::size_t(ch[k])];
             img.rgb[p * 3 + std::size_t(k)] =
@@ -98,22 +104,25 @@ double default_scale(const CompareResult& r) {
 Rgb8Image abs_error_image(const CompareResult& r, double scale) {
     const auto colour = [&](float v) { return magma(float(v / scale)); };
     Rgb8Image img = map_image(r, r.abs_error, colour);
-    draw_bar(img, r.height, [](float t) { return magma(t); }, "0", fmt::format("{:.3g}", scale));
+    draw_bar(
+        img, r.height, [](float t) { return magma(t); }, "0", fmt::format("{:.3g}", scale));
     return img;
 }
 
 Rgb8Image signed_error_image(const CompareResult& r, double scale) {
     const auto colour = [&](float v) { return diverging(float(v / scale)); };
     Rgb8Image img = map_image(r, r.signed_error, colour);
-    draw_bar(img, r.height, [](float t) { return diverging(2.0f * t - 1.0f); },
-             fmt::format("-{:.3g}", scale), fmt::format("+{:.3g}", scale));
+    draw_bar(
+        img, r.height, [](float t) { return diverging(2.0f * t - 1.0f); },
+        fmt::format("-{:.3g}", scale), fmt::format("+{:.3g}", scale));
     return img;
 }
 
 Rgb8Image flip_image(const CompareResult& r) {
     if (r.flip.v.empty()) return {};
     Rgb8Image img = map_image(r, r.flip, [](float v) { return magma(v); });
-    draw_bar(img, r.height, [](float t) { return magma(t); }, "0", "1");
+    draw_bar(
+        img, r.height, [](float t) { return magma(t); }, "0", "1");
     return img;
 }
 

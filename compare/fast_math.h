@@ -33,13 +33,15 @@ namespace shadecheck::compare {
     const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
     const std::uint64_t top = bits & 0x000f'ffff'ffff'ffffULL;
     const bool high = top > 0x0006'a09e'667f'3bcdULL;  // mantissa of √2
-    const double m = std::bit_cast<double>(top | (high ? 0x3fe0'0000'0000'0000ULL : 0x3ff0'0000'0000'0000ULL));
+    const double m =
+        std::bit_cast<double>(top | (high ? 0x3fe0'0000'0000'0000ULL : 0x3ff0'0000'0000'0000ULL));
     // The biased exponent k as a double: 2^52 + k has k in its low mantissa bits.
     constexpr double k2p52 = 4503599627370496.0;  // 2^52
-    const double e = std::bit_cast<double>((bits >> 52) | std::bit_cast<std::uint64_t>(k2p52)) - k2p52 -
-                     (high ? 1022.0 : 1023.0);
+    const double e = std::bit_cast<double>((bits >> 52) | std::bit_cast<std::uint64_t>(k2p52)) -
+                     k2p52 - (high ? 1022.0 : 1023.0);
     const double s = (m - 1.0) / (m + 1.0), s2 = s * s;
-    const double ln_m = 2.0 * s * (1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9)))));
+    const double ln_m =
+        2.0 * s * (1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9)))));
     return e + ln_m * 1.4426950408889634;  // 1 / ln 2
 }
 

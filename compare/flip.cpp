@@ -53,7 +53,8 @@ Vec3 ycxcz_to_xyz(Vec3 c) {
 
 /// CIELAB (D65) with the Hunt adjustment of the paper: a, b scaled by 0.01·L.
 [[gnu::always_inline]] inline Vec3 xyz_to_hunt_lab(Vec3 c) {
-    const float fx = lab_f(c.x / kWhite[0]), fy = lab_f(c.y / kWhite[1]), fz = lab_f(c.z / kWhite[2]);
+    const float fx = lab_f(c.x / kWhite[0]), fy = lab_f(c.y / kWhite[1]),
+                fz = lab_f(c.z / kWhite[2]);
     const float L = 116.0f * fy - 16.0f;
     return {L, 0.01f * L * 500.0f * (fx - fy), 0.01f * L * 200.0f * (fy - fz)};
 }
@@ -134,7 +135,7 @@ Kernels kernels(double ppd) {
     return k;
 }
 
-using Planes3 = std::array<Plane, 3>;
+using Planes3 = std::array<ChannelGrid, 3>;
 
 /// The strip's opponent planes filtered by the contrast sensitivity functions
 /// (central rows only).
@@ -143,12 +144,13 @@ Planes3 csf_filter(const Planes3& ycxcz, const Kernels& k) {
     for (int ch = 0; ch < 3; ++ch) {
         auto filtered = [&](int term) {
             const auto& kk = k.csf[ch][term];
-            return filter_columns_central(filter_rows_serial(ycxcz[std::size_t(ch)], kk), kk, k.halo);
+            return filter_columns_central(filter_rows_serial(ycxcz[std::size_t(ch)], kk), kk,
+                                          k.halo);
         };
         out[std::size_t(ch)] = filtered(0);
         if (k.weight[ch][1] <= 0.0f) continue;
-        const Plane second = filtered(1);
-        Plane& p = out[std::size_t(ch)];
+        const ChannelGrid second = filtered(1);
+        ChannelGrid& p = out[std::size_t(ch)];
         for (std::size_t i = 0; i < p.v.size(); ++i)
             p.v[i] = k.weight[ch][0] * p.v[i] + k.weight[ch][1] * second.v[i];
     }
@@ -165,12 +167,14 @@ Planes3 ycxcz_strip(Planes3 in) {
 }
 
 /// The colour pipeline's per-pixel error in [0,1], before the feature term.
-SHADECHECK_VECTOR_CLONES Plane colour_difference(const Planes3& r, const Planes3& t, float cmax) {
+SHADECHECK_VECTOR_CLONES ChannelGrid colour_difference(const Planes3& r, const Planes3& t,
+                                                       float cmax) {
     const float pccmax = float(F::pc) * cmax;
-    Plane out(r[0].width, r[0].height);
+    ChannelGrid out(r[0].width, r[0].height);
     auto lab = [](const Planes3& p, std::size_t i) {
         Vec3 rgb = xyz_to_rgb(ycxcz_to_xyz({p[0].v[i], p[1].v[i], p[2].v[i]}));
-        rgb = {std::clamp(rgb.x, 0.0f, 1.0f), std::clamp(rgb.y, 0.0f, 1.0f), std::clamp(rgb.z, 0.0f, 1.0f)};
+        rgb = {std::clamp(rgb.x, 0.0f, 1.0f), std::clamp(rgb.y, 0.0f, 1.0f),
+               std::clamp(rgb.z, 0.0f, 1.0f)};
         return xyz_to_hunt_lab(rgb_to_xyz(rgb));
     };
     for (std::size_t i = 0; i < out.v.size(); ++i) {
@@ -183,18 +187,21 @@ SHADECHECK_VECTOR_CLONES Plane colour_difference(const Planes3& r, const Planes3
 }
 
 struct Features {
-    Plane edge, point;  // gradient magnitudes of the 1st and 2nd derivative filters
+    ChannelGrid edge, point;  // gradient magnitudes of the 1st and 2nd derivative filters
 };
 
-Features features(const Plane& y, const Kernels& k) {
+Features features(const ChannelGrid& y, const Kernels& k) {
     // Normalised achromatic channel (Y + 16) / 116, i.e. Y/Yn.
-    Plane l(y.width, y.height);
+    ChannelGrid l(y.width, y.height);
     for (std::size_t i = 0; i < y.v.size(); ++i) l.v[i] = (y.v[i] + 16.0f) / 116.0f;
     const FeatureKernels& f = k.feature;
-    const Plane rd = filter_rows_serial(l, f.dg), rdd = filter_rows_serial(l, f.ddg), rg = filter_rows_serial(l, f.g);
-    const Plane ex = filter_columns_central(rd, f.g, k.halo), px = filter_columns_central(rdd, f.g, k.halo);
-    const Plane ey = filter_columns_central(rg, f.dg, k.halo), py = filter_columns_central(rg, f.ddg, k.halo);
-    Features out{Plane(ex.width, ex.height), Plane(ex.width, ex.height)};
+    const ChannelGrid rd = filter_rows_serial(l, f.dg), rdd = filter_rows_serial(l, f.ddg),
+                      rg = filter_rows_serial(l, f.g);
+    const ChannelGrid ex = filter_columns_central(rd, f.g, k.halo),
+                      px = filter_columns_central(rdd, f.g, k.halo);
+    const ChannelGrid ey = filter_columns_central(rg, f.dg, k.halo),
+                      py = filter_columns_central(rg, f.ddg, k.halo);
+    Features out{ChannelGrid(ex.width, ex.height), ChannelGrid(ex.width, ex.height)};
     for (std::size_t i = 0; i < ex.v.size(); ++i) {
         out.edge.v[i] = std::sqrt(ex.v[i] * ex.v[i] + ey.v[i] * ey.v[i]);
         out.point.v[i] = std::sqrt(px.v[i] * px.v[i] + py.v[i] * py.v[i]);
@@ -203,11 +210,13 @@ Features features(const Plane& y, const Kernels& k) {
 }
 
 /// FLIP = Δc^(1 − Δf) with Δf = (max(|Δedge|, |Δpoint|)/√2)^qf, into `out`.
-SHADECHECK_VECTOR_CLONES void combine(const Plane& colour, const Features& fr, const Features& ft, float* out) {
+SHADECHECK_VECTOR_CLONES void combine(const ChannelGrid& colour, const Features& fr,
+                                      const Features& ft, float* out) {
     static_assert(F::qf == 0.5, "the feature exponent is taken as a square root");
     const float inv_sqrt2 = float(1.0 / std::sqrt(2.0));
     for (std::size_t i = 0; i < colour.v.size(); ++i) {
-        const float df = std::max(std::abs(fr.edge.v[i] - ft.edge.v[i]), std::abs(fr.point.v[i] - ft.point.v[i]));
+        const float df = std::max(std::abs(fr.edge.v[i] - ft.edge.v[i]),
+                                  std::abs(fr.point.v[i] - ft.point.v[i]));
         out[i] = pow_fast(colour.v[i], 1.0f - std::sqrt(inv_sqrt2 * df));
     }
 }
@@ -220,24 +229,27 @@ double flip_cmax() {
     return std::pow(double(hyab(green, blue)), F::qc);
 }
 
-Plane flip_map(const RgbPlanes& reference, const RgbPlanes& test, double ppd) {
+ChannelGrid flip_map(const RgbPlanes& reference, const RgbPlanes& test, double ppd) {
     auto rows = [](const RgbPlanes& rgb) {
         return [&rgb](int y0, int y1, int halo) {
-            return RgbPlanes{rows_with_halo(rgb[0], y0, y1, halo), rows_with_halo(rgb[1], y0, y1, halo),
+            return RgbPlanes{rows_with_halo(rgb[0], y0, y1, halo),
+                             rows_with_halo(rgb[1], y0, y1, halo),
                              rows_with_halo(rgb[2], y0, y1, halo)};
         };
     };
     return flip_map(rows(reference), rows(test), reference[0].width, reference[0].height, ppd);
 }
 
-Plane flip_map(const RgbRows& reference, const RgbRows& test, int width, int height, double ppd) {
+ChannelGrid flip_map(const RgbRows& reference, const RgbRows& test, int width, int height,
+                     double ppd) {
     const Kernels k = kernels(ppd);
     const float cmax = float(flip_cmax());
-    Plane error(width, height);
+    ChannelGrid error(width, height);
     // Strips of 128 rows: each is filtered on its own with a halo, in parallel.
     for_each_strip(error.height, 128, [&](int y0, int y1) {
-        const Planes3 yr = ycxcz_strip(reference(y0, y1, k.halo)), yt = ycxcz_strip(test(y0, y1, k.halo));
-        const Plane colour = colour_difference(csf_filter(yr, k), csf_filter(yt, k), cmax);
+        const Planes3 yr = ycxcz_strip(reference(y0, y1, k.halo)),
+                      yt = ycxcz_strip(test(y0, y1, k.halo));
+        const ChannelGrid colour = colour_difference(csf_filter(yr, k), csf_filter(yt, k), cmax);
         const Features fr = features(yr[0], k), ft = features(yt[0], k);
         combine(colour, fr, ft, &error.v[std::size_t(y0) * std::size_t(error.width)]);
     });

@@ -7,7 +7,7 @@
 #include <array>
 #include <functional>
 
-#include "compare/plane.h"
+#include "compare/channel_grid.h"
 
 namespace shadecheck::compare {
 
@@ -20,18 +20,18 @@ struct FlipConstants {
     static constexpr double b1[3] = {0.0047, 0.0053, 0.04};
     static constexpr double a2[3] = {0.0, 0.0, 13.5};
     static constexpr double b2[3] = {1e-5, 1e-5, 0.025};
-    static constexpr double qc = 0.7;   ///< colour-difference exponent
-    static constexpr double pc = 0.4;   ///< fraction of cmax below which errors are compressed
-    static constexpr double pt = 0.95;  ///< the remapped value at pc·cmax
-    static constexpr double gw = 0.082; ///< feature width in degrees; σ = ½·gw·ppd pixels
-    static constexpr double qf = 0.5;   ///< feature-difference exponent
+    static constexpr double qc = 0.7;    ///< colour-difference exponent
+    static constexpr double pc = 0.4;    ///< fraction of cmax below which errors are compressed
+    static constexpr double pt = 0.95;   ///< the remapped value at pc·cmax
+    static constexpr double gw = 0.082;  ///< feature width in degrees; σ = ½·gw·ppd pixels
+    static constexpr double qf = 0.5;    ///< feature-difference exponent
 };
 
-using RgbPlanes = std::array<Plane, 3>;
+using RgbPlanes = std::array<ChannelGrid, 3>;
 
 /// The FLIP error map of `test` against `reference` at `ppd` pixels per degree.
-Plane flip_map(const RgbPlanes& reference, const RgbPlanes& test,
-               double ppd = FlipConstants::default_ppd);
+ChannelGrid flip_map(const RgbPlanes& reference, const RgbPlanes& test,
+                     double ppd = FlipConstants::default_ppd);
 
 /// Rows [y0 − halo, y1 + halo) of a width x height image as linear display
 /// RGB, rows outside the image repeating the edge row (rows_with_halo).
@@ -41,8 +41,8 @@ using RgbRows = std::function<RgbPlanes(int y0, int y1, int halo)>;
 /// deriving display RGB from another image never holds it whole. Each is
 /// called once per strip (strips may run in parallel); the strips' rows
 /// [y0, y1) cover [0, height), each row once.
-Plane flip_map(const RgbRows& reference, const RgbRows& test, int width, int height,
-               double ppd = FlipConstants::default_ppd);
+ChannelGrid flip_map(const RgbRows& reference, const RgbRows& test, int width, int height,
+                     double ppd = FlipConstants::default_ppd);
 
 /// The largest colour difference (after ^qc): green vs blue, Hunt-adjusted HyAB.
 double flip_cmax();

@@ -7,7 +7,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "compare/plane.h"
+#include "compare/channel_grid.h"
 
 namespace shadecheck::compare {
 
@@ -31,16 +31,22 @@ bool id_changes_around(const Ids& id, int w, int h, int x, int y) {
 
 std::vector<Mask> masks_from_object_id(const std::vector<float>& id_values, int width, int height) {
     const std::size_t n = std::size_t(width) * std::size_t(height);
-    // Ids are small integers stored as float: compare rounded values. (Plane
+    // Ids are small integers stored as float: compare rounded values. (ChannelGrid
     // storage: not zeroed first, and huge-page advised; see plane.h.)
     Ids id(n);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t p = r.begin(); p < r.end(); ++p) id[p] = std::int32_t(std::lround(id_values[p]));
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t p = r.begin(); p < r.end(); ++p)
+                              id[p] = std::int32_t(std::lround(id_values[p]));
+                      });
     std::vector<Mask> masks;
-    masks.push_back({"interior", "object pixels whose 3x3 neighbourhood has one object id", std::vector<std::uint8_t>(n)});
-    masks.push_back({"silhouette", "pixels where the object id changes within the 3x3 neighbourhood", std::vector<std::uint8_t>(n)});
-    masks.push_back({"background", "pixels with no object (id 0) away from silhouettes", std::vector<std::uint8_t>(n)});
+    masks.push_back({"interior", "object pixels whose 3x3 neighbourhood has one object id",
+                     std::vector<std::uint8_t>(n)});
+    masks.push_back({"silhouette",
+                     "pixels where the object id changes within the 3x3 neighbourhood",
+                     std::vector<std::uint8_t>(n)});
+    masks.push_back({"background", "pixels with no object (id 0) away from silhouettes",
+                     std::vector<std::uint8_t>(n)});
     Mask &interior = masks[0], &silhouette = masks[1], &background = masks[2];
     tbb::parallel_for(0, height, [&](int y) {
         for (int x = 0; x < width; ++x) {
@@ -67,7 +73,8 @@ std::vector<Mask> masks_from_shadow(const std::vector<float>& shadow, const Mask
     return {lit, shadowed};
 }
 
-std::vector<std::uint8_t> dilate(const std::vector<std::uint8_t>& in, int width, int height, int n) {
+std::vector<std::uint8_t> dilate(const std::vector<std::uint8_t>& in, int width, int height,
+                                 int n) {
     if (n <= 0) return in;
     // Separable max filter: rows, then columns.
     std::vector<std::uint8_t> rows(in.size()), out(in.size());

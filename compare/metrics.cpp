@@ -97,7 +97,8 @@ struct BlockDifferences {
         for (std::size_t i = 0; i < p1 - p0; ++i)
             for (std::size_t c = 0; c < nc; ++c) {
                 const std::size_t v = i * nc + c;
-                flags[i] |= (std::isfinite(va[v]) ? 0 : nonfinite_a) | (std::isfinite(vb[v]) ? 0 : nonfinite_b) |
+                flags[i] |= (std::isfinite(va[v]) ? 0 : nonfinite_a) |
+                            (std::isfinite(vb[v]) ? 0 : nonfinite_b) |
                             (std::isnan(va[v]) ? nan_a : 0) | (std::isnan(vb[v]) ? nan_b : 0);
                 for (std::size_t q = 0; q < nq; ++q)
                     hit[i * nq + q] |= e[v] > requests[q].threshold &&
@@ -108,9 +109,9 @@ struct BlockDifferences {
 
 /// Adds one block to one mask's accumulator, value by value in pixel and
 /// channel order: the same sums, in the same order, as a pass per mask.
-void accumulate(Acc& acc, const BlockDifferences& px, const Image& a, const Image& b, std::size_t p0,
-                std::size_t p1, const std::vector<std::uint8_t>& mask, const std::vector<std::size_t>& requests,
-                std::size_t nq) {
+void accumulate(Acc& acc, const BlockDifferences& px, const Image& a, const Image& b,
+                std::size_t p0, std::size_t p1, const std::vector<std::uint8_t>& mask,
+                const std::vector<std::size_t>& requests, std::size_t nq) {
     const std::size_t nc = a.channels.size();
     for (std::size_t p = p0; p < p1; ++p) {
         if (!mask[p]) continue;
@@ -130,14 +131,19 @@ void accumulate(Acc& acc, const BlockDifferences& px, const Image& a, const Imag
             acc.max_abs.offer(px.e[v], p, int(c), a.pixels[p * nc + c], b.pixels[p * nc + c]);
             acc.max_rel.offer(px.r[v], p, int(c), a.pixels[p * nc + c], b.pixels[p * nc + c]);
         }
-        for (std::size_t k = 0; k < requests.size(); ++k) acc.over[k] += px.hit[i * nq + requests[k]];
+        for (std::size_t k = 0; k < requests.size(); ++k)
+            acc.over[k] += px.hit[i * nq + requests[k]];
     }
 }
 
 WorstValue worst(const Position& pos, const Image& a) {
     if (pos.error < 0.0) return {};
-    return {pos.error, int(pos.pixel % std::size_t(a.width)), int(pos.pixel / std::size_t(a.width)),
-            a.channels[std::size_t(pos.channel)], pos.a, pos.b};
+    return {pos.error,
+            int(pos.pixel % std::size_t(a.width)),
+            int(pos.pixel / std::size_t(a.width)),
+            a.channels[std::size_t(pos.channel)],
+            pos.a,
+            pos.b};
 }
 
 }  // namespace
@@ -152,7 +158,8 @@ std::vector<PixelMetrics> pixel_metrics(const Image& a, const Image& b,
                                         const std::vector<MetricOptions>& options) {
     const int nc = a.channel_count();
     const std::size_t nm = masks.size();
-    if (options.size() != nm) throw std::invalid_argument("pixel_metrics: one MetricOptions per mask");
+    if (options.size() != nm)
+        throw std::invalid_argument("pixel_metrics: one MetricOptions per mask");
     std::vector<Acc> zero(nm);
     for (std::size_t m = 0; m < nm; ++m) zero[m].over.assign(options[m].over.size(), 0);
     // Masks sharing a relative floor share each block's differences (compare_images
@@ -177,7 +184,9 @@ std::vector<PixelMetrics> pixel_metrics(const Image& a, const Image& b,
                     if (group[g] != g) continue;
                     px.compute(a, b, p0, p1, options[g].relative_floor, requests.distinct);
                     for (std::size_t m = g; m < nm; ++m)
-                        if (group[m] == g) accumulate(part[m], px, a, b, p0, p1, *masks[m], requests.of_mask[m], nq);
+                        if (group[m] == g)
+                            accumulate(part[m], px, a, b, p0, p1, *masks[m], requests.of_mask[m],
+                                       nq);
                 }
             }
             return part;

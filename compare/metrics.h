@@ -45,9 +45,9 @@ struct PixelMetrics {
     std::size_t nonfinite_a = 0;  ///< mask pixels with a NaN or Inf value in A
     std::size_t nonfinite_b = 0;
     std::size_t nan_a = 0, nan_b = 0;  ///< mask pixels with a NaN (subset of nonfinite_*)
-    double mean_abs = 0.0;        ///< MAE = Σe / values
-    double mean_signed = 0.0;     ///< Σd / values (bias; > 0: B brighter)
-    double rmse = 0.0;            ///< sqrt(Σd² / values)
+    double mean_abs = 0.0;             ///< MAE = Σe / values
+    double mean_signed = 0.0;          ///< Σd / values (bias; > 0: B brighter)
+    double rmse = 0.0;                 ///< sqrt(Σd² / values)
     double psnr = std::numeric_limits<double>::infinity();  ///< 20·log10(peak / rmse)
     WorstValue max_abs;
     double mean_rel = 0.0;

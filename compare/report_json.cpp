@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "util/atomic_write.h"
 #include "compare/colour.h"
 #include "compare/png_writer.h"
 #include "compare/reports.h"
 #include "compare/ssim.h"
+#include "util/atomic_write.h"
 
 namespace shadecheck::compare {
 
@@ -20,25 +20,34 @@ json number(double v) {
     return v;
 }
 
-json optional_number(const std::optional<double>& v) { return v ? number(*v) : json(nullptr); }
+json optional_number(const std::optional<double>& v) {
+    return v ? number(*v) : json(nullptr);
+}
 
 json input(const ImageInfo& i) {
-    return {{"path", i.path},           {"sha256", i.sha256},     {"format", i.format},
-            {"colorspace", i.colorspace}, {"transfer", i.transfer}, {"pixel_type", i.pixel_type},
-            {"display_referred", i.display_referred}, {"file_channels", i.file_channels}};
+    return {{"path", i.path},
+            {"sha256", i.sha256},
+            {"format", i.format},
+            {"colorspace", i.colorspace},
+            {"transfer", i.transfer},
+            {"pixel_type", i.pixel_type},
+            {"display_referred", i.display_referred},
+            {"file_channels", i.file_channels}};
 }
 
 json worst(const WorstValue& w) {
-    return {{"error", number(w.error)}, {"x", w.x}, {"y", w.y}, {"channel", w.channel},
-            {"a", number(w.a)},         {"b", number(w.b)}};
+    return {{"error", number(w.error)}, {"x", w.x},         {"y", w.y},
+            {"channel", w.channel},     {"a", number(w.a)}, {"b", number(w.b)}};
 }
 
 json mask(const MaskResult& m) {
     const PixelMetrics& p = m.metrics;
     json over = json::array();
     for (const auto& o : p.over)
-        over.push_back({{"threshold", number(o.threshold)}, {"relative", number(o.relative)},
-                        {"pixels", o.pixels}, {"percent", o.percent}});
+        over.push_back({{"threshold", number(o.threshold)},
+                        {"relative", number(o.relative)},
+                        {"pixels", o.pixels},
+                        {"percent", o.percent}});
     return {{"name", m.name},
             {"description", m.description},
             {"mask_pixels", p.mask_pixels},
@@ -56,9 +65,10 @@ json mask(const MaskResult& m) {
             {"max_relative", worst(p.max_rel)},
             {"over", over},
             {"ssim", optional_number(m.ssim)},
-            {"flip", {{"mean", optional_number(m.flip_mean)},
-                      {"p95", optional_number(m.flip_p95)},
-                      {"max", optional_number(m.flip_max)}}}};
+            {"flip",
+             {{"mean", optional_number(m.flip_mean)},
+              {"p95", optional_number(m.flip_p95)},
+              {"max", optional_number(m.flip_max)}}}};
 }
 
 json gate(const Gate& g) {
@@ -81,18 +91,29 @@ json options(const CompareResult& r) {
             {"ignore_edges", o.ignore_edges},
             {"user_mask", bool(o.user_mask)},
             {"mask_source", r.mask_source},
-            {"ssim", {{"enabled", o.ssim}, {"on", "sRGB-encoded luminance of the FLIP display image"},
-                      {"window", "11x11 Gaussian, sigma 1.5"}, {"k1", SsimConstants::k1},
-                      {"k2", SsimConstants::k2}, {"dynamic_range", 1.0}}},
-            {"flip", {{"enabled", o.flip}, {"ppd", o.ppd}, {"exposure_ev", o.flip_exposure},
-                      {"input", r.flip_input}}}};
+            {"ssim",
+             {{"enabled", o.ssim},
+              {"on", "sRGB-encoded luminance of the FLIP display image"},
+              {"window", "11x11 Gaussian, sigma 1.5"},
+              {"k1", SsimConstants::k1},
+              {"k2", SsimConstants::k2},
+              {"dynamic_range", 1.0}}},
+            {"flip",
+             {{"enabled", o.flip},
+              {"ppd", o.ppd},
+              {"exposure_ev", o.flip_exposure},
+              {"input", r.flip_input}}}};
 }
 
 json checks(const Evaluation& ev) {
     json out = json::array();
     for (const auto& c : ev.checks)
-        out.push_back({{"mask", c.mask}, {"test", c.test}, {"outcome", to_string(c.outcome)},
-                       {"value", number(c.value)}, {"limit", number(c.limit)}, {"message", c.message}});
+        out.push_back({{"mask", c.mask},
+                       {"test", c.test},
+                       {"outcome", to_string(c.outcome)},
+                       {"value", number(c.value)},
+                       {"limit", number(c.limit)},
+                       {"message", c.message}});
     return out;
 }
 
@@ -114,9 +135,16 @@ std::string to_json(const CompareResult& r) {
         {"options", options(r)},
         {"masks", masks},
         {"diagnostics",
-         {{"gain", {{"valid", r.gain.valid}, {"gain", number(r.gain.gain)}, {"rmse_after", number(r.gain.rmse_after)}}},
-          {"shift", {{"valid", r.shift.valid}, {"dx", number(r.shift.dx)}, {"dy", number(r.shift.dy)},
-                     {"peak", number(r.shift.peak)}, {"crop", {r.shift.crop_width, r.shift.crop_height}}}}}},
+         {{"gain",
+           {{"valid", r.gain.valid},
+            {"gain", number(r.gain.gain)},
+            {"rmse_after", number(r.gain.rmse_after)}}},
+          {"shift",
+           {{"valid", r.shift.valid},
+            {"dx", number(r.shift.dx)},
+            {"dy", number(r.shift.dy)},
+            {"peak", number(r.shift.peak)},
+            {"crop", {r.shift.crop_width, r.shift.crop_height}}}}}},
         {"findings", r.findings},
         {"warnings", r.warnings},
         {"gates", {{"masks", gates}, {"allow_nonfinite", r.gates.allow_nonfinite}}},

@@ -1,15 +1,16 @@
 #include <fmt/format.h>
 
-#include "util/atomic_write.h"
 #include "compare/png_writer.h"
 #include "compare/reports.h"
+#include "util/atomic_write.h"
 
 namespace shadecheck::compare {
 
-
-JunitCase junit_case(const CompareResult& r, const std::string& classname, const std::string& name) {
-    JunitCase c{classname, name, r.seconds, JunitCase::Status::pass, to_string(r.evaluation.verdict),
-                text_summary(r)};
+JunitCase junit_case(const CompareResult& r, const std::string& classname,
+                     const std::string& name) {
+    JunitCase c{
+        classname,      name, r.seconds, JunitCase::Status::pass, to_string(r.evaluation.verdict),
+        text_summary(r)};
     if (r.evaluation.verdict == Verdict::warn) c.status = JunitCase::Status::warn;
     if (r.evaluation.verdict == Verdict::fail) c.status = JunitCase::Status::fail;
     for (const auto& check : r.evaluation.checks)
@@ -38,10 +39,13 @@ std::string junit_xml(const std::string& suite, const std::vector<JunitCase>& ca
         body += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3f}\">\n",
                             xml_escape(c.classname), xml_escape(c.name), c.seconds);
         if (c.status == JunitCase::Status::fail)
-            body += fmt::format("      <failure message=\"{}\" type=\"FAILURE\"/>\n", xml_escape(c.message));
+            body += fmt::format("      <failure message=\"{}\" type=\"FAILURE\"/>\n",
+                                xml_escape(c.message));
         if (c.status == JunitCase::Status::error)
-            body += fmt::format("      <error message=\"{}\" type=\"error\"/>\n", xml_escape(c.message));
-        const std::string prefix = c.status == JunitCase::Status::warn ? "WARNING: " + c.message + "\n" : "";
+            body += fmt::format("      <error message=\"{}\" type=\"error\"/>\n",
+                                xml_escape(c.message));
+        const std::string prefix =
+            c.status == JunitCase::Status::warn ? "WARNING: " + c.message + "\n" : "";
         body += fmt::format("      <system-out>{}</system-out>\n", xml_escape(prefix + c.details));
         body += "    </testcase>\n";
     }

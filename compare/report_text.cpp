@@ -9,7 +9,9 @@ namespace shadecheck::compare {
 
 namespace {
 
-std::string number(double v) { return std::isinf(v) ? (v > 0 ? "inf" : "-inf") : fmt::format("{:.6g}", v); }
+std::string number(double v) {
+    return std::isinf(v) ? (v > 0 ? "inf" : "-inf") : fmt::format("{:.6g}", v);
+}
 
 std::string input_line(const char* which, const ImageInfo& i) {
     return fmt::format("{}: {} ({}, {}, decoded {}; sha256 {})\n", which, i.path, i.format,
@@ -30,13 +32,18 @@ std::string mask_lines(const MaskResult& m, const CompareOptions& o) {
                      p.max_rel.y, p.max_rel.channel);
     if (m.ssim || m.flip_mean)
         s += fmt::format("  SSIM {}  FLIP mean {} p95 {} max {}\n", m.ssim ? number(*m.ssim) : "-",
-                         m.flip_mean ? number(*m.flip_mean) : "-", m.flip_p95 ? number(*m.flip_p95) : "-",
+                         m.flip_mean ? number(*m.flip_mean) : "-",
+                         m.flip_p95 ? number(*m.flip_p95) : "-",
                          m.flip_max ? number(*m.flip_max) : "-");
     s += "  pixels over:";
     for (std::size_t i = 0; i < p.over.size(); ++i) {
         const OverCount& o2 = p.over[i];
-        s += fmt::format(" {}{:g}{}: {:.4g}%", i == 0 ? "fail " : i == 1 ? "warn " : "", o2.threshold,
-                         o2.relative > 0 ? fmt::format("&rel>{:g}", o2.relative) : "", o2.percent);
+        s += fmt::format(" {}{:g}{}: {:.4g}%",
+                         i == 0   ? "fail "
+                         : i == 1 ? "warn "
+                                  : "",
+                         o2.threshold, o2.relative > 0 ? fmt::format("&rel>{:g}", o2.relative) : "",
+                         o2.percent);
         if (i == 1) s += " |";
     }
     return s + "\n";
@@ -49,10 +56,13 @@ std::string text_summary(const CompareResult& r) {
     s += fmt::format("size {}x{}, channels {}; masks from {}\n", r.width, r.height,
                      fmt::format("{}", fmt::join(r.channels, ",")), r.mask_source);
     for (const auto& m : r.masks) s += mask_lines(m, r.options);
-    if (r.gain.valid) s += fmt::format("gain: B = {:.6g} x A (RMSE after gain {})\n", r.gain.gain, number(r.gain.rmse_after));
+    if (r.gain.valid)
+        s += fmt::format("gain: B = {:.6g} x A (RMSE after gain {})\n", r.gain.gain,
+                         number(r.gain.rmse_after));
     if (r.shift.valid)
         s += fmt::format("shift: dx {:+.3f} px, dy {:+.3f} px (peak {:.2f}, crop {}x{})\n",
-                         r.shift.dx, r.shift.dy, r.shift.peak, r.shift.crop_width, r.shift.crop_height);
+                         r.shift.dx, r.shift.dy, r.shift.peak, r.shift.crop_width,
+                         r.shift.crop_height);
     for (const auto& f : r.findings) s += "finding: " + f + "\n";
     for (const auto& w : r.warnings) s += "warning: " + w + "\n";
     for (const auto& c : r.evaluation.checks)

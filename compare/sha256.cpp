@@ -35,8 +35,8 @@ struct Digest {
 std::string sha256_file(const std::filesystem::path& file) {
     std::ifstream in(file, std::ios::binary);
     if (!in)
-        throw Error(ErrorKind::io, fmt::format("{}: cannot read: {}", file.string(),
-                                               std::strerror(errno)));
+        throw Error(ErrorKind::io,
+                    fmt::format("{}: cannot read: {}", file.string(), std::strerror(errno)));
     Digest d;
     char buf[1 << 16];
     while (in) {

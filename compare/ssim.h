@@ -4,7 +4,7 @@
 /// Gaussian window with σ = 1.5 (normalised to sum 1), K1 = 0.01, K2 = 0.03,
 /// C1 = (K1·L)², C2 = (K2·L)². The map is evaluated at every pixel, the
 /// window clamped to the edge (Wang's code keeps only windows inside the image).
-#include "compare/plane.h"
+#include "compare/channel_grid.h"
 
 namespace shadecheck::compare {
 
@@ -16,6 +16,6 @@ struct SsimConstants {
 
 /// Per-pixel SSIM of two planes whose values lie in [0, dynamic_range].
 /// Identical planes give 1 everywhere.
-Plane ssim_map(const Plane& a, const Plane& b, double dynamic_range = 1.0);
+ChannelGrid ssim_map(const ChannelGrid& a, const ChannelGrid& b, double dynamic_range = 1.0);
 
 }  // namespace shadecheck::compare

@@ -13,25 +13,29 @@ using Catch::Detail::Approx;
 
 namespace {
 
-cmp::Plane plane_of(const cmp::Image& img, int c) {
-    cmp::Plane p(img.width, img.height);
+cmp::ChannelGrid plane_of(const cmp::Image& img, int c) {
+    cmp::ChannelGrid p(img.width, img.height);
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) p(x, y) = img.at(x, y, c);
     return p;
 }
 
-cmp::RgbPlanes rgb_of(const cmp::Image& img) { return {plane_of(img, 0), plane_of(img, 1), plane_of(img, 2)}; }
+cmp::RgbPlanes rgb_of(const cmp::Image& img) {
+    return {plane_of(img, 0), plane_of(img, 1), plane_of(img, 2)};
+}
 
 /// SSIM at (x, y) straight from the paper: an explicit 11x11 Gaussian window,
 /// edge pixels repeated, in double precision.
-double ssim_direct(const cmp::Plane& a, const cmp::Plane& b, int x, int y) {
+double ssim_direct(const cmp::ChannelGrid& a, const cmp::ChannelGrid& b, int x, int y) {
     double wsum = 0, ma = 0, mb = 0, aa = 0, bb = 0, ab = 0;
     for (int j = -5; j <= 5; ++j)
         for (int i = -5; i <= 5; ++i) {
             const double w = std::exp(-(i * i + j * j) / (2.0 * 1.5 * 1.5));
-            const int xx = std::clamp(x + i, 0, a.width - 1), yy = std::clamp(y + j, 0, a.height - 1);
+            const int xx = std::clamp(x + i, 0, a.width - 1),
+                      yy = std::clamp(y + j, 0, a.height - 1);
             const double va = a(xx, yy), vb = b(xx, yy);
-            wsum += w, ma += w * va, mb += w * vb, aa += w * va * va, bb += w * vb * vb, ab += w * va * vb;
+            wsum += w, ma += w * va, mb += w * vb, aa += w * va * va, bb += w * vb * vb,
+                ab += w * va * vb;
         }
     ma /= wsum, mb /= wsum, aa /= wsum, bb /= wsum, ab /= wsum;
     const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
@@ -42,16 +46,17 @@ double ssim_direct(const cmp::Plane& a, const cmp::Plane& b, int x, int y) {
 }  // namespace
 
 TEST_CASE("ssim: identical images give 1 at every pixel") {
-    const cmp::Plane a = plane_of(noise(23, 19, 3), 0);
-    const cmp::Plane s = cmp::ssim_map(a, a);
+    const cmp::ChannelGrid a = plane_of(noise(23, 19, 3), 0);
+    const cmp::ChannelGrid s = cmp::ssim_map(a, a);
     for (float v : s.v) REQUIRE(v == Approx(1.0).margin(1e-6));
 }
 
 TEST_CASE("ssim: the map equals a direct evaluation of Wang et al. (2004) with L = 1") {
     const unsigned seed = 11;
     INFO("seed " << seed);
-    const cmp::Plane a = plane_of(noise(24, 20, seed), 1), b = plane_of(noise(24, 20, seed + 1, 0.2f, 0.8f), 1);
-    const cmp::Plane s = cmp::ssim_map(a, b);
+    const cmp::ChannelGrid a = plane_of(noise(24, 20, seed), 1),
+                           b = plane_of(noise(24, 20, seed + 1, 0.2f, 0.8f), 1);
+    const cmp::ChannelGrid s = cmp::ssim_map(a, b);
     for (auto [x, y] : {std::pair{0, 0}, {5, 7}, {12, 10}, {23, 19}, {1, 18}}) {
         INFO("pixel " << x << "," << y);
         CHECK(s(x, y) == Approx(ssim_direct(a, b, x, y)).margin(2e-5));
@@ -66,7 +71,7 @@ TEST_CASE("ssim: more noise gives lower SSIM") {
         small.pixels[i] += 0.01f * n.pixels[i];
         large.pixels[i] += 0.1f * n.pixels[i];
     }
-    auto mean = [](const cmp::Plane& p) {
+    auto mean = [](const cmp::ChannelGrid& p) {
         double s = 0;
         for (float v : p.v) s += v;
         return s / double(p.v.size());
@@ -79,20 +84,22 @@ TEST_CASE("ssim: more noise gives lower SSIM") {
 
 TEST_CASE("flip: identical images give 0 everywhere") {
     const cmp::Image a = textured(40, 30);
-    const cmp::Plane f = cmp::flip_map(rgb_of(a), rgb_of(a));
+    const cmp::ChannelGrid f = cmp::flip_map(rgb_of(a), rgb_of(a));
     for (float v : f.v) REQUIRE(v == 0.0f);
 }
 
 TEST_CASE("flip: cmax is the Hunt-adjusted HyAB distance of green and blue, to the power 0.7") {
     // Green Lab (87.73, -86.18, 83.18), blue (32.30, 79.19, -107.86); Hunt scales a, b by L/100.
-    const double ga = -86.18 * 0.8773, gb = 83.18 * 0.8773, ba = 79.19 * 0.3230, bb = -107.86 * 0.3230;
+    const double ga = -86.18 * 0.8773, gb = 83.18 * 0.8773, ba = 79.19 * 0.3230,
+                 bb = -107.86 * 0.3230;
     const double hyab = (87.73 - 32.30) + std::hypot(ga - ba, gb - bb);
     CHECK(cmp::flip_cmax() == Approx(std::pow(hyab, 0.7)).epsilon(2e-3));
 }
 
 TEST_CASE("flip: black against white is in the top 5% of the scale (colour term only)") {
     // HyAB = 100, 100^0.7 = 25.1 > pc·cmax: mapped into (pt, 1].
-    const cmp::Plane f = cmp::flip_map(rgb_of(constant(32, 32, 0.0f)), rgb_of(constant(32, 32, 1.0f)));
+    const cmp::ChannelGrid f =
+        cmp::flip_map(rgb_of(constant(32, 32, 0.0f)), rgb_of(constant(32, 32, 1.0f)));
     const double cmax = cmp::flip_cmax(), e = std::pow(100.0, 0.7);
     const double expected = 0.95 + (e - 0.4 * cmax) / (cmax - 0.4 * cmax) * 0.05;
     for (float v : f.v) REQUIRE(v == Approx(expected).epsilon(1e-4));
@@ -104,7 +111,7 @@ TEST_CASE("flip: errors stay in [0,1] and grow with the difference") {
     for (auto& v : small.pixels) v = std::min(1.0f, v + 0.02f);
     for (auto& v : large.pixels) v = std::min(1.0f, v + 0.2f);
     auto mean = [&](const cmp::Image& b) {
-        const cmp::Plane f = cmp::flip_map(rgb_of(a), rgb_of(b));
+        const cmp::ChannelGrid f = cmp::flip_map(rgb_of(a), rgb_of(b));
         double s = 0;
         for (float v : f.v) {
             REQUIRE(v >= 0.0f);

@@ -1,14 +1,14 @@
-#include "compare/plane.h"
+#include "compare/channel_grid.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <sys/mman.h>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
 #include <new>
-#include <sys/mman.h>
 
 #include "compare/vector_clones.h"
 
@@ -28,15 +28,18 @@ void* allocate_plane_storage(std::size_t bytes) {
     return p;
 }
 
-void free_plane_storage(void* p) noexcept { std::free(p); }
+void free_plane_storage(void* p) noexcept {
+    std::free(p);
+}
 
 // The filters are most of FLIP's and SSIM's time: built for AVX2/FMA as well.
 
 namespace {
 
 /// One row correlated with the kernel; `padded` is scratch of width + 2r.
-SHADECHECK_VECTOR_CLONES void filter_row(const float* src, float* dst, int w, const std::vector<float>& kernel,
-                std::vector<float>& padded) {
+SHADECHECK_VECTOR_CLONES void filter_row(const float* src, float* dst, int w,
+                                         const std::vector<float>& kernel,
+                                         std::vector<float>& padded) {
     const int r = int(kernel.size() / 2);
     padded.resize(std::size_t(w + 2 * r));
     for (int i = 0; i < w + 2 * r; ++i) padded[std::size_t(i)] = src[std::clamp(i - r, 0, w - 1)];
@@ -50,20 +53,22 @@ SHADECHECK_VECTOR_CLONES void filter_row(const float* src, float* dst, int w, co
 
 }  // namespace
 
-Plane filter_rows(const Plane& in, const std::vector<float>& kernel) {
+ChannelGrid filter_rows(const ChannelGrid& in, const std::vector<float>& kernel) {
     assert(kernel.size() % 2 == 1);
-    Plane out(in.width, in.height);
+    ChannelGrid out(in.width, in.height);
     const std::size_t w = std::size_t(in.width);
-    tbb::parallel_for(tbb::blocked_range<int>(0, in.height), [&](const tbb::blocked_range<int>& rows) {
-        std::vector<float> padded;
-        for (int y = rows.begin(); y < rows.end(); ++y)
-            filter_row(&in.v[std::size_t(y) * w], &out.v[std::size_t(y) * w], in.width, kernel, padded);
-    });
+    tbb::parallel_for(tbb::blocked_range<int>(0, in.height),
+                      [&](const tbb::blocked_range<int>& rows) {
+                          std::vector<float> padded;
+                          for (int y = rows.begin(); y < rows.end(); ++y)
+                              filter_row(&in.v[std::size_t(y) * w], &out.v[std::size_t(y) * w],
+                                         in.width, kernel, padded);
+                      });
     return out;
 }
 
-Plane filter_rows_serial(const Plane& in, const std::vector<float>& kernel) {
-    Plane out(in.width, in.height);
+ChannelGrid filter_rows_serial(const ChannelGrid& in, const std::vector<float>& kernel) {
+    ChannelGrid out(in.width, in.height);
     const std::size_t w = std::size_t(in.width);
     std::vector<float> padded;
     for (int y = 0; y < in.height; ++y)
@@ -71,10 +76,12 @@ Plane filter_rows_serial(const Plane& in, const std::vector<float>& kernel) {
     return out;
 }
 
-SHADECHECK_VECTOR_CLONES Plane filter_columns_central(const Plane& in, const std::vector<float>& kernel, int halo) {
+SHADECHECK_VECTOR_CLONES ChannelGrid filter_columns_central(const ChannelGrid& in,
+                                                            const std::vector<float>& kernel,
+                                                            int halo) {
     const int r = int(kernel.size() / 2), w = in.width;
     assert(r <= halo);
-    Plane out(in.width, in.height - 2 * halo);
+    ChannelGrid out(in.width, in.height - 2 * halo);
     for (int y = 0; y < out.height; ++y) {
         float* dst = &out.v[std::size_t(y) * std::size_t(w)];
         std::fill(dst, dst + w, 0.0f);
@@ -87,8 +94,8 @@ SHADECHECK_VECTOR_CLONES Plane filter_columns_central(const Plane& in, const std
     return out;
 }
 
-Plane rows_with_halo(const Plane& in, int y0, int y1, int halo) {
-    Plane out(in.width, y1 - y0 + 2 * halo);
+ChannelGrid rows_with_halo(const ChannelGrid& in, int y0, int y1, int halo) {
+    ChannelGrid out(in.width, y1 - y0 + 2 * halo);
     const std::size_t w = std::size_t(in.width);
     for (int y = 0; y < out.height; ++y) {
         const int src = std::clamp(y0 - halo + y, 0, in.height - 1);
@@ -97,10 +104,10 @@ Plane rows_with_halo(const Plane& in, int y0, int y1, int halo) {
     return out;
 }
 
-Plane filter_columns(const Plane& in, const std::vector<float>& kernel) {
+ChannelGrid filter_columns(const ChannelGrid& in, const std::vector<float>& kernel) {
     assert(kernel.size() % 2 == 1);
     const int r = int(kernel.size() / 2), w = in.width, h = in.height;
-    Plane out(in.width, in.height);
+    ChannelGrid out(in.width, in.height);
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         for (int y = rows.begin(); y < rows.end(); ++y) {
             float* dst = &out.v[std::size_t(y) * std::size_t(w)];
@@ -115,7 +122,8 @@ Plane filter_columns(const Plane& in, const std::vector<float>& kernel) {
     return out;
 }
 
-Plane filter_separable(const Plane& in, const std::vector<float>& kx, const std::vector<float>& ky) {
+ChannelGrid filter_separable(const ChannelGrid& in, const std::vector<float>& kx,
+                             const std::vector<float>& ky) {
     return filter_columns(filter_rows(in, kx), ky);
 }
 
