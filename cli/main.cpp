@@ -6,9 +6,11 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "reference/interrupt.h"
 #include "scene/error.h"
 
 int main(int argc, char** argv) {
+    shadecheck::reference::install_signal_handlers();
     CLI::App app{"shadecheck: is this illumination and shading right?"};
     app.set_version_flag("--version", std::string("shadecheck ") + SHADECHECK_VERSION);
     app.require_subcommand(1);

@@ -1,5 +1,8 @@
 # References: running other renderers safely and reading their images back.
 add_library(shadecheck_reference STATIC
+  escape.cpp
+  interrupt.cpp
+  safe_file.cpp
   process.cpp
   sandbox.cpp
   linear_image.cpp

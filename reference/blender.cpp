@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -13,7 +14,9 @@
 #include <sstream>
 #include <thread>
 
+#include "reference/escape.h"
 #include "reference/process.h"
+#include "reference/safe_file.h"
 #include "reference/sandbox.h"
 #include "util/atomic_write.h"
 #include "scene/error.h"
@@ -60,13 +63,6 @@ void write_file(const fs::path& file, const std::string& text) {
     if (!f) throw Error(fmt::format("{}: cannot write", file.string()));
 }
 
-std::string read_file(const fs::path& file) {
-    std::ifstream f(file, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
-
 struct DriverRun {
     ProcessResult process;
     std::vector<fs::path> outs;  ///< per export
@@ -111,7 +107,7 @@ DriverRun run_driver(const BlenderInstall& install, const Sandbox& sb,
     const std::string what =
         fmt::format("Blender ({}) rendering scene {}", install.executable.string(), names);
     if (r.timed_out)
-        throw Error(fmt::format("{}: timed out after {} s and was stopped; last output: {}", what,
+        throw Error(fmt::format("{}: timed out after {:g} s and was stopped; last output: {}", what,
                                 options.timeout_seconds, last_lines(log, 6)));
     if (r.exit_code != 0)
         throw Error(fmt::format("{}: failed ({}); last output: {}", what,
@@ -121,37 +117,97 @@ DriverRun run_driver(const BlenderInstall& install, const Sandbox& sb,
     return run;
 }
 
+/// A term file name as the driver writes it: a plain name inside its folder.
+bool plain_file_name(const std::string& name) {
+    return !name.empty() && name != "." && name != ".." &&
+           name.find_first_of(std::string("/\\\0", 3)) == std::string::npos;
+}
+
+/// The driver's result.json, checked field by field. Throws Error naming
+/// the field and what it holds.
+nlohmann::json parse_result(const fs::path& file, const Export& e, const std::string& what,
+                            const std::string& log) {
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(read_regular_file(file, 1u << 20, "the driver's result.json"));
+    } catch (const std::exception& ex) {
+        throw Error(fmt::format("{}: expected the driver's result.json, got: {}; last output: {}",
+                                what, escape_control_bytes(ex.what()), last_lines(log, 6)));
+    }
+    const auto bad = [&](const std::string& field, const std::string& expected) {
+        return Error(fmt::format(
+            "{}: {}: expected {} at {}, found {}", what, file.string(), expected, field,
+            escape_control_bytes(j.is_object() && j.contains(field)
+                                     ? j[field].dump().substr(0, 80)
+                                     : (j.is_object() ? "none" : j.dump().substr(0, 80)))));
+    };
+    if (!j.is_object()) throw bad("the top level", "an object");
+    if (j.contains("blender_version") && !j["blender_version"].is_string())
+        throw bad("blender_version", "a string");
+    if (j.contains("render_seconds") &&
+        !(j["render_seconds"].is_number() && j["render_seconds"].get<double>() >= 0))
+        throw bad("render_seconds", "a number >= 0");
+    if (!j.contains("terms") || !j["terms"].is_array())
+        throw bad("terms", "an array of {\"term\", \"file\"} objects");
+    const auto& terms = j["terms"];
+    if (terms.size() != e.terms.size())
+        throw Error(
+            fmt::format("{}: expected {} term images, got {}", what, e.terms.size(), terms.size()));
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+        const auto& t = terms[k];
+        const std::string field = fmt::format("terms[{}]", k);
+        if (!t.is_object() || !t.contains("file") || !t["file"].is_string() ||
+            !plain_file_name(t["file"].get<std::string>()))
+            throw Error(fmt::format(
+                "{}: {}: expected {} to be an object whose \"file\" is a "
+                "file name in its folder, found {}",
+                what, file.string(), field, escape_control_bytes(t.dump().substr(0, 80))));
+        if (t.contains("term") && t["term"] != e.terms[k])
+            throw Error(fmt::format("{}: {}: expected {} to be the term '{}', found {}", what,
+                                    file.string(), field, e.terms[k],
+                                    escape_control_bytes(t["term"].dump().substr(0, 80))));
+    }
+    return j;
+}
+
 BlenderResult read_result(const Export& e, const fs::path& out, const BlenderInstall& install,
                           const std::string& log) {
     const std::string what =
         fmt::format("Blender ({}) rendering scene '{}'", install.executable.string(), e.name);
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(read_file(out / "result.json"));
-    } catch (const std::exception& ex) {
-        throw Error(fmt::format("{}: expected the driver's result.json, got: {}; last output: {}",
-                                what, ex.what(), last_lines(log, 6)));
-    }
+    const nlohmann::json j = parse_result(out / "result.json", e, what, log);
     BlenderResult result;
     result.version = j.value("blender_version", install.version);
     result.render_seconds = j.value("render_seconds", 0.0);
     result.fidelity = e.fidelity;
-    const auto& terms = j.at("terms");
-    if (terms.size() != e.terms.size())
-        throw Error(
-            fmt::format("{}: expected {} term images, got {}", what, e.terms.size(), terms.size()));
+    const auto& terms = j["terms"];
     std::vector<double> sum(3 * std::size_t(e.width) * std::size_t(e.height), 0.0);
     for (std::size_t k = 0; k < terms.size(); ++k) {
-        const fs::path file = out / terms[k].at("file").get<std::string>();
-        LinearImage img = read_linear_rgb(file);
-        if (img.width != e.width || img.height != e.height)
-            throw Error(fmt::format("{}: {}: expected a {}x{} image, got {}x{}", what, e.terms[k],
-                                    e.width, e.height, img.width, img.height));
+        const fs::path file = out / terms[k]["file"].get<std::string>();
+        const std::string term = fmt::format("{}: {}", what, e.terms[k]);
+        LinearImage img;
+        try {
+            img = read_linear_rgb(file, {e.width, e.height});
+        } catch (const Error& ex) {
+            throw Error(fmt::format("{}: {}", term, ex.what()));
+        }
+        check_pixels(img, 0, std::numeric_limits<float>::max(), term + ": " + file.string());
         for (std::size_t p = 0; p < sum.size(); ++p) sum[p] += img.rgb[p];
         result.terms.push_back({e.terms[k], std::move(img)});
     }
     result.image = {e.width, e.height, std::vector<float>(sum.begin(), sum.end())};
+    check_pixels(result.image, 0, std::numeric_limits<float>::max(),
+                 what + ": the sum of the terms");
     return result;
+}
+
+/// A file the driver saved, before it is copied out: a regular file, never a link.
+void require_regular(const fs::path& file, const std::string& what) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(file, ec);
+    if (!fs::is_regular_file(st))
+        throw Error(
+            fmt::format("{}: {}: expected a regular file, found {}", what, file.string(),
+                        fs::exists(st) ? "something else (a link, FIFO or device)" : "none"));
 }
 
 }  // namespace
@@ -214,6 +270,7 @@ std::vector<BlenderResult> render_blender_batch(const std::vector<Export>& expor
         if (!fs::exists(blend))
             throw Error(fmt::format("Blender {}: the driver saved no .blend; last output: {}",
                                     install.executable.string(), last_lines(log, 6)));
+        require_regular(blend, "Blender's .blend");
         write_atomically(options.save_blend,
                          [&](const fs::path& tmp) { fs::copy_file(blend, tmp); });
     }
@@ -236,6 +293,7 @@ void save_blend(const Export& e, const BlenderOptions& options, const fs::path& 
                         "output: {}",
                         install.executable.string(), e.name,
                         last_lines(run.process.out + "\n" + run.process.err, 6)));
+    require_regular(blend, "Blender's .blend");
     write_atomically(target, [&](const fs::path& tmp) { fs::copy_file(blend, tmp); });
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <thread>
 
@@ -173,7 +174,7 @@ LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Expo
         fmt::format("POV-Ray {} rendering scene '{}' (pass {}{})", install.version, e.name,
                     spec.pass, spec.probe ? ", exposure probe" : "");
     if (r.timed_out)
-        throw Error(fmt::format("{}: timed out after {} s and was stopped; last output: {}", what,
+        throw Error(fmt::format("{}: timed out after {:g} s and was stopped; last output: {}", what,
                                 options.timeout_seconds, last_lines(log, 6)));
     if (r.exit_code != 0 || !fs::exists(image))
         throw Error(fmt::format("{}: failed ({}{}); last output: {}", what,
@@ -190,11 +191,54 @@ LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Expo
               stat_seconds(log, "Parse Time"),
               stat_seconds(log, "Trace Time"),
               trace_cpu_seconds(log)};
-    LinearImage img = read_linear_rgb(image);
-    if (img.width != e.width || img.height != e.height)
-        throw Error(fmt::format("{}: expected a {}x{} image, got {}x{}", what, e.width, e.height,
-                                img.width, img.height));
-    return img;
+    try {
+        return read_linear_rgb(image, {e.width, e.height});
+    } catch (const Error& ex) {
+        throw Error(fmt::format("{}: {}", what, ex.what()));
+    }
+}
+
+/// The double POV-Ray receives for `x` (Declare=...={:.6e}), so that this
+/// code multiplies back by the very same number.
+double as_declared(double x) {
+    return std::stod(fmt::format("{:.6e}", x));
+}
+
+/// Each step of the half-float probe's scale: a maximum the previous probe
+/// could not hold (> 65504) lands at ≥ 65504/2^26 ≈ 1e-3, still a normal half
+/// (relative error 2^-11). POV-Ray's colours are single floats (≤ 3.4e38 <
+/// 2^128), so six steps reach any scene it can render.
+constexpr double kProbeStep = 67108864.0;  // 2^26
+constexpr int kProbeSteps = 6;
+
+/// A pass rendered as half-float OpenEXR with every light divided by k, the
+/// smallest k = 2^(26n) that leaves no value at +inf (a half float holds at
+/// most 65504). Returns the image in those scaled units and sets `k`.
+/// Throws Error on NaN or negative values.
+LinearImage half_render(const PovrayInstall& install, const Sandbox& sb, const Export& e,
+                        const PovrayOptions& options, int pass, bool probe, PovrayResult& result,
+                        double& k) {
+    k = 1;
+    for (int step = 0;; ++step) {
+        PovrayRun rec;
+        LinearImage img = run_once(install, sb, e, options, {pass, k, true}, rec);
+        rec.probe = probe;
+        result.runs.push_back(rec);
+        std::size_t overflow = 0;
+        LinearImage finite = img;
+        for (float& v : finite.rgb)
+            if (std::isinf(v) && v > 0) ++overflow, v = 0;
+        check_pixels(finite, 0, std::numeric_limits<double>::max(),
+                     fmt::format("POV-Ray's half-float image of scene '{}', pass {}, k = {:g}",
+                                 e.name, pass, k));
+        if (overflow == 0) return img;
+        if (step == kProbeSteps)
+            throw Error(fmt::format(
+                "POV-Ray's half-float image of scene '{}', pass {}: expected finite values once "
+                "every light is divided by k = {:g}, found {} value(s) still above 65504",
+                e.name, pass, k, overflow));
+        k = as_declared(k * kProbeStep);
+    }
 }
 
 /// One pass at the chosen precision; returns it in scene units and the
@@ -202,28 +246,51 @@ LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Expo
 LinearImage render_pass(const PovrayInstall& install, const Sandbox& sb, const Export& e,
                         const PovrayOptions& options, int pass, PovrayResult& result,
                         double& bound) {
-    PovrayRun rec;
     if (options.precision == Precision::half) {
-        LinearImage img = run_once(install, sb, e, options, {pass, 1.0, true}, rec);
-        rec.probe = false;  // the half-float render is the result itself
-        result.runs.push_back(rec);
+        double scale = 1;
+        LinearImage img = half_render(install, sb, e, options, pass, false, result, scale);
+        for (float& v : img.rgb) v = float(double(v) * scale);
         bound = std::ldexp(1.0, -11);
         return img;
     }
-    double k = options.exposure.value_or(0);
-    if (!options.exposure) {
-        const LinearImage probe = run_once(install, sb, e, options, {pass, 1.0, true}, rec);
-        result.runs.push_back(rec);
-        k = exposure_for(probe.max_value());
+    const bool given = options.exposure.has_value();
+    double k = 0;
+    if (given) {
+        if (!(*options.exposure > 0) || !std::isfinite(*options.exposure))
+            throw Error(
+                fmt::format("--exposure {:g}: expected a positive finite upper bound of "
+                            "the image's values",
+                            *options.exposure));
+        k = as_declared(*options.exposure);
+    } else {
+        double scale = 1;
+        const LinearImage probe = half_render(install, sb, e, options, pass, true, result, scale);
+        k = exposure_for(double(probe.max_value()) * scale);
     }
+    constexpr int kRetries = 3;
     for (int attempt = 0;; ++attempt) {
+        PovrayRun rec;
         LinearImage img = run_once(install, sb, e, options, {pass, k, false}, rec);
         result.runs.push_back(rec);
-        // A channel at 65535 may have been clipped: retry brighter-safe.
-        if (img.max_value() >= 1.0f && attempt < 3) {
+        // A channel at 65535 may have been clipped at 1: k is below the image's maximum.
+        const std::size_t clipped = std::size_t(
+            std::count_if(img.rgb.begin(), img.rgb.end(), [](float v) { return v >= 1.0f; }));
+        if (clipped > 0 && given)
+            throw Error(fmt::format(
+                "POV-Ray scene '{}', pass {}: --exposure {:g} clips the 16-bit image ({} "
+                "value(s) at 65535, so the image's maximum is above {:g}); expected an upper "
+                "bound of every value: give a larger --exposure, or leave it out to measure "
+                "the maximum with a half-float probe",
+                e.name, pass, *options.exposure, clipped, k));
+        if (clipped > 0 && attempt < kRetries) {
             k = exposure_for(2 * k);
             continue;
         }
+        if (clipped > 0)
+            throw Error(fmt::format(
+                "POV-Ray scene '{}', pass {}: expected a 16-bit image below 65535 at k = {:g} "
+                "(the probe's maximum, doubled {} times), found {} value(s) clipped",
+                e.name, pass, k, kRetries, clipped));
         for (float& v : img.rgb) v = float(double(v) * k);
         bound = k * 0.5 / 65535.0;
         return img;
@@ -271,6 +338,8 @@ PovrayResult render_povray(const Export& e, const PovrayOptions& options) {
         result.precision_bound =
             options.precision == Precision::half ? bound : result.precision_bound + bound;
     }
+    check_pixels(result.image, 0, std::numeric_limits<float>::max(),
+                 fmt::format("POV-Ray's image of scene '{}'", e.name));
     result.precision_relative = options.precision == Precision::half;
     result.fidelity = e.fidelity;
     result.fidelity.add(precision_entry(options, result));

@@ -55,7 +55,7 @@ struct PovrayRun {
     double exposure = 1;                          ///< SC_Exposure
     double seconds = 0;                           ///< the whole process, wall
     double parse_seconds = 0, trace_seconds = 0;  ///< from POV-Ray's statistics
-    double trace_cpu_seconds = 0;  ///< "using N thread(s) with X CPU-seconds total"
+    double trace_cpu_seconds = 0;                 ///< "using N thread(s) with X CPU-seconds total"
 };
 
 struct PovrayResult {
@@ -66,8 +66,8 @@ struct PovrayResult {
     exporters::FidelityTable fidelity;
     double precision_bound = 0;  ///< the value in that row
     bool precision_relative = false;
-    double seconds() const;        ///< all processes
-    double trace_seconds() const;  ///< POV-Ray's own render time, all processes
+    double seconds() const;            ///< all processes
+    double trace_seconds() const;      ///< POV-Ray's own render time, all processes
     double trace_cpu_seconds() const;  ///< its CPU-seconds of tracing, all processes
 };
 

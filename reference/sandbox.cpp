@@ -1,13 +1,20 @@
 #include "reference/sandbox.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <fstream>
+#include <thread>
 
+#include "reference/interrupt.h"
 #include "scene/error.h"
 
 namespace shadecheck::reference {
@@ -32,6 +39,44 @@ void write_file(const fs::path& p, const std::string& text) {
     if (!f) throw Error(fmt::format("{}: cannot write the sandbox file", p.string()));
 }
 
+/// The folder's watchdog: a child that holds the read end of a pipe whose
+/// write end only shadecheck holds, and removes the folder when it reads EOF:
+/// when the Sandbox is destroyed (the folder is gone already) or when
+/// shadecheck dies in any way, kill -9 included. Returns the write end and
+/// the child's pid, or −1 when it cannot start (the folder is then only
+/// removed by the destructor or an interrupt).
+int start_folder_watchdog(const fs::path& folder, pid_t& pid) {
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) return -1;
+    pid = fork();
+    if (pid == 0) {
+        setpgid(0, 0);  // a kill of shadecheck's process group does not reach it
+        for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) signal(sig, SIG_IGN);
+        // Hold nothing but the read end, so that no other watchdog waits on us.
+        dup2(fds[0], 3);
+        close_range(4, ~0U, 0);
+        char byte;
+        for (;;) {
+            const ssize_t n = read(3, &byte, 1);
+            if (n == 0 || (n < 0 && errno != EINTR)) break;
+        }
+        // The renderer may still be writing while its watchdog ends it: retry.
+        for (int attempt = 0; attempt < 50; ++attempt) {
+            std::error_code ec;
+            fs::remove_all(folder, ec);
+            if (!fs::exists(fs::symlink_status(folder, ec))) break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        _exit(0);
+    }
+    close(fds[0]);
+    if (pid < 0) {
+        close(fds[1]);
+        return -1;
+    }
+    return fds[1];
+}
+
 }  // namespace
 
 Sandbox::Sandbox(const fs::path& parent, bool keep) : m_keep(keep) {
@@ -50,6 +95,14 @@ Sandbox::Sandbox(const fs::path& parent, bool keep) : m_keep(keep) {
                         "(POV-Ray splits options at spaces); set TMPDIR to such a folder",
                         m_root.string()));
     }
+    if (interrupted_signal()) {
+        fs::remove_all(m_root, ec);
+        finish_interrupt();
+    }
+    if (!m_keep) {
+        register_scratch(m_root);
+        m_watchdog_fd = start_folder_watchdog(m_root, m_watchdog_pid);
+    }
     for (const fs::path& d : {in(), out(), work(), home() / ".povray" / "3.7"})
         fs::create_directories(d);
     write_file(home() / ".povray" / "3.7" / "povray.conf", povray_conf());
@@ -60,6 +113,13 @@ Sandbox::~Sandbox() {
     if (m_keep) return;
     std::error_code ec;
     fs::remove_all(m_root, ec);
+    unregister_scratch(m_root);
+    if (m_watchdog_fd >= 0) {
+        close(m_watchdog_fd);  // EOF: the watchdog looks once more and exits
+        int status = 0;
+        while (waitpid(m_watchdog_pid, &status, 0) < 0 && errno == EINTR) {
+        }
+    }
 }
 
 std::string Sandbox::povray_conf() const {

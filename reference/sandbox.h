@@ -8,7 +8,9 @@
 ///   ROOT/in/   the exported scene       ROOT/out/  images, logs
 ///   ROOT/work/ the (empty) working folder
 ///
-/// Removed on destruction unless kept.
+/// Removed on destruction unless kept; also, unless kept, when shadecheck is
+/// interrupted (reference/interrupt.h) and, by a watchdog process, when
+/// shadecheck dies in any other way (kill -9 included).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -41,6 +43,8 @@ class Sandbox {
   private:
     std::filesystem::path m_root;
     bool m_keep;
+    int m_watchdog_fd = -1;  ///< the write end of the folder watchdog's pipe
+    int m_watchdog_pid = -1;
 };
 
 }  // namespace shadecheck::reference
