@@ -8,6 +8,7 @@ add_library(shadecheck_reference STATIC
   linear_image.cpp
   povray.cpp
   blender.cpp
+  runner_identity.cpp
 )
 add_library(shadecheck::reference ALIAS shadecheck_reference)
 target_link_libraries(shadecheck_reference

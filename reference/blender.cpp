@@ -16,6 +16,7 @@
 
 #include "reference/escape.h"
 #include "reference/process.h"
+#include "reference/runner_identity.h"
 #include "reference/safe_file.h"
 #include "reference/sandbox.h"
 #include "util/atomic_write.h"
@@ -76,18 +77,10 @@ DriverRun run_driver(const BlenderInstall& install, const Sandbox& sb,
     const int threads = options.threads > 0
                             ? options.threads
                             : int(std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::string> argv = {install.executable.string(),
-                                     "-b",
-                                     "--factory-startup",
-                                     "--disable-autoexec",
-                                     "-noaudio",
-                                     "--python-exit-code",
-                                     "1",
-                                     "-P",
-                                     (sb.in() / "driver.py").string(),
-                                     "--",
-                                     "--threads",
-                                     std::to_string(threads)};
+    std::vector<std::string> argv = {install.executable.string()};
+    argv.insert(argv.end(), blender_fixed_flags().begin(), blender_fixed_flags().end());
+    argv.insert(argv.end(), {"-P", (sb.in() / "driver.py").string(), "--", "--threads",
+                             std::to_string(threads)});
     if (!blend.empty()) argv.insert(argv.end(), {"--save-blend", blend.string()});
     if (!render) argv.push_back("--no-render");
     argv.push_back(sb.out().string());

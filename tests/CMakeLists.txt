@@ -115,6 +115,7 @@ add_executable(reference_tests
   reference/shadows_test.cpp
   reference/hostile_test.cpp
   reference/runner_test.cpp
+  reference/process_tree_test.cpp
   reference/cli_povray_test.cpp
 )
 target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
@@ -163,6 +164,7 @@ add_executable(blender_tests
   blender/bounds_test.cpp
   blender/hostile_test.cpp
   blender/runner_test.cpp
+  blender/process_tree_test.cpp
   blender/cli_blender_test.cpp
   blender/exporter_test.cpp
 )

@@ -4,11 +4,16 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <fstream>
-#include <sstream>
+#include <limits>
 
 #include "compare/sha256.h"
+#include "reference/escape.h"
+#include "reference/runner_identity.h"
+#include "reference/safe_file.h"
 #include "scene/error.h"
 
 namespace shadecheck::validate {
@@ -19,50 +24,79 @@ namespace {
 
 constexpr const char* kFormat = "shadecheck-cache/1";
 
-Json key_json(const CacheKeyInputs& k) {
+constexpr std::size_t kMaxProvenanceBytes = 4u << 20;
+
+Json key_json(const CacheKeyInputs& k, const std::string& runner) {
     return Json{{"renderer", k.renderer},
                 {"renderer_version", k.renderer_version},
                 {"exporter_version", k.exporter_version},
                 {"settings", k.settings},
                 {"scene", k.scene},
-                {"content_sha256", k.content_sha256}};
+                {"content_sha256", k.content_sha256},
+                {"runner_sha256", compare::sha256_bytes(runner)}};
 }
 
-std::string read_text(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw Error(file.string() + ": cannot read");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+/// A file name the entry itself lists: a plain name inside the entry's folder.
+void require_plain_name(const std::string& name) {
+    if (name.empty() || name == "." || name == ".." ||
+        name.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
+        throw Error(
+            fmt::format("provenance.json names the file '{}'; expected a plain file name "
+                        "in the entry's folder",
+                        reference::escape_control_bytes(name)));
+}
+
+/// The image stored as `name`: read once (a regular file, bounded), checked
+/// against its SHA-256, decoded from those same bytes.
+reference::LinearImage verified_image(const fs::path& dir, const std::string& name,
+                                      const Json& files, const reference::ImageExpectation& size) {
+    require_plain_name(name);
+    if (!files.contains(name)) throw Error(name + " is not listed in provenance.json's files");
+    const std::string bytes = reference::read_regular_file(
+        dir / name, reference::max_image_file_bytes(size), "a cached image");
+    if (compare::sha256_bytes(bytes) != files.at(name).get<std::string>())
+        throw Error(name + " does not match its SHA-256 in provenance.json");
+    reference::LinearImage img = reference::decode_linear_rgb(bytes, dir / name, size);
+    reference::check_pixels(img, 0, std::numeric_limits<float>::max(), (dir / name).string());
+    return img;
 }
 
 /// Throws Error with the reason the entry cannot be trusted.
-ReferenceRender verified(const fs::path& dir, const CacheKeyInputs& inputs) {
+ReferenceRender verified(const fs::path& dir, const CacheKeyInputs& inputs,
+                         const std::string& runner) {
     const fs::path prov_file = dir / "provenance.json";
     Json prov;
     try {
-        prov = Json::parse(read_text(prov_file));
+        prov = Json::parse(
+            reference::read_regular_file(prov_file, kMaxProvenanceBytes, "provenance.json"));
     } catch (const std::exception& e) {
-        throw Error(fmt::format("provenance.json unreadable: {}", e.what()));
+        throw Error(fmt::format("provenance.json unreadable: {}",
+                                reference::escape_control_bytes(e.what())));
     }
     if (prov.value("format", "") != kFormat)
         throw Error(fmt::format("provenance format is not {}", kFormat));
-    const std::string key = cache_key(inputs);
+    const std::string key = cache_key(inputs, runner);
     if (prov.value("key", "") != key) throw Error("provenance key differs from the entry's key");
-    if (prov.value("inputs", Json()) != key_json(inputs))
+    if (prov.value("inputs", Json()) != key_json(inputs, runner))
         throw Error("provenance inputs differ from the requested ones");
-    ReferenceRender r;
-    for (const auto& [name, digest] : prov.at("files").items()) {
-        const fs::path f = dir / name;
+    const int width = prov.at("width").get<int>(), height = prov.at("height").get<int>();
+    const int side = reference::ImageExpectation::kMaxSide;
+    if (width < 1 || height < 1 || width > side || height > side)
+        throw Error(
+            fmt::format("provenance.json states a {}x{} image; expected 1 to {} pixels a side",
+                        width, height, side));
+    const reference::ImageExpectation size{width, height};
+    const Json& files = prov.at("files");
+    for (const auto& [name, digest] : files.items()) {
+        require_plain_name(name);
         std::error_code ec;
-        if (!fs::exists(f, ec)) throw Error(name + " is missing");
-        if (compare::sha256_file(f) != digest.get<std::string>())
-            throw Error(name + " does not match its SHA-256 in provenance.json");
+        if (!fs::exists(fs::symlink_status(dir / name, ec))) throw Error(name + " is missing");
     }
-    r.image = reference::read_linear_rgb(dir / "image.exr");
+    ReferenceRender r;
+    r.image = verified_image(dir, "image.exr", files, size);
     for (const auto& t : prov.at("terms"))
         r.terms.push_back({t.at("name").get<std::string>(),
-                           reference::read_linear_rgb(dir / t.at("file").get<std::string>())});
+                           verified_image(dir, t.at("file").get<std::string>(), files, size)});
     r.fidelity = exporters::fidelity_from_json(prov.at("fidelity").dump(), prov_file.string());
     r.version = prov.at("inputs").at("renderer_version").get<std::string>();
     r.seconds = prov.at("seconds").get<double>();
@@ -77,27 +111,41 @@ std::string unique_suffix() {
 
 }  // namespace
 
-std::string cache_key(const CacheKeyInputs& inputs) {
-    return compare::sha256_bytes(key_json(inputs).dump());
+std::string cache_key(const CacheKeyInputs& inputs, const std::string& runner) {
+    return compare::sha256_bytes(key_json(inputs, runner).dump());
 }
 
-ReferenceCache::ReferenceCache(fs::path root, bool enabled)
-    : m_root(std::move(root)), m_enabled(enabled) {}
+std::string cache_key(const CacheKeyInputs& inputs) {
+    return cache_key(inputs, reference::runner_identity(inputs.renderer));
+}
+
+ReferenceCache::ReferenceCache(fs::path root, bool enabled, RunnerIdentity runner)
+    : m_root(std::move(root)), m_enabled(enabled), m_runner(std::move(runner)) {}
+
+std::string ReferenceCache::key_of(const CacheKeyInputs& inputs) const {
+    return cache_key(inputs, m_runner(inputs.renderer));
+}
 
 fs::path ReferenceCache::entry(const CacheKeyInputs& inputs) const {
-    return m_root / inputs.renderer / cache_key(inputs);
+    return m_root / inputs.renderer / key_of(inputs);
 }
 
 CacheLookup ReferenceCache::find(const CacheKeyInputs& inputs) const {
     if (!m_enabled) return {std::nullopt, "off"};
     const fs::path dir = entry(inputs);
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) return {std::nullopt, "miss"};
+    const fs::file_status st = fs::symlink_status(dir, ec);
+    if (!fs::exists(st)) return {std::nullopt, "miss"};
+    if (!fs::is_directory(st)) {
+        fs::remove(dir, ec);  // a link or file where an entry belongs: never followed
+        return {std::nullopt, "corrupted: the entry is not a folder (removed, rendered again)"};
+    }
     try {
-        return {verified(dir, inputs), "hit"};
+        return {verified(dir, inputs, m_runner(inputs.renderer)), "hit"};
     } catch (const std::exception& e) {
         fs::remove_all(dir, ec);
-        return {std::nullopt, std::string("corrupted: ") + e.what() + " (entry removed, rendered again)"};
+        return {std::nullopt,
+                std::string("corrupted: ") + e.what() + " (entry removed, rendered again)"};
     }
 }
 
@@ -107,7 +155,8 @@ void ReferenceCache::store(const CacheKeyInputs& inputs, const ReferenceRender& 
     const fs::path tmp = fs::path(dir.string() + unique_suffix());
     std::error_code ec;
     fs::create_directories(tmp, ec);
-    if (ec) throw Error(fmt::format("{}: cannot create cache folder: {}", tmp.string(), ec.message()));
+    if (ec)
+        throw Error(fmt::format("{}: cannot create cache folder: {}", tmp.string(), ec.message()));
     try {
         Json files = Json::object(), terms = Json::array();
         const reference::Metadata meta = {{"shadecheck:renderer", inputs.renderer},
@@ -124,8 +173,8 @@ void ReferenceCache::store(const CacheKeyInputs& inputs, const ReferenceRender& 
         const auto now = std::chrono::system_clock::now().time_since_epoch();
         const Json prov = {
             {"format", kFormat},
-            {"key", cache_key(inputs)},
-            {"inputs", key_json(inputs)},
+            {"key", key_of(inputs)},
+            {"inputs", key_json(inputs, m_runner(inputs.renderer))},
             {"created_unix", std::chrono::duration_cast<std::chrono::seconds>(now).count()},
             {"seconds", r.seconds},
             {"render_seconds", r.render_seconds},
@@ -134,10 +183,19 @@ void ReferenceCache::store(const CacheKeyInputs& inputs, const ReferenceRender& 
             {"terms", terms},
             {"files", files},
             {"fidelity", Json::parse(exporters::to_json(r.fidelity, inputs.scene))}};
-        std::ofstream(tmp / "provenance.json") << prov.dump(2) << "\n";
+        {
+            std::ofstream out(tmp / "provenance.json");
+            out << prov.dump(2) << "\n";
+            out.close();
+            if (!out)
+                throw Error(fmt::format("{}: cannot write: {}", (tmp / "provenance.json").string(),
+                                        std::strerror(errno)));
+        }
         fs::remove_all(dir, ec);
         fs::rename(tmp, dir, ec);
-        if (ec) throw Error(fmt::format("{}: cannot rename into place: {}", dir.string(), ec.message()));
+        if (ec)
+            throw Error(
+                fmt::format("{}: cannot rename into place: {}", dir.string(), ec.message()));
     } catch (...) {
         fs::remove_all(tmp, ec);
         throw;

@@ -2,17 +2,24 @@
 /// The reference cache: a reference render stored under a key that hashes
 /// everything its image depends on — the exported scene content (which holds
 /// the scene, its meshes and the resolution), the exporter version, the
-/// renderer and its version, and the settings — with that provenance beside
-/// it, and verified (key and every file's SHA-256) before it is used.
+/// renderer and its version, the settings, and the runner (its code version,
+/// its fixed flags and, for Blender, the driver script:
+/// reference/runner_identity.h) — with that provenance beside it, and
+/// verified (key and every file's SHA-256) before it is used.
 ///
 /// Layout: ROOT/RENDERER/KEY/{provenance.json, image.exr, term-N.exr}.
 /// An entry is written into a temporary folder and renamed into place, so a
 /// crash leaves no half entry; a corrupted entry is reported, removed and
-/// rendered again.
+/// rendered again. Entries are read only as regular files (never through a
+/// link, never a FIFO or device) of bounded size: provenance.json at most
+/// 4 MiB, each image at most reference::max_image_file_bytes of the size the
+/// provenance states.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
+#include "reference/runner_identity.h"
 #include "validate/renderers.h"
 #include "validate/validate.h"
 
@@ -25,7 +32,16 @@ struct CacheKeyInputs {
     std::string content_sha256;  ///< SHA-256 of Prepared::content
 };
 
-/// 64 hex digits: SHA-256 of the canonical JSON of the inputs.
+/// The runner identity of a renderer name ("povray" → its text): which
+/// runner made, or would make, an entry's image.
+using RunnerIdentity = std::function<std::string(const std::string& renderer)>;
+
+/// 64 hex digits: SHA-256 of the canonical JSON of the inputs and the
+/// SHA-256 of `runner`, the runner's identity text.
+std::string cache_key(const CacheKeyInputs& inputs, const std::string& runner);
+
+/// The same with the runner this shadecheck uses for inputs.renderer with
+/// validate's settings (reference::runner_identity).
 std::string cache_key(const CacheKeyInputs& inputs);
 
 struct CacheLookup {
@@ -34,9 +50,11 @@ struct CacheLookup {
 };
 
 class ReferenceCache {
-public:
-    /// `enabled` false: every lookup is "off" and nothing is stored.
-    ReferenceCache(std::filesystem::path root, bool enabled);
+  public:
+    /// `enabled` false: every lookup is "off" and nothing is stored. `runner`
+    /// gives the runner identity each key covers (tests give another driver).
+    ReferenceCache(std::filesystem::path root, bool enabled,
+                   RunnerIdentity runner = reference::runner_identity);
 
     const std::filesystem::path& root() const { return m_root; }
     bool enabled() const { return m_enabled; }
@@ -51,9 +69,11 @@ public:
     /// by the caller, never fatal: a cache that cannot be written only costs time.
     void store(const CacheKeyInputs& inputs, const ReferenceRender& render) const;
 
-private:
+  private:
+    std::string key_of(const CacheKeyInputs& inputs) const;
     std::filesystem::path m_root;
     bool m_enabled;
+    RunnerIdentity m_runner;
 };
 
 }  // namespace shadecheck::validate
