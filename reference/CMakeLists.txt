@@ -1,6 +1,7 @@
 # References: running other renderers safely and reading their images back.
 add_library(shadecheck_reference STATIC
   escape.cpp
+  fork_safe.cpp
   interrupt.cpp
   safe_file.cpp
   process.cpp

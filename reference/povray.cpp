@@ -272,20 +272,22 @@ LinearImage render_pass(const PovrayInstall& install, const Sandbox& sb, const E
         PovrayRun rec;
         LinearImage img = run_once(install, sb, e, options, {pass, k, false}, rec);
         result.runs.push_back(rec);
-        // A channel at 65535 may have been clipped at 1: k is below the image's maximum.
+        // A channel at 65535 may have been clipped at 1: k is below the image's
+        // maximum. Re-render with twice k, at most kRetries times, then stop.
         const std::size_t clipped = std::size_t(
             std::count_if(img.rgb.begin(), img.rgb.end(), [](float v) { return v >= 1.0f; }));
-        if (clipped > 0 && given)
-            throw Error(fmt::format(
-                "POV-Ray scene '{}', pass {}: --exposure {:g} clips the 16-bit image ({} "
-                "value(s) at 65535, so the image's maximum is above {:g}); expected an upper "
-                "bound of every value: give a larger --exposure, or leave it out to measure "
-                "the maximum with a half-float probe",
-                e.name, pass, *options.exposure, clipped, k));
         if (clipped > 0 && attempt < kRetries) {
             k = exposure_for(2 * k);
             continue;
         }
+        if (clipped > 0 && given)
+            throw Error(fmt::format(
+                "POV-Ray scene '{}', pass {}: --exposure {:g} clips the 16-bit image, and so "
+                "does k = {:g} after {} re-renders at twice the exposure ({} value(s) at 65535, "
+                "so the image's maximum is above {:g}); expected an upper bound of every value: "
+                "give a larger --exposure, or leave it out to measure the maximum with a "
+                "half-float probe",
+                e.name, pass, *options.exposure, k, kRetries, clipped, k));
         if (clipped > 0)
             throw Error(fmt::format(
                 "POV-Ray scene '{}', pass {}: expected a 16-bit image below 65535 at k = {:g} "

@@ -1,6 +1,5 @@
 #include "reference/process.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -20,6 +19,7 @@
 #include <cstring>
 
 #include "reference/escape.h"
+#include "reference/fork_safe.h"
 #include "reference/interrupt.h"
 #include "reference/safe_file.h"
 #include "scene/error.h"
@@ -71,56 +71,6 @@ std::vector<char*> c_strings(const std::vector<std::string>& v) {
     _exit(127);
 }
 
-/// Sends `sig` to every child of this (single-threaded) process; returns how
-/// many it found. Reads /proc/self/task/TID/children, else scans /proc.
-int signal_children(int sig) {
-    const pid_t self = getpid();
-    char path[320];
-    std::snprintf(path, sizeof path, "/proc/%d/task/%d/children", int(self), int(self));
-    int found = 0;
-    if (const int fd = open(path, O_RDONLY | O_CLOEXEC); fd >= 0) {
-        char buf[8192];
-        ssize_t n = 0, used = 0;
-        while (used < ssize_t(sizeof buf) - 1 &&
-               (n = read(fd, buf + used, sizeof buf - 1 - std::size_t(used))) > 0)
-            used += n;
-        close(fd);
-        buf[used] = 0;
-        for (char* p = buf; *p;) {
-            char* end = nullptr;
-            const long pid = std::strtol(p, &end, 10);
-            if (end == p) break;
-            if (pid > 1) {
-                kill(pid_t(pid), sig);
-                ++found;
-            }
-            p = end;
-        }
-        if (used < ssize_t(sizeof buf) - 1) return found;  // else: too many to list; scan too
-    }
-    DIR* proc = opendir("/proc");
-    if (!proc) return found;
-    while (const dirent* d = readdir(proc)) {
-        if (d->d_name[0] < '0' || d->d_name[0] > '9') continue;
-        std::snprintf(path, sizeof path, "/proc/%s/stat", d->d_name);
-        const int fd = open(path, O_RDONLY | O_CLOEXEC);
-        if (fd < 0) continue;
-        char buf[512];
-        const ssize_t n = read(fd, buf, sizeof buf - 1);
-        close(fd);
-        if (n <= 0) continue;
-        buf[n] = 0;
-        const char* close_paren = std::strrchr(buf, ')');  // the name may hold spaces
-        int ppid = 0;
-        if (close_paren && std::sscanf(close_paren + 1, " %*c %d", &ppid) == 1 && ppid == self) {
-            kill(pid_t(std::atoi(d->d_name)), sig);
-            ++found;
-        }
-    }
-    closedir(proc);
-    return found;
-}
-
 /// Ends the renderer `leader` and every descendant: its group first, then,
 /// round by round, every child this subreaper has (orphans are re-parented
 /// here, whatever session they made), until none is left. Returns the
@@ -129,7 +79,7 @@ int kill_tree(pid_t leader, bool leader_reaped, int leader_status) {
     if (!leader_reaped) kill(-leader, SIGKILL);  // its group id cannot be reused before reaping
     int status = leader_status;
     for (;;) {
-        signal_children(SIGKILL);
+        fork_safe::signal_children(SIGKILL);
         int st = 0;
         const pid_t r = waitpid(-1, &st, 0);
         if (r < 0 && errno == EINTR) continue;
@@ -214,7 +164,7 @@ void keep_only(int* fds, int count) {
     if (event == 0) {
         rep.timed_out = 1;
         kill(-pid, SIGTERM);
-        signal_children(SIGTERM);
+        fork_safe::signal_children(SIGTERM);
         event = wait_event(pid, pidfd, ctl, Clock::now() + std::chrono::seconds(1));
     }
     if (event == 2) rep.killed = 1;

@@ -4,16 +4,16 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <fstream>
-#include <thread>
 
+#include "reference/fork_safe.h"
 #include "reference/interrupt.h"
 #include "scene/error.h"
 
@@ -48,6 +48,8 @@ void write_file(const fs::path& p, const std::string& text) {
 int start_folder_watchdog(const fs::path& folder, pid_t& pid) {
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) return -1;
+    const std::string text = folder.string();  // the child allocates nothing
+    const char* path = text.c_str();
     pid = fork();
     if (pid == 0) {
         setpgid(0, 0);  // a kill of shadecheck's process group does not reach it
@@ -61,12 +63,9 @@ int start_folder_watchdog(const fs::path& folder, pid_t& pid) {
             if (n == 0 || (n < 0 && errno != EINTR)) break;
         }
         // The renderer may still be writing while its watchdog ends it: retry.
-        for (int attempt = 0; attempt < 50; ++attempt) {
-            std::error_code ec;
-            fs::remove_all(folder, ec);
-            if (!fs::exists(fs::symlink_status(folder, ec))) break;
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        }
+        const timespec nap{0, 100'000'000};
+        for (int attempt = 0; attempt < 50 && !fork_safe::remove_tree(path); ++attempt)
+            nanosleep(&nap, nullptr);
         _exit(0);
     }
     close(fds[0]);
@@ -103,13 +102,22 @@ Sandbox::Sandbox(const fs::path& parent, bool keep) : m_keep(keep) {
         register_scratch(m_root);
         m_watchdog_fd = start_folder_watchdog(m_root, m_watchdog_pid);
     }
-    for (const fs::path& d : {in(), out(), work(), home() / ".povray" / "3.7"})
-        fs::create_directories(d);
-    write_file(home() / ".povray" / "3.7" / "povray.conf", povray_conf());
-    write_file(m_root / "povray.ini", "; shadecheck: every option is on the command line\n");
+    try {
+        for (const fs::path& d : {in(), out(), work(), home() / ".povray" / "3.7"})
+            fs::create_directories(d);
+        write_file(home() / ".povray" / "3.7" / "povray.conf", povray_conf());
+        write_file(m_root / "povray.ini", "; shadecheck: every option is on the command line\n");
+    } catch (...) {
+        release();
+        throw;
+    }
 }
 
 Sandbox::~Sandbox() {
+    release();
+}
+
+void Sandbox::release() {
     if (m_keep) return;
     std::error_code ec;
     fs::remove_all(m_root, ec);
@@ -119,6 +127,7 @@ Sandbox::~Sandbox() {
         int status = 0;
         while (waitpid(m_watchdog_pid, &status, 0) < 0 && errno == EINTR) {
         }
+        m_watchdog_fd = -1;
     }
 }
 

@@ -41,6 +41,7 @@ class Sandbox {
     std::string povray_conf() const;
 
   private:
+    void release();  ///< removes the folder, ends its watchdog
     std::filesystem::path m_root;
     bool m_keep;
     int m_watchdog_fd = -1;  ///< the write end of the folder watchdog's pipe

@@ -195,7 +195,9 @@ TEST_CASE("escape_control_bytes: C0, DEL, C1 and invalid UTF-8 become \\xNN, oth
     CHECK(reference::escape_control_bytes(std::string("x\0y", 3)) == "x\\x00y");
 }
 
-TEST_CASE("povray output: --exposure below the image's maximum is an error naming the exposure") {
+TEST_CASE(
+    "povray output: --exposure far below the image's maximum is an error naming the exposure, "
+    "never a clipped image") {
     test::require_povray();
     scene::Scene s = scene::load_scene(std::string(SHADECHECK_SCENES) + "/ambient-only.json");
     test::shrink(s, 16);
@@ -207,7 +209,8 @@ TEST_CASE("povray output: --exposure below the image's maximum is an error namin
     } catch (const Error& e) {
         msg = e.what();
     }
-    CHECK_THAT(msg, Catch::Contains("--exposure 0.01 clips the 16-bit image"));
+    CHECK_THAT(msg, Catch::Contains("--exposure 0.01 clips the 16-bit image, and so does "
+                                    "k = 0.080"));
     CHECK_THAT(msg, Catch::Contains("give a larger --exposure"));
 }
 
