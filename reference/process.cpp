@@ -113,6 +113,7 @@ void keep_only(int* fds, int count) {
     for (int k = 0; k < count; ++k) fds[k] = fcntl(fds[k], F_DUPFD, 16 + count);
     for (int k = 0; k < count; ++k) {
         dup2(fds[k], 3 + k);
+        fcntl(3 + k, F_SETFD, FD_CLOEXEC);  // the renderer inherits none of them
         fds[k] = 3 + k;
     }
     close_range(unsigned(3 + count), ~0U, 0);
@@ -157,7 +158,7 @@ void keep_only(int* fds, int count) {
     close(report[0]);
     const int pidfd = int(syscall(SYS_pidfd_open, pid, 0));
     // A timeout beyond ten years is no timeout (and cannot overflow the clock).
-    const double seconds = std::clamp(spec.timeout_seconds, 0.0, 3.2e8);
+    const double seconds = spec.timeout_seconds > 0 ? std::min(spec.timeout_seconds, 3.2e8) : 0.0;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(seconds));
     int event = wait_event(pid, pidfd, ctl, deadline);
