@@ -57,7 +57,7 @@ std::vector<char*> c_strings(const std::vector<std::string>& v) {
         (void)!write(report_fd, &e, sizeof e);
         _exit(127);
     }
-    const int devnull = open("/dev/null", O_RDONLY);
+    const int devnull = open("/dev/null", O_RDONLY | O_CLOEXEC);
     if (devnull >= 0) dup2(devnull, 0);
     rlimit core{0, 0};
     setrlimit(RLIMIT_CORE, &core);

@@ -179,3 +179,17 @@ TEST_CASE(
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     CHECK(t.scratch_folders().empty());
 }
+
+TEST_CASE(
+    "process tree: the renderer inherits only stdin, stdout and stderr, none of the watchdogs' "
+    "pipes") {
+    const reference::Sandbox sb;
+    const reference::ProcessResult r = reference::run_process({{"/bin/sh", "-c", "ls /proc/$$/fd"},
+                                                               sb.environment(),
+                                                               sb.work(),
+                                                               sb.out() / "o",
+                                                               sb.out() / "e",
+                                                               30});
+    CHECK(r.exit_code == 0);
+    CHECK(r.out == "0\n1\n2\n");
+}
