@@ -1,10 +1,15 @@
 # References: running other renderers safely and reading their images back.
 add_library(shadecheck_reference STATIC
+  escape.cpp
+  fork_safe.cpp
+  interrupt.cpp
+  safe_file.cpp
   process.cpp
   sandbox.cpp
   linear_image.cpp
   povray.cpp
   blender.cpp
+  runner_identity.cpp
 )
 add_library(shadecheck::reference ALIAS shadecheck_reference)
 target_link_libraries(shadecheck_reference
