@@ -13,11 +13,11 @@ struct SourceLocation {
     int column = 0;
 };
 
-/// A scene file that does not follow SCENE_FORMAT.md. what() is
-/// "file:line:column: json.path: detail".
+/// A scene file that does not follow SCENE_FORMAT.md, or reaches a limit
+/// (kind limit). what() is "file:line:column: json.path: detail".
 class ParseError : public Error {
 public:
-    ParseError(SourceLocation where, const std::string& detail);
+    ParseError(SourceLocation where, const std::string& detail, ErrorKind kind = ErrorKind::input);
     const SourceLocation& where() const { return m_where; }
     const std::string& detail() const { return m_detail; }
 

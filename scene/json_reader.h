@@ -1,26 +1,24 @@
 #pragma once
 /// JSON with source positions, so that every message about a scene file can
-/// point at the offending value: nlohmann::json parses (and reports syntax
-/// errors), a scanner then records the byte span of every value by JSON
-/// pointer, and JsonNode reads values with checks that throw ParseError.
+/// point at the offending value: nlohmann's SAX parser checks the syntax and
+/// builds a compact tree, a scanner then records the byte span of every value,
+/// and JsonNode reads values with checks that throw ParseError.
+#include <climits>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "scene/math.h"
 #include "util/suggest.h"
 
 namespace shadecheck::scene {
 
-/// Object members keep file order, so "first unknown key" means first in the file.
-using Json = nlohmann::ordered_json;
+enum class JsonType : std::uint8_t { null, boolean, number, string, array, object };
 
 /// Where one value sits in the source text (byte offsets, end exclusive).
 struct JsonSpan {
@@ -41,33 +39,59 @@ inline constexpr Bound positive{0, 1e308, true, false};
 inline constexpr Bound non_negative{0, 1e308, false, false};
 inline constexpr Bound unit_interval{0, 1, false, false};
 
-/// A parsed document with the span of every value. Throws ParseError at the
+/// Limits checked while the text is parsed, before the work they guard.
+struct JsonLimits {
+    std::size_t max_depth = 256;         ///< arrays and objects open at once
+    std::size_t max_values = 2'000'000;  ///< values of every kind in the file
+    std::string values_how_to_raise;     ///< e.g. "raise it with --max-scene-values"
+};
+
+/// A parsed document with the span of every value, in time and memory linear
+/// in the text: nlohmann's SAX lexer checks the syntax and a compact tree
+/// (one node per value, children in file order) is built as it goes, the
+/// depth and value limits checked at each value. Throws ParseError at the
 /// line:column of a syntax error, a number that overflows to infinity, a
-/// duplicate key or nesting deeper than max_depth.
+/// duplicate key or nesting deeper than max_depth; Error (kind limit) past
+/// max_values. The text must outlive the document.
 class JsonDocument {
   public:
-    static constexpr int max_depth = 256;
-    JsonDocument(std::string text, std::string file_label);
+    struct Node {
+        JsonType type = JsonType::null;
+        bool boolean = false;
+        double number = 0;
+        std::uint32_t text = none;    ///< string value: index into m_strings
+        std::uint32_t key = none;     ///< object member: its key, index into m_strings
+        std::uint32_t parent = none;  ///< while parsing
+        std::uint32_t first = 0;      ///< arrays, objects: first child in m_children
+        std::uint32_t count = 0;      ///< arrays, objects: number of children
+        JsonSpan span;
+    };
+    static constexpr std::uint32_t none = UINT32_MAX;
 
-    const Json& root() const { return m_root; }
+    JsonDocument(std::string_view text, std::string file_label, const JsonLimits& limits = {});
+
     const std::string& file_label() const { return m_file; }
-    /// The span of the value at a JSON pointer ("" is the root); nullptr if absent.
-    const JsonSpan* span(const std::string& pointer) const;
+    const Node& node(std::uint32_t index) const { return m_nodes[index]; }
+    std::uint32_t child(const Node& n, std::uint32_t k) const { return m_children[n.first + k]; }
+    const std::string& string_at(std::uint32_t index) const { return m_strings[index]; }
     /// 1-based line and column (counted in UTF-8 code points) of a byte offset.
     std::pair<int, int> line_column(std::size_t offset) const;
-    /// Source text of a span, whitespace runs collapsed, shortened past max_chars.
+    /// Source text of a span, whitespace runs collapsed, shortened past max_chars,
+    /// control bytes escaped.
     std::string excerpt(const JsonSpan& span, std::size_t max_chars = 48) const;
     /// Throws ParseError{file, json_path, line:column of offset}.
     [[noreturn]] void fail(const std::string& json_path, std::size_t offset,
                            const std::string& detail) const;
 
   private:
-    void parse_with_nlohmann();
-    std::string m_text;
+    friend class TreeBuilder;
+    void link_children();
+    std::string path_of(std::uint32_t index) const;
+    std::string_view m_text;
     std::string m_file;
-    Json m_root;
-    std::vector<std::size_t> m_line_starts;
-    std::unordered_map<std::string, JsonSpan> m_spans;
+    std::vector<Node> m_nodes;
+    std::vector<std::uint32_t> m_children;
+    std::vector<std::string> m_strings;
 };
 
 /// One value of a JsonDocument with its display path ("objects[2].radius").
@@ -78,7 +102,11 @@ class JsonNode {
   public:
     explicit JsonNode(const JsonDocument& doc);  ///< the root
 
-    const Json& value() const { return *m_value; }
+    JsonType type() const { return m_doc->node(m_index).type; }
+    bool is_number() const { return type() == JsonType::number; }
+    bool is_array() const { return type() == JsonType::array; }
+    bool is_object() const { return type() == JsonType::object; }
+    bool is_string() const { return type() == JsonType::string; }
     const std::string& path() const { return m_path; }
     bool has(const std::string& key) const;
     /// A member that must exist (throws "missing required key").
@@ -118,14 +146,15 @@ class JsonNode {
     std::string type_name() const;
 
   private:
-    JsonNode(const JsonDocument& doc, const Json& value, std::string path, std::string pointer);
-    const JsonSpan* span() const { return m_doc->span(m_pointer); }
+    JsonNode(const JsonDocument& doc, std::uint32_t index, std::string path);
+    const JsonDocument::Node& node() const { return m_doc->node(m_index); }
+    const JsonSpan* span() const { return &node().span; }
+    std::size_t size() const { return node().count; }
     [[noreturn]] void fail_type(const std::string& expected) const;
 
     const JsonDocument* m_doc;
-    const Json* m_value;
+    std::uint32_t m_index;
     std::string m_path;
-    std::string m_pointer;
 };
 
 /// `parent.key`, or `parent["key"]` when the key is not a plain identifier.

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <climits>
-#include <fstream>
+#include <cmath>
 #include <map>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -15,6 +14,8 @@
 #include "scene/teapot.h"
 #include "scene/tessellate.h"
 #include "scene/transform.h"
+#include "util/escape.h"
+#include "util/read_file.h"
 
 namespace shadecheck::scene {
 
@@ -56,6 +57,25 @@ const Variants shape_variants = {{"sphere", {"center", "radius"}},
                                  {"tessellated_sphere", {"center", "radius", "segments", "rings"}},
                                  {"teapot", {"subdivisions"}},
                                  {"mesh", {"file"}}};
+
+/// A count for a message: exact while it is an integer that prints short, %g past that.
+std::string count_text(double v) {
+    if (v >= 0 && v < 1e15 && v == std::floor(v)) return fmt::format("{:.0f}", v);
+    return fmt::format("{:g}", v);
+}
+
+std::string raise_with(const char* flag) {
+    return fmt::format("raise it with {}", flag);
+}
+
+/// A limit reached at `node`: the message of node.fail, as an Error of kind limit.
+[[noreturn]] void fail_limit(const JsonNode& node, const std::string& detail) {
+    try {
+        node.fail(detail);
+    } catch (const ParseError& e) {
+        throw ParseError(e.where(), e.detail(), ErrorKind::limit);
+    }
+}
 
 Keys variant_names(const Variants& variants) {
     Keys names;
@@ -230,9 +250,9 @@ Material read_material(const std::string& name, const JsonNode& node) {
 // ---- objects ------------------------------------------------------------------------
 
 Vec3 read_scale(const JsonNode& node) {
-    if (!node.value().is_number() && !node.value().is_array())
+    if (!node.is_number() && !node.is_array())
         node.fail("expected a number or an array of 3 numbers, got " + node.type_name());
-    const Vec3 s = node.value().is_number() ? Vec3::Constant(node.number()) : node.vec3();
+    const Vec3 s = node.is_number() ? Vec3::Constant(node.number()) : node.vec3();
     if ((s.array() == 0).any())
         node.fail("expected a non-zero scale in every component, got " + node.found());
     return s;
@@ -270,13 +290,15 @@ MeshFile read_mesh_file(const JsonNode& node, const fs::path& base_dir, const Li
     const std::string name = node.string();
     if (name.empty()) node.fail("expected the path of an OBJ file, got an empty string");
     const fs::path file = (base_dir / name).lexically_normal();
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec))
-        node.fail(fmt::format("expected an existing OBJ file, got {} (no file at {})", node.found(),
-                              file.string()));
-    if (const auto bytes = fs::file_size(file, ec); !ec && bytes > limits.max_file_bytes)
-        node.fail(fmt::format("expected an OBJ file of at most {} bytes, got {} bytes",
-                              limits.max_file_bytes, bytes));
+    try {
+        check_regular_file(file, "OBJ file", limits.max_file_bytes,
+                           raise_with(max_file_bytes_flag));
+    } catch (const Error& e) {
+        const std::string detail =
+            fmt::format("expected an existing OBJ file, got {} ({})", node.found(), e.what());
+        if (e.kind() == ErrorKind::limit) fail_limit(node, detail);
+        node.fail(detail);
+    }
     return MeshFile{file};
 }
 
@@ -377,29 +399,68 @@ void check_planned_triangles(const Scene& scene, const std::vector<JsonNode>& no
         if (total <= static_cast<double>(limits.max_triangles)) continue;
         const JsonNode& node = nodes[i];
         const std::string detail = fmt::format(
-            "expected at most {} triangles in the scene, got {:.0f} once this {} adds {:.0f}",
-            limits.max_triangles, total, shape_name(shape), count);
-        if (auto sub = node.find("subdivisions")) sub->fail(detail);
-        node.fail(detail);
+            "expected at most {} triangles in the scene (the triangle limit; {}), got {} once "
+            "this {} adds {}",
+            limits.max_triangles, raise_with(max_triangles_flag), count_text(total),
+            shape_name(shape), count_text(count));
+        if (auto sub = node.find("subdivisions")) fail_limit(*sub, detail);
+        fail_limit(node, detail);
     }
+}
+
+void check_memory(const JsonNode& node, const MemoryEstimate& e, const Limits& limits,
+                  const std::string& what) {
+    if (e.bytes() <= static_cast<double>(limits.max_memory_bytes)) return;
+    fail_limit(node, fmt::format("expected a scene that renders within the memory limit of {} "
+                                 "bytes ({}), got an estimated {:.3g} bytes {}: {} triangles, "
+                                 "{} pixels, {} shadow maps",
+                                 limits.max_memory_bytes, raise_with(max_memory_flag), e.bytes(),
+                                 what, count_text(e.triangles), count_text(e.pixels),
+                                 count_text(e.shadow_maps)));
+}
+
+double shadow_map_count(const Scene& scene, ShadowMode shadows) {
+    if (shadows != ShadowMode::map) return 0;
+    return static_cast<double>(std::count_if(scene.lights.begin(), scene.lights.end(),
+                                             [](const Light& l) { return l.shadows; }));
+}
+
+MemoryEstimate planned_memory(const Scene& scene, double triangles) {
+    MemoryEstimate e;
+    e.triangles = triangles;
+    e.pixels = double(scene.image.width) * double(scene.image.height);
+    e.shadow_maps = shadow_map_count(scene, scene.render.shadows);
+    return e;
 }
 
 void import_obj(Scene& scene, std::size_t index, const JsonNode& node, const Limits& limits,
                 std::size_t& triangles) {
     const JsonNode file_node = node.at("file");
     Object& object = scene.objects[index];
+    ObjOptions options;
+    options.max_file_bytes = limits.max_file_bytes;
+    options.how_to_raise = raise_with(max_file_bytes_flag);
+    // Refused before the mesh is built: the triangle limit and the memory estimate.
+    options.before_build = [&](const ObjCounts& counts) {
+        const double total = double(triangles) + double(counts.triangles);
+        if (total > static_cast<double>(limits.max_triangles))
+            fail_limit(file_node,
+                       fmt::format("expected at most {} triangles in the scene (the triangle "
+                                   "limit; {}), got {} once this mesh adds {}",
+                                   limits.max_triangles, raise_with(max_triangles_flag),
+                                   count_text(total), count_text(double(counts.triangles))));
+        MemoryEstimate e = planned_memory(scene, total);
+        e.extra = counts.transient_bytes();
+        check_memory(file_node, e, limits, "once this mesh is imported");
+    };
     ObjImport obj;
     try {
-        obj = load_obj(std::get<MeshFile>(object.shape).file);
-    } catch (const std::exception& e) {
+        obj = load_obj(std::get<MeshFile>(object.shape).file, options);
+    } catch (const Error& e) {
+        if (e.kind() == ErrorKind::limit) throw;
         file_node.fail(fmt::format("expected a readable OBJ file, got an error: {}", e.what()));
     }
     triangles += obj.mesh.triangle_count();
-    if (triangles > limits.max_triangles)
-        file_node.fail(
-            fmt::format("expected at most {} triangles in the scene, got {} once this "
-                        "mesh adds {}",
-                        limits.max_triangles, triangles, obj.mesh.triangle_count()));
     const int first = static_cast<int>(scene.materials.size());
     for (Material m : obj.materials) {
         m.name = fmt::format("objects[{}]/{}", index, m.name);
@@ -453,13 +514,47 @@ void read_sections(const JsonNode& root, Scene& s, const Limits& limits) {
 
 }  // namespace
 
+MemoryEstimate memory_estimate(const Scene& scene, ShadowMode shadows) {
+    MemoryEstimate e;
+    for (const Object& o : scene.objects) e.triangles += double(o.mesh.triangle_count());
+    e.pixels = double(scene.image.width) * double(scene.image.height);
+    e.shadow_maps = shadow_map_count(scene, shadows);
+    return e;
+}
+
+void check_render_limits(const Scene& scene, ShadowMode shadows, const Limits& limits) {
+    const std::string file = scene.source.empty() ? scene.name : scene.source.string();
+    const MemoryEstimate e = memory_estimate(scene, shadows);
+    if (e.bytes() > static_cast<double>(limits.max_memory_bytes))
+        throw Error(
+            ErrorKind::limit,
+            fmt::format("{}: expected a scene that renders within the memory limit of {} "
+                        "bytes ({}), got an estimated {:.3g} bytes: {} triangles, {} "
+                        "pixels, {} shadow maps",
+                        file, limits.max_memory_bytes, raise_with(max_memory_flag), e.bytes(),
+                        count_text(e.triangles), count_text(e.pixels), count_text(e.shadow_maps)));
+    const double light_pixels = double(scene.lights.size()) * e.pixels;
+    if (light_pixels > limits.max_light_pixels)
+        throw Error(ErrorKind::limit,
+                    fmt::format("{}: expected at most {} lights × pixels ({}), got {} lights × "
+                                "{} pixels = {}",
+                                file, count_text(limits.max_light_pixels),
+                                raise_with(max_light_pixels_flag), scene.lights.size(),
+                                count_text(e.pixels), count_text(light_pixels)));
+}
+
 Scene parse_scene(const std::string& text, const std::string& file_label,
                   const std::filesystem::path& base_dir, const Limits& limits) {
     if (text.size() > limits.max_file_bytes)
-        throw ParseError({file_label, "", 0, 0},
-                         fmt::format("expected a file of at most {} bytes, got {} bytes",
-                                     limits.max_file_bytes, text.size()));
-    const JsonDocument doc(text, file_label);
+        throw ParseError(
+            {file_label, "", 0, 0},
+            fmt::format("expected a file of at most {} bytes ({}), got {} bytes",
+                        limits.max_file_bytes, raise_with(max_file_bytes_flag), text.size()),
+            ErrorKind::limit);
+    JsonLimits json_limits;
+    json_limits.max_values = limits.max_json_values;
+    json_limits.values_how_to_raise = raise_with(max_json_values_flag);
+    const JsonDocument doc(text, file_label, json_limits);
     const JsonNode root(doc);
     root.expect_object();
     read_format(root.at("format"));
@@ -467,6 +562,17 @@ Scene parse_scene(const std::string& text, const std::string& file_label,
     Scene scene;
     scene.name = read_name(root.at("name"));
     read_sections(root, scene, limits);
+
+    // Lights × pixels, before any object is read.
+    const double pixels = double(scene.image.width) * double(scene.image.height);
+    if (const double light_pixels = double(scene.lights.size()) * pixels;
+        light_pixels > limits.max_light_pixels)
+        fail_limit(
+            root.at("lights"),
+            fmt::format("expected at most {} lights × pixels ({}), got {} lights × {} "
+                        "pixels = {}",
+                        count_text(limits.max_light_pixels), raise_with(max_light_pixels_flag),
+                        scene.lights.size(), count_text(pixels), count_text(light_pixels)));
 
     MaterialIndex materials;
     for (std::size_t i = 0; i < scene.materials.size(); ++i)
@@ -477,24 +583,18 @@ Scene parse_scene(const std::string& text, const std::string& file_label,
         scene.objects.push_back(read_object(node, materials, base_dir, limits));
 
     check_planned_triangles(scene, object_nodes, limits);
+    double planned = 0;
+    for (const Object& o : scene.objects) planned += planned_triangles(o.shape);
+    check_memory(object_nodes.empty() ? root : root.at("objects"), planned_memory(scene, planned),
+                 limits, "before its meshes are built");
     build_meshes(scene, object_nodes, limits);
     return scene;
 }
 
 Scene load_scene(const std::filesystem::path& file, const Limits& limits) {
-    const std::string label = file.string();
-    std::error_code ec;
-    const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
-    if (ec) throw Error(fmt::format("{}: cannot read the scene file: {}", label, ec.message()));
-    if (bytes > limits.max_file_bytes)
-        throw ParseError({label, "", 0, 0},
-                         fmt::format("expected a file of at most {} bytes, got {} bytes",
-                                     limits.max_file_bytes, bytes));
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw Error(fmt::format("{}: cannot open the scene file", label));
-    std::ostringstream text;
-    text << in.rdbuf();
-    Scene scene = parse_scene(text.str(), label, file.parent_path(), limits);
+    const std::string text = read_regular_file(file, "scene file", limits.max_file_bytes,
+                                               raise_with(max_file_bytes_flag));
+    Scene scene = parse_scene(text, file.string(), file.parent_path(), limits);
     scene.source = file;
     return scene;
 }

@@ -4,15 +4,19 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <map>
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include "scene/error.h"
+#include "util/escape.h"
+#include "util/read_file.h"
 
 namespace shadecheck::scene {
 
@@ -144,43 +148,139 @@ Material map_material(const tinyobj::material_t& mtl, const fs::path& file,
     return m;
 }
 
-/// A line of the file, trimmed, for messages; "" when it cannot be read.
-std::string line_text(const fs::path& file, int number) {
-    std::ifstream in(file);
-    std::string line;
-    for (int n = 1; std::getline(in, line); ++n)
-        if (n == number) {
-            const auto first = line.find_first_not_of(" \t");
-            const auto last = line.find_last_not_of(" \t\r");
-            return first == std::string::npos ? "" : line.substr(first, last - first + 1);
-        }
-    return "";
-}
-
-/// Line numbers of the file's `f` statements with three or more vertices, in
-/// order, so that a face number can be reported as a line.
-std::vector<int> face_lines(const fs::path& file) {
-    std::vector<int> lines;
-    std::ifstream in(file);
-    std::string line;
-    for (int number = 1; std::getline(in, line); ++number) {
-        std::istringstream words(line);
-        std::string word;
-        if (!(words >> word) || word != "f") continue;
-        int vertices = 0;
-        while (words >> word) ++vertices;
-        if (vertices >= 3) lines.push_back(number);
+/// Line `number` (1-based) of the text, trimmed and made printable, for messages.
+std::string line_text(std::string_view text, std::size_t number) {
+    std::size_t pos = 0;
+    for (std::size_t n = 1; n < number && pos < text.size(); ++n) {
+        const std::size_t end = text.find_first_of("\r\n", pos);
+        if (end == std::string_view::npos) return "";
+        pos = end + (text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
     }
-    return lines;
+    std::string_view line = text.substr(pos, text.find_first_of("\r\n", pos) - pos);
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string_view::npos) return "";
+    line = line.substr(first, line.find_last_not_of(" \t") - first + 1);
+    return printable(line, 120);
 }
 
-/// "file:line: ... in `f 1 2 9`" for the n-th face when its line is known, else "file (face n)".
-std::pair<std::string, std::string> face_location(const fs::path& file, std::size_t face,
-                                                  std::size_t face_count) {
-    const std::vector<int> lines = face_lines(file);
-    if (lines.size() == face_count && face < lines.size())
-        return {fmt::format("{}:{}", file.string(), lines[face]),
-                fmt::format(" in `{}`", line_text(file, lines[face]))};
+/// One face as the first pass saw it.
+struct FaceLine {
+    std::uint32_t corners;
+    std::size_t line;
+};
+
+/// The first pass: tinyobjloader's line and face syntax followed exactly (it
+/// splits lines at \n, \r\n and \r, stops a line at a NUL byte, and reads each
+/// corner with atoi), so that it sees the same faces, with their true corner
+/// counts (tinyobjloader keeps them in a byte) and every index checked to fit
+/// in 32 bits (atoi would wrap it). `t` statements (subdivision tags, which
+/// the model has no use for and tinyobjloader copies into every group) are
+/// turned into comments.
+class FirstPass {
+  public:
+    FirstPass(std::string& text, const fs::path& file) : m_text(text), m_file(file) {}
+
+    ObjCounts counts;
+    std::vector<FaceLine> faces;
+    bool had_tags = false;
+
+    void run() {
+        std::size_t pos = 0, line = 0;
+        while (pos < m_text.size()) {
+            const std::size_t end = std::min(m_text.find_first_of("\r\n", pos), m_text.size());
+            ++line;
+            statement(pos, std::min(end, m_text.find('\0', pos)), line);
+            pos = end + (m_text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
+        }
+    }
+
+  private:
+    static bool space(char c) { return c == ' ' || c == '\t'; }
+    void statement(std::size_t begin, std::size_t end, std::size_t line) {
+        std::size_t p = begin;
+        while (p < end && space(m_text[p])) ++p;
+        if (p + 1 >= end || !space(m_text[p + 1])) return;
+        const char c = m_text[p];
+        if (c == 'v') {
+            ++counts.vertices;
+        } else if (c == 't') {
+            had_tags = true;
+            m_text[p] = '#';
+        } else if (c == 'f') {
+            face(p + 2, end, line);
+        }
+        if (m_text.compare(p, 3, "vn ") == 0 || m_text.compare(p, 3, "vn\t") == 0) ++counts.normals;
+        if (m_text.compare(p, 3, "vt ") == 0 || m_text.compare(p, 3, "vt\t") == 0)
+            ++counts.texcoords;
+    }
+    /// atoi's value at p (leading white space, a sign, digits), checked to fit in an int.
+    void index_at(std::size_t p, std::size_t end, std::size_t line) const {
+        while (p < end && std::isspace(static_cast<unsigned char>(m_text[p]))) ++p;
+        bool negative = false;
+        if (p < end && (m_text[p] == '+' || m_text[p] == '-')) negative = m_text[p++] == '-';
+        std::uint64_t value = 0;
+        const std::size_t digits = p;
+        while (p < end && std::isdigit(static_cast<unsigned char>(m_text[p]))) {
+            value = value * 10 + std::uint64_t(m_text[p++] - '0');
+            if (value > std::uint64_t(INT_MAX) + 1) break;
+        }
+        if (value <= std::uint64_t(INT_MAX) || (negative && value == std::uint64_t(INT_MAX) + 1))
+            return;
+        std::size_t last = digits;
+        while (last < end && std::isdigit(static_cast<unsigned char>(m_text[last]))) ++last;
+        throw Error(fmt::format(
+            "{}:{}: index out of range in `{}`: expected at most {} in magnitude, found {}{}",
+            m_file.string(), line, line_text(m_text, line), INT_MAX, negative ? "-" : "",
+            printable(std::string_view(m_text).substr(digits, last - digits), 40)));
+    }
+    std::size_t skip_to(std::size_t p, std::size_t end, const char* stops) const {
+        while (p < end && !std::strchr(stops, m_text[p])) ++p;
+        return p;
+    }
+    /// tinyobjloader's parseTriple: i, i/j, i//k, i/j/k.
+    std::size_t corner(std::size_t p, std::size_t end, std::size_t line) const {
+        index_at(p, end, line);
+        p = skip_to(p, end, "/ \t\r");
+        if (p >= end || m_text[p] != '/') return p;
+        ++p;
+        if (p < end && m_text[p] == '/') {
+            ++p;
+            index_at(p, end, line);
+            return skip_to(p, end, "/ \t\r");
+        }
+        index_at(p, end, line);
+        p = skip_to(p, end, "/ \t\r");
+        if (p >= end || m_text[p] != '/') return p;
+        ++p;
+        index_at(p, end, line);
+        return skip_to(p, end, "/ \t\r");
+    }
+    void face(std::size_t p, std::size_t end, std::size_t line) {
+        while (p < end && space(m_text[p])) ++p;
+        std::uint64_t corners = 0;
+        while (p < end && m_text[p] != '\r') {
+            p = corner(p, end, line);
+            ++corners;
+            while (p < end && (space(m_text[p]) || m_text[p] == '\r')) ++p;
+        }
+        if (corners < 3) return;
+        faces.push_back({static_cast<std::uint32_t>(corners), line});
+        ++counts.faces;
+        counts.corners += corners;
+        counts.triangles += corners - 2;
+    }
+
+    std::string& m_text;
+    const fs::path& m_file;
+};
+
+/// "file:line: ... in `f 1 2 9`" for the n-th face.
+std::pair<std::string, std::string> face_location(const fs::path& file, std::string_view text,
+                                                  const std::vector<FaceLine>& lines,
+                                                  std::size_t face) {
+    if (face < lines.size())
+        return {fmt::format("{}:{}", file.string(), lines[face].line),
+                fmt::format(" in `{}`", line_text(text, lines[face].line))};
     return {fmt::format("{} (face {})", file.string(), face + 1), ""};
 }
 
@@ -191,24 +291,45 @@ struct Face {
     int material_id = -1;
 };
 
-std::vector<Face> collect_faces(const std::vector<tinyobj::shape_t>& shapes) {
+/// The faces of tinyobjloader's shapes, with the corner counts of the first
+/// pass (tinyobjloader's own are kept modulo 256). Throws if the two passes
+/// do not see the same faces.
+std::vector<Face> collect_faces(const std::vector<tinyobj::shape_t>& shapes,
+                                const std::vector<FaceLine>& lines, const fs::path& file) {
     std::vector<Face> faces;
+    faces.reserve(lines.size());
     for (const tinyobj::shape_t& shape : shapes) {
         std::size_t offset = 0;
         for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
-            const std::size_t n = shape.mesh.num_face_vertices[f];
+            const std::size_t index = faces.size();
+            if (index >= lines.size() ||
+                (lines[index].corners & 0xFFu) != shape.mesh.num_face_vertices[f] ||
+                offset + lines[index].corners > shape.mesh.indices.size())
+                throw Error(fmt::format(
+                    "{}: cannot read OBJ file: its faces could not be matched with its lines "
+                    "(face {})",
+                    file.string(), index + 1));
+            const std::size_t n = lines[index].corners;
             const int material =
                 f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
             faces.push_back({shape.mesh.indices.data() + offset, n, material});
             offset += n;
         }
+        if (offset != shape.mesh.indices.size())
+            throw Error(fmt::format(
+                "{}: cannot read OBJ file: its faces could not be matched with its lines",
+                file.string()));
     }
+    if (faces.size() != lines.size())
+        throw Error(fmt::format("{}: cannot read OBJ file: {} faces read, {} expected",
+                                file.string(), faces.size(), lines.size()));
     return faces;
 }
 
 /// Throws when a face refers to a vertex, normal or texture coordinate the file does not have.
 void check_indices(const std::vector<Face>& faces, const tinyobj::attrib_t& attrib,
-                   const fs::path& file) {
+                   const fs::path& file, std::string_view text,
+                   const std::vector<FaceLine>& lines) {
     struct Kind {
         const char* name;
         int tinyobj::index_t::*member;
@@ -225,7 +346,7 @@ void check_indices(const std::vector<Face>& faces, const tinyobj::attrib_t& attr
             for (const Kind& kind : kinds) {
                 const int index = faces[f].corners[k].*kind.member;
                 if ((kind.optional && index == -1) || (index >= 0 && index < kind.count)) continue;
-                const auto [where, statement] = face_location(file, f, faces.size());
+                const auto [where, statement] = face_location(file, text, lines, f);
                 throw Error(fmt::format(
                     "{}: {} index out of range{}: expected 1 to {} (or -1 to -{} counting "
                     "back), found {}",
@@ -319,42 +440,119 @@ std::pair<std::string, int> tidy_message(const std::string& text) {
     return {one_line, line};
 }
 
-void read_with_tinyobj(tinyobj::ObjReader& reader, const fs::path& file,
+/// tinyobjloader's MaterialReader for `mtllib`: each MTL file is read with
+/// read_regular_file (regular files only, never blocking), all of one OBJ's
+/// together within max_file_bytes, with at most max_materials materials.
+class BoundedMaterialReader : public tinyobj::MaterialReader {
+  public:
+    BoundedMaterialReader(const fs::path& obj, const ObjOptions& options, const std::string* text)
+        : m_obj(obj), m_options(options), m_text(text) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* by_name, std::string* warn,
+                    std::string* err) override {
+        std::string text;
+        if (m_text) {
+            text = *m_text;
+        } else {
+            // As tinyobjloader joins them: the OBJ's folder, '/', the name.
+            const std::string dir = m_obj.parent_path().string();
+            const fs::path path = dir.empty() ? fs::path(name) : fs::path(dir + "/" + name);
+            std::error_code ec;
+            if (!fs::exists(path, ec)) {
+                *warn += fmt::format("Material file [ {} ] not found beside the OBJ file\n",
+                                     printable(name, 200));
+                return false;
+            }
+            try {
+                text = read_regular_file(
+                    path, "MTL file",
+                    m_options.max_file_bytes - std::min(m_read, m_options.max_file_bytes),
+                    m_options.how_to_raise);
+            } catch (const Error& e) {
+                throw Error(e.kind(), fmt::format("{}: mtllib {}: {}", m_obj.string(),
+                                                  printable(name, 200), e.what()));
+            }
+        }
+        m_read += text.size();
+        if (m_read > m_options.max_file_bytes)
+            throw Error(
+                ErrorKind::limit,
+                fmt::format("{}: its MTL files hold more than {} bytes in all ({})", m_obj.string(),
+                            m_options.max_file_bytes, m_options.how_to_raise));
+        std::size_t count = 0;
+        for (std::size_t p = text.find("newmtl"); p != std::string::npos;
+             p = text.find("newmtl", p + 6))
+            ++count;
+        if (materials->size() + count > m_options.max_materials)
+            throw Error(ErrorKind::limit,
+                        fmt::format("{}: its MTL files define more than {} materials",
+                                    m_obj.string(), m_options.max_materials));
+        std::istringstream in(std::move(text));
+        tinyobj::LoadMtl(by_name, materials, &in, warn, err);
+        return true;
+    }
+
+  private:
+    const fs::path& m_obj;
+    const ObjOptions& m_options;
+    const std::string* m_text;
+    std::uintmax_t m_read = 0;
+};
+
+struct TinyObj {
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+};
+
+void read_with_tinyobj(TinyObj& out, const std::string& text, const fs::path& file,
+                       const ObjOptions& options, const std::string* mtl_text,
                        std::vector<std::string>& warnings) {
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec))
-        throw Error(fmt::format("{}: cannot read OBJ file: {}", file.string(),
-                                fs::exists(file, ec) ? "not a regular file" : "no such file"));
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = false;  // fan-triangulated here, so the rule is ours
-    config.vertex_color = false;
-    if (!reader.ParseFromFile(file.string(), config)) {
-        const auto [message, line] = tidy_message(reader.Error());
+    BoundedMaterialReader mtl(file, options, mtl_text);
+    std::istringstream in(text);
+    std::string warn, err;
+    // Not triangulated: fan-triangulated here, so the rule is ours.
+    const bool ok = tinyobj::LoadObj(&out.attrib, &out.shapes, &out.materials, &warn, &err, &in,
+                                     &mtl, false, false);
+    if (!ok) {
+        const auto [message, line] = tidy_message(err);
         if (line > 0)
             throw Error(fmt::format("{}:{}: cannot read OBJ file: {}; the line reads `{}`",
-                                    file.string(), line, message, line_text(file, line)));
-        throw Error(fmt::format("{}: cannot read OBJ file: {}", file.string(), message));
+                                    file.string(), line, printable(message, 200),
+                                    line_text(text, std::size_t(line))));
+        throw Error(
+            fmt::format("{}: cannot read OBJ file: {}", file.string(), printable(message, 200)));
     }
-    for (const std::string& text : {reader.Warning(), reader.Error()})
-        if (const std::string message = tidy_message(text).first; !message.empty())
-            warnings.push_back(fmt::format("{}: {}", file.string(), message));
+    for (const std::string& t : {warn, err})
+        if (const std::string message = tidy_message(t).first; !message.empty())
+            warnings.push_back(fmt::format("{}: {}", file.string(), printable(message, 400)));
 }
 
 }  // namespace
 
-ObjImport load_obj(const std::filesystem::path& file) {
+ObjImport parse_obj(std::string text, const std::filesystem::path& file, const ObjOptions& options,
+                    const std::string* mtl_text) {
     ObjImport out;
-    tinyobj::ObjReader reader;
-    read_with_tinyobj(reader, file, out.warnings);
-    const tinyobj::attrib_t& attrib = reader.GetAttrib();
-    const std::vector<Face> faces = collect_faces(reader.GetShapes());
-    if (faces.empty())
+    FirstPass first(text, file);
+    first.run();
+    if (first.faces.empty())
         throw Error(
             fmt::format("{}: no faces: expected at least one triangle or polygon", file.string()));
-    check_indices(faces, attrib, file);
+    if (options.before_build) options.before_build(first.counts);
+    if (first.had_tags)
+        out.warnings.push_back(
+            fmt::format("{}: t (tag) statements ignored; the model has no subdivision surfaces",
+                        file.string()));
+
+    TinyObj obj;
+    read_with_tinyobj(obj, text, file, options, mtl_text, out.warnings);
+    const tinyobj::attrib_t& attrib = obj.attrib;
+    const std::vector<Face> faces = collect_faces(obj.shapes, first.faces, file);
+    check_indices(faces, attrib, file, text, first.faces);
 
     // Only the materials some face uses, in MTL order.
-    const std::vector<tinyobj::material_t>& mtl = reader.GetMaterials();
+    const std::vector<tinyobj::material_t>& mtl = obj.materials;
     std::map<int, int> material_index;
     for (const Face& face : faces)
         if (face.material_id >= 0 && face.material_id < static_cast<int>(mtl.size()))
@@ -373,6 +571,12 @@ ObjImport load_obj(const std::filesystem::path& file) {
     out.mesh = builder.take();
     if (out.materials.empty()) out.mesh.material_ids.clear();
     return out;
+}
+
+ObjImport load_obj(const std::filesystem::path& file, const ObjOptions& options) {
+    return parse_obj(
+        read_regular_file(file, "OBJ file", options.max_file_bytes, options.how_to_raise), file,
+        options);
 }
 
 }  // namespace shadecheck::scene

@@ -17,6 +17,7 @@ add_executable(scene_tests
   scene/teapot_test.cpp
   scene/obj_import_test.cpp
   scene/transform_test.cpp
+  scene/limits_test.cpp
 )
 target_link_libraries(scene_tests PRIVATE shadecheck::scene shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)

@@ -370,6 +370,7 @@ TEST_CASE("loader: the triangle limit refuses a scene before anything is tessell
     small.max_triangles = 100;
     const std::string teapot = R"({"shape": "teapot", "subdivisions": 2, "material": "m"})";
     const ParseError e = parse_error(with_object(teapot), small);
+    CHECK(e.kind() == ErrorKind::limit);
     CHECK(e.where().json_path == "objects[0].subdivisions");
     CHECK_THAT(e.detail(), Contains("expected at most 100 triangles"));
     // Each object fits; the sum does not.
@@ -416,9 +417,19 @@ TEST_CASE("loader: a scene file over the size limit is refused before it is read
     try {
         load_scene(file, small);
         FAIL("accepted");
+    } catch (const Error& e) {
+        CHECK(e.kind() == ErrorKind::limit);
+        CHECK_THAT(std::string(e.what()), Contains(file.string()) &&
+                                              Contains("more than the limit of 16 bytes") &&
+                                              Contains("--max-file-bytes"));
+    }
+    // The same limit on text given directly.
+    try {
+        parse(scene_text(R"("ambient": [0, 0, 0])"), small);
+        FAIL("accepted");
     } catch (const ParseError& e) {
+        CHECK(e.kind() == ErrorKind::limit);
         CHECK_THAT(e.detail(), Contains("expected a file of at most 16 bytes"));
-        CHECK_THAT(std::string(e.what()), Contains(file.string()));
     }
 }
 
