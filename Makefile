@@ -10,9 +10,10 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # --no-install-recommends leaves them out).
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev openimageio-tools libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
-  libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium
+  libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium \
+  clang-14 libfuzzer-14-dev
 
-.PHONY: all deps configure build test validate bench clean dev-test format
+.PHONY: all deps configure build test validate bench clean dev-test format fuzz
 
 all: build
 
@@ -51,6 +52,12 @@ test: build
 validate: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target shadecheck
 	./$(BUILD_DIR)/shadecheck validate --out report
+
+# The libFuzzer targets of fuzz/ (a clang-14 build of its own in build-fuzz),
+# FUZZ_SECONDS each after the regression inputs; fails on any finding.
+FUZZ_SECONDS ?= 120
+fuzz: deps
+	sh fuzz/run.sh $(CURDIR)/build-fuzz $(FUZZ_SECONDS)
 
 bench: build
 	./$(BUILD_DIR)/bench/raster_bench

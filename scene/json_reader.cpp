@@ -385,7 +385,12 @@ std::string JsonDocument::excerpt(const JsonSpan& span, std::size_t max_chars) c
 
 void JsonDocument::fail(const std::string& json_path, std::size_t offset,
                         const std::string& detail) const {
-    SourceLocation where{m_file, json_path, 0, 0};
+    // A path 256 levels deep is shown by its two ends.
+    SourceLocation where{m_file,
+                         json_path.size() <= 200 ? json_path
+                                                 : json_path.substr(0, 96) + "..." +
+                                                       json_path.substr(json_path.size() - 96),
+                         0, 0};
     if (offset != unknown_offset) std::tie(where.line, where.column) = line_column(offset);
     throw ParseError(std::move(where), detail);
 }

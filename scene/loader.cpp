@@ -295,7 +295,7 @@ MeshFile read_mesh_file(const JsonNode& node, const fs::path& base_dir, const Li
                            raise_with(max_file_bytes_flag));
     } catch (const Error& e) {
         const std::string detail =
-            fmt::format("expected an existing OBJ file, got {} ({})", node.found(), e.what());
+            fmt::format("expected a readable OBJ file, got {} ({})", node.found(), e.what());
         if (e.kind() == ErrorKind::limit) fail_limit(node, detail);
         node.fail(detail);
     }

@@ -187,3 +187,11 @@ add_test(NAME tests.names_have_no_semicolon
 # The layers of docs/design.md: no #include crosses them (compare/ uses only util/, ...).
 add_test(NAME tests.layers_are_respected
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+
+# The fuzzers of fuzz/ (a clang-14 build of their own), each over its
+# regression inputs and then for 45 s from the seed corpus: no crash, leak,
+# undefined behaviour, timeout (10 s) or 2 GB of memory.
+add_test(NAME "fuzz: the scene loader and the OBJ/MTL importer run clean for 45 s each"
+  COMMAND sh ${PROJECT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR}/fuzz 45)
+set_tests_properties("fuzz: the scene loader and the OBJ/MTL importer run clean for 45 s each"
+  PROPERTIES TIMEOUT 1200)

@@ -4,6 +4,7 @@
 // runs in a forked child so that its peak memory (VmHWM) is its own.
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,8 +34,8 @@ const fs::path meshes = fs::path(SHADECHECK_TEST_DATA) / "meshes";
 /// What a case did in its child process.
 struct Outcome {
     std::string result;  ///< "ok", "input: MESSAGE", "io: ...", "limit: ...", "other: ..."
-    double seconds = 0;
-    long peak_kib = 0;  ///< VmHWM of the child
+    double seconds = 0;  ///< CPU time (user + system) of the child: robust on a loaded machine
+    long peak_kib = 0;   ///< VmHWM of the child
 };
 
 long peak_kib() {
@@ -69,7 +70,6 @@ Outcome in_child(const std::function<void()>& work) {
     const pid_t pid = ::fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
-        const auto start = std::chrono::steady_clock::now();
         std::string result = "ok";
         try {
             work();
@@ -78,8 +78,10 @@ Outcome in_child(const std::function<void()>& work) {
         } catch (const std::exception& e) {
             result = std::string("other: ") + e.what();
         }
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        rusage usage{};
+        ::getrusage(RUSAGE_SELF, &usage);
+        const double seconds = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                               1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
         std::ofstream out(name);
         out << seconds << ' ' << peak_kib() << '\n' << result;
         out.close();
@@ -99,7 +101,7 @@ Outcome in_child(const std::function<void()>& work) {
     return o;
 }
 
-/// The bound every hostile case must stay within: seconds and memory.
+/// The bound every hostile case must stay within: CPU seconds and peak memory.
 void require_bounded(const Outcome& o, double seconds = 5, long kib = 400 * 1024) {
     INFO("result: " << o.result.substr(0, 300));
     INFO("time " << o.seconds << " s, peak " << o.peak_kib / 1024 << " MiB");
