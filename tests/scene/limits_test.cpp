@@ -153,7 +153,7 @@ TEST_CASE("limits: 100,000 nested arrays are refused at the depth limit, in line
 }
 
 TEST_CASE(
-    "limits: an object of 300,000 keys is read in linear time; the first unknown key in "
+    "limits: an object of 300,000 keys is read in linear time, and the first unknown key in "
     "file order is named",
     "[limits][json]") {
     std::string keys;
@@ -283,7 +283,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "limits: 100,000 lights at 32x32 load in linear time; 200,000 reach the value limit "
+    "limits: 100,000 lights at 32x32 load in linear time and 200,000 reach the value limit "
     "at once",
     "[limits][time]") {
     std::string lights;
