@@ -10,7 +10,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # --no-install-recommends leaves them out).
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev openimageio-tools libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
-  libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium
+  libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium eslint python3-cssutils
 
 .PHONY: all deps configure build test validate bench clean dev-test format
 

@@ -2,6 +2,24 @@
 # depends on no other shadecheck part (DESIGN.md): images in, verdicts out.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
+# A page's JavaScript or CSS (a real file, linted by ctest web.lint) as the C++
+# function FUNCTION in NAMESPACE, declared in HEADER, added to TARGET.
+# validate/ uses it too (CMake functions are global).
+function(shadecheck_embed_web TARGET SOURCE NAMESPACE HEADER FUNCTION)
+  get_filename_component(stem ${SOURCE} NAME)
+  string(MAKE_C_IDENTIFIER ${stem} id)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/web/${id}.cpp)
+  file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${SOURCE})
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/${SOURCE} -DOUT=${out}
+            -DNAME=${name} -DNAMESPACE=${NAMESPACE} -DHEADER=${HEADER} -DFUNCTION=${FUNCTION}
+            -P ${PROJECT_SOURCE_DIR}/compare/web/embed_web.cmake
+    DEPENDS ${SOURCE} ${PROJECT_SOURCE_DIR}/compare/web/embed_web.cmake
+    COMMENT "Embedding ${name}")
+  target_sources(${TARGET} PRIVATE ${out})
+endfunction()
+
 add_library(shadecheck_compare STATIC
   image.cpp
   colour.cpp
@@ -22,6 +40,13 @@ add_library(shadecheck_compare STATIC
   report_junit.cpp
 )
 add_library(shadecheck::compare ALIAS shadecheck_compare)
+foreach(asset health.js:health_script viewer.js:viewer_script report.css:report_style)
+  string(REPLACE ":" ";" parts ${asset})
+  list(GET parts 0 file)
+  list(GET parts 1 function)
+  shadecheck_embed_web(shadecheck_compare web/${file} shadecheck::compare::web
+                       compare/web/web_assets.h ${function})
+endforeach()
 target_include_directories(shadecheck_compare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadecheck_compare
   PUBLIC TBB::tbb shadecheck::util

@@ -8,110 +8,56 @@
 #include <cmath>
 #include <filesystem>
 
-#include "util/atomic_write.h"
-#include "util/error.h"
 #include "compare/error_maps.h"
 #include "compare/reports.h"
+#include "compare/web/web_assets.h"
+#include "util/atomic_write.h"
+#include "util/error.h"
 
 namespace shadecheck::compare {
 
 namespace {
 
-std::string esc(const std::string& s) { return html_escape(s); }
+std::string esc(const std::string& s) {
+    return html_escape(s);
+}
 
-std::string num(double v) { return std::isinf(v) ? "∞" : fmt::format("{:.4g}", v); }
-std::string opt(const std::optional<double>& v) { return v ? num(*v) : "–"; }
-
-
-
-// Zoom (wheel, buttons) and pan (drag) shared by every view; the flip view
-// swaps A and B on click, or while hovered when "hover" is ticked.
-constexpr const char* kViewerScript = R"JS(
-(function () {
-  var views = document.querySelectorAll('.view'), imgs = document.querySelectorAll('.view img');
-  var W = Number(document.body.dataset.width), H = Number(document.body.dataset.height);
-  var fit = Math.min(480 / W, 480 / H), zoom = fit, tx = 0, ty = 0, drag = null;
-  function apply() {
-    imgs.forEach(function (img) {
-      img.style.transform = 'translate(' + tx + 'px,' + ty + 'px) scale(' + zoom + ')';
-    });
-    document.getElementById('zoom-level').textContent = (zoom * 100).toFixed(0) + '%';
-  }
-  function zoomAt(factor, cx, cy) {
-    var z = Math.min(64, Math.max(fit / 4, zoom * factor));
-    tx = cx - (cx - tx) * z / zoom; ty = cy - (cy - ty) * z / zoom; zoom = z; apply();
-  }
-  views.forEach(function (v) {
-    v.style.width = Math.round(W * fit) + 'px';
-    v.style.height = Math.round((H + Number(v.dataset.extra || 0)) * fit) + 'px';
-    v.addEventListener('wheel', function (e) {
-      e.preventDefault();
-      var r = v.getBoundingClientRect();
-      zoomAt(e.deltaY < 0 ? 1.25 : 0.8, e.clientX - r.left, e.clientY - r.top);
-    }, { passive: false });
-    v.addEventListener('mousedown', function (e) { drag = { x: e.clientX, y: e.clientY, moved: false }; });
-  });
-  window.addEventListener('mousemove', function (e) {
-    if (!drag) return;
-    tx += e.clientX - drag.x; ty += e.clientY - drag.y;
-    if (Math.abs(e.clientX - drag.x) + Math.abs(e.clientY - drag.y) > 0) drag.moved = true;
-    drag.x = e.clientX; drag.y = e.clientY; apply();
-  });
-  window.addEventListener('mouseup', function () { setTimeout(function () { drag = null; }, 0); });
-  document.getElementById('zoom-in').onclick = function () { zoomAt(1.25, 0, 0); };
-  document.getElementById('zoom-out').onclick = function () { zoomAt(0.8, 0, 0); };
-  document.getElementById('zoom-reset').onclick = function () { zoom = fit; tx = ty = 0; apply(); };
-  document.getElementById('zoom-pixel').onclick = function () { zoom = 1; tx = ty = 0; apply(); };
-  var flipView = document.getElementById('view-flip'), flipImg = document.getElementById('flip-img');
-  var label = document.getElementById('flip-label'), showingB = false;
-  function show(b) { showingB = b; flipImg.src = b ? 'b.png' : 'a.png'; label.textContent = b ? 'B' : 'A'; }
-  flipView.addEventListener('click', function () { if (!drag || !drag.moved) show(!showingB); });
-  flipView.addEventListener('mouseenter', function () { if (document.getElementById('hover').checked) show(true); });
-  flipView.addEventListener('mouseleave', function () { if (document.getElementById('hover').checked) show(false); });
-  document.getElementById('map-select').onchange = function (e) {
-    document.getElementById('map-img').src = e.target.value;
-  };
-  apply();
-})();
-)JS";
-
-constexpr const char* kStyle = R"CSS(
-body { font: 14px/1.4 system-ui, sans-serif; margin: 1.5em; background: #fafafa; color: #222; }
-h1 .PASS { color: #1a7f37; } h1 .WARNING { color: #9a6700; } h1 .FAILURE { color: #cf222e; }
-.views { display: flex; flex-wrap: wrap; gap: 12px; }
-figure { margin: 0; } figcaption { font-size: 12px; color: #555; max-width: 480px; overflow-wrap: anywhere; }
-.view { overflow: hidden; position: relative; cursor: grab; user-select: none;
-        background: repeating-conic-gradient(#ccc 0 25%, #eee 0 50%) 0 0 / 16px 16px; }
-.view img { position: absolute; left: 0; top: 0; transform-origin: 0 0; image-rendering: pixelated; }
-table { border-collapse: collapse; margin-top: 1em; font-size: 13px; }
-td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: right; } th { background: #eee; }
-td.l, th.l { text-align: left; } .fail { background: #ffebe9; } .warn { background: #fff8c5; }
-#errors:empty { display: none; } #errors { color: #cf222e; }
-)CSS";
+std::string num(double v) {
+    return std::isinf(v) ? "∞" : fmt::format("{:.4g}", v);
+}
+std::string opt(const std::optional<double>& v) {
+    return v ? num(*v) : "–";
+}
 
 std::string metrics_table(const CompareResult& r) {
-    std::string s = "<table id=\"metrics\"><tr><th class=l>mask</th><th>pixels</th><th>MAE</th><th>RMSE</th>"
-                    "<th>PSNR dB</th><th class=l>max |B−A| (x, y, channel: A → B)</th><th>mean rel</th>"
-                    "<th>max rel</th><th>% over fail</th><th>SSIM</th><th>FLIP mean</th><th>FLIP p95</th></tr>\n";
+    std::string s =
+        "<table id=\"metrics\"><tr><th class=l>mask</th><th>pixels</th><th>MAE</th><th>RMSE</th>"
+        "<th>PSNR dB</th><th class=l>max |B−A| (x, y, channel: A → B)</th><th>mean rel</th>"
+        "<th>max rel</th><th>% over fail</th><th>SSIM</th><th>FLIP mean</th><th>FLIP "
+        "p95</th></tr>\n";
     for (const auto& m : r.masks) {
         const PixelMetrics& p = m.metrics;
-        s += fmt::format("<tr><td class=l title=\"{}\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                         "<td class=l>{} ({}, {}, {}: {} → {})</td><td>{}</td><td>{}</td><td>{}</td>"
-                         "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                         esc(m.description), esc(m.name), p.pixels, num(p.mean_abs), num(p.rmse),
-                         num(p.psnr), num(p.max_abs.error), p.max_abs.x, p.max_abs.y,
-                         esc(p.max_abs.channel), num(p.max_abs.a), num(p.max_abs.b), num(p.mean_rel),
-                         num(p.max_rel.error), p.over.empty() ? "–" : num(p.over[0].percent),
-                         opt(m.ssim), opt(m.flip_mean), opt(m.flip_p95));
+        s += fmt::format(
+            "<tr><td class=l title=\"{}\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+            "<td class=l>{} ({}, {}, {}: {} → {})</td><td>{}</td><td>{}</td><td>{}</td>"
+            "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(m.description), esc(m.name), p.pixels, num(p.mean_abs), num(p.rmse), num(p.psnr),
+            num(p.max_abs.error), p.max_abs.x, p.max_abs.y, esc(p.max_abs.channel),
+            num(p.max_abs.a), num(p.max_abs.b), num(p.mean_rel), num(p.max_rel.error),
+            p.over.empty() ? "–" : num(p.over[0].percent), opt(m.ssim), opt(m.flip_mean),
+            opt(m.flip_p95));
     }
     return s + "</table>\n";
 }
 
 std::string checks_table(const CompareResult& r) {
-    std::string s = "<table id=\"checks\"><tr><th class=l>outcome</th><th class=l>check</th></tr>\n";
+    std::string s =
+        "<table id=\"checks\"><tr><th class=l>outcome</th><th class=l>check</th></tr>\n";
     for (const auto& c : r.evaluation.checks)
         s += fmt::format("<tr class=\"{}\"><td class=l>{}</td><td class=l>{}</td></tr>\n",
-                         c.outcome == Verdict::fail ? "fail" : c.outcome == Verdict::warn ? "warn" : "",
+                         c.outcome == Verdict::fail   ? "fail"
+                         : c.outcome == Verdict::warn ? "warn"
+                                                      : "",
                          to_string(c.outcome), esc(c.message));
     return s + "</table>\n";
 }
@@ -123,9 +69,12 @@ std::string list(const char* title, const std::vector<std::string>& items) {
     return s + "</ul>\n";
 }
 
-std::string figure(const std::string& id, const std::string& caption, const std::string& img, int extra) {
-    return fmt::format("<figure><figcaption>{}</figcaption><div class=\"view\" id=\"{}\" data-extra=\"{}\">"
-                       "{}</div></figure>\n", caption, id, extra, img);
+std::string figure(const std::string& id, const std::string& caption, const std::string& img,
+                   int extra) {
+    return fmt::format(
+        "<figure><figcaption>{}</figcaption><div class=\"view\" id=\"{}\" data-extra=\"{}\">"
+        "{}</div></figure>\n",
+        caption, id, extra, img);
 }
 
 std::string page(const CompareResult& r, double scale) {
@@ -133,28 +82,40 @@ std::string page(const CompareResult& r, double scale) {
     std::string s = fmt::format(
         "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<script>{}</script>\n"
         "<title>shadecheck compare: {}</title><style>{}</style></head>\n"
-        "<body data-width=\"{}\" data-height=\"{}\">\n<h1><span class=\"{}\">{}</span> — B against A</h1>\n"
-        "<p>A: <code>{}</code> ({}, {})<br>B: <code>{}</code> ({}, {})<br>{}x{}, channels {}; masks: {}</p>\n",
-        html_health_script(), verdict, kStyle, r.width, r.height, verdict, verdict, esc(r.a.path),
-        esc(r.a.format), esc(r.a.transfer), esc(r.b.path), esc(r.b.format), esc(r.b.transfer),
-        r.width, r.height, esc(fmt::format("{}", fmt::join(r.channels, ","))), esc(r.mask_source));
+        "<body data-width=\"{}\" data-height=\"{}\">\n<h1><span class=\"{}\">{}</span> — B against "
+        "A</h1>\n"
+        "<p>A: <code>{}</code> ({}, {})<br>B: <code>{}</code> ({}, {})<br>{}x{}, channels {}; "
+        "masks: {}</p>\n",
+        html_health_script(), verdict, web::report_style(), r.width, r.height, verdict, verdict,
+        esc(r.a.path), esc(r.a.format), esc(r.a.transfer), esc(r.b.path), esc(r.b.format),
+        esc(r.b.transfer), r.width, r.height, esc(fmt::format("{}", fmt::join(r.channels, ","))),
+        esc(r.mask_source));
     s += list("Findings", r.findings) + list("Warnings", r.warnings);
-    s += "<p id=\"controls\">zoom <button id=\"zoom-out\">−</button><button id=\"zoom-in\">+</button>"
-         "<button id=\"zoom-reset\">fit</button><button id=\"zoom-pixel\">1:1</button> <span id=\"zoom-level\"></span>"
+    s += "<p id=\"controls\">zoom <button id=\"zoom-out\">−</button><button "
+         "id=\"zoom-in\">+</button>"
+         "<button id=\"zoom-reset\">fit</button><button id=\"zoom-pixel\">1:1</button> <span "
+         "id=\"zoom-level\"></span>"
          " · wheel zooms, drag pans (all views together) · error map <select id=\"map-select\">"
-         "<option value=\"abs.png\">|B−A| (magma)</option><option value=\"signed.png\">B−A (blue darker, red brighter)</option>";
+         "<option value=\"abs.png\">|B−A| (magma)</option><option value=\"signed.png\">B−A (blue "
+         "darker, red brighter)</option>";
     if (!r.flip.v.empty()) s += "<option value=\"flip.png\">FLIP</option>";
-    s += "</select> · <label><input type=\"checkbox\" id=\"hover\" checked> hover flips A/B</label></p>\n<div class=\"views\">\n";
+    s += "</select> · <label><input type=\"checkbox\" id=\"hover\" checked> hover flips "
+         "A/B</label></p>\n<div class=\"views\">\n";
     s += figure("view-a", "A (preview: clamp to [0,1], sRGB)", "<img src=\"a.png\" alt=\"A\">", 0);
     s += figure("view-b", "B (preview: clamp to [0,1], sRGB)", "<img src=\"b.png\" alt=\"B\">", 0);
     s += figure("view-flip", "flip: showing <b id=\"flip-label\">A</b> (click to toggle)",
                 "<img id=\"flip-img\" src=\"a.png\" alt=\"A or B\">", 0);
-    s += figure("view-map", fmt::format("error map, full scale {:.3g} (FLIP: 0–1); grey = outside region, green = NaN/Inf", scale),
-                "<img id=\"map-img\" src=\"abs.png\" alt=\"error map\">", 28);
+    s += figure(
+        "view-map",
+        fmt::format(
+            "error map, full scale {:.3g} (FLIP: 0–1); grey = outside region, green = NaN/Inf",
+            scale),
+        "<img id=\"map-img\" src=\"abs.png\" alt=\"error map\">", 28);
     s += "</div>\n<h3>Metrics</h3>" + metrics_table(r) + "<h3>Checks</h3>" + checks_table(r);
     s += fmt::format("<p>FLIP input: {}. PPD {:g}. <a href=\"result.json\">result.json</a></p>\n",
                      esc(r.flip_input), r.options.ppd);
-    s += fmt::format("<pre id=\"errors\"></pre>\n<script>{}</script>\n</body></html>\n", kViewerScript);
+    s += fmt::format("<pre id=\"errors\"></pre>\n<script>{}</script>\n</body></html>\n",
+                     web::viewer_script());
     return s;
 }
 
@@ -164,7 +125,9 @@ void write_html(const std::filesystem::path& dir, const CompareResult& r, const 
                 const Image& b, double scale) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error(ErrorKind::io, fmt::format("{}: cannot create folder: {}", dir.string(), ec.message()));
+    if (ec)
+        throw Error(ErrorKind::io,
+                    fmt::format("{}: cannot create folder: {}", dir.string(), ec.message()));
     write_png(dir / "a.png", preview(a));
     write_png(dir / "b.png", preview(b));
     write_error_maps(r, dir, scale);
@@ -172,43 +135,8 @@ void write_html(const std::filesystem::path& dir, const CompareResult& r, const 
     write_text_atomically(dir / "index.html", page(r, scale));
 }
 
-namespace {
-// Installed first in <head>, so it sees errors of everything after it.
-constexpr const char* kHealthScript = R"JS(
-(function () {
-  var count = 0, pending = [];
-  function record(msg) {
-    count += 1;
-    document.documentElement.setAttribute('data-errors', String(count));
-    var pre = document.getElementById('errors');
-    if (pre) pre.textContent += msg + '\n'; else pending.push(msg);
-  }
-  window.onerror = function (msg, src, line) { record('error: ' + msg + ' at ' + src + ':' + line); };
-  window.addEventListener('error', function (ev) {
-    if (ev.target && ev.target.tagName === 'IMG') record('image failed to load: ' + ev.target.src);
-  }, true);
-  ['error', 'warn'].forEach(function (level) {
-    var original = console[level];
-    console[level] = function () {
-      record('console.' + level + ': ' + Array.prototype.join.call(arguments, ' '));
-      original.apply(console, arguments);
-    };
-  });
-  document.documentElement.setAttribute('data-errors', '0');
-  window.addEventListener('DOMContentLoaded', function () {
-    var pre = document.getElementById('errors');
-    pending.forEach(function (m) { pre.textContent += m + '\n'; });
-  });
-  window.addEventListener('load', function () {
-    var imgs = document.images, ok = 0;
-    for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
-    document.documentElement.setAttribute('data-images-loaded', ok + '/' + imgs.length);
-  });
-})();
-)JS";
-}  // namespace
-
-const char* html_health_script() { return kHealthScript; }
-
+const char* html_health_script() {
+    return web::health_script();
+}
 
 }  // namespace shadecheck::compare
