@@ -2,6 +2,7 @@
 # reference cache, the reports, speed against accuracy, the failure atlas.
 # It ties every other part together (cli stays thin).
 add_library(shadecheck_validate STATIC
+  records.cpp
   renderers.cpp
   cache.cpp
   compare_step.cpp
@@ -10,13 +11,19 @@ add_library(shadecheck_validate STATIC
   scene_job.cpp
   coverage.cpp
   chart.cpp
+  chart_svg.cpp
   atlas.cpp
   run.cpp
   merge.cpp
-  report_text.cpp
+  reports.cpp
+  report_json.cpp
+  report_junit.cpp
+  report_summary.cpp
   report_html.cpp
 )
 add_library(shadecheck::validate ALIAS shadecheck_validate)
+shadecheck_embed_web(shadecheck_validate web/report.css shadecheck::validate::web
+                     validate/web/web_assets.h report_style)
 target_include_directories(shadecheck_validate PUBLIC ${PROJECT_SOURCE_DIR})
 # Blender support comes with exporters/blender and reference/blender (issue #5);
 # without them the Blender renderer is a loud skip, never a pass.
@@ -31,3 +38,12 @@ target_link_libraries(shadecheck_validate
   PUBLIC shadecheck::reference shadecheck::exporters shadecheck::renderer shadecheck::scene
          shadecheck::compare nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt Threads::Threads shadecheck::warnings shadecheck::sanitizers)
+
+# The pages' JavaScript and CSS (compare/web, validate/web) linted: eslint and
+# python3-cssutils from Debian (Makefile PACKAGES), with planted errors caught.
+if(SHADECHECK_TESTS)
+  enable_testing()
+  add_test(NAME web.lint
+           COMMAND sh ${PROJECT_SOURCE_DIR}/compare/web/lint.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/web-lint-scratch)
+endif()

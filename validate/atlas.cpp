@@ -13,7 +13,7 @@
 #include "compare/png_writer.h"
 #include "renderer/display.h"
 #include "scene/loader.h"
-#include "validate/context.h"
+#include "validate/run_context.h"
 
 namespace shadecheck::validate {
 

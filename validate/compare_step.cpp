@@ -6,7 +6,7 @@
 
 #include "compare/error_maps.h"
 #include "compare/reports.h"
-#include "validate/context.h"
+#include "validate/run_context.h"
 
 namespace shadecheck::validate {
 
@@ -93,23 +93,25 @@ std::string write_preview(const Context& c, const compare::Image& image, const s
     return rel;
 }
 
-Json skipped_comparison(const std::string& id, const std::string& a, const std::string& b,
-                        const std::string& verdict, const std::string& reason) {
-    return Json{{"id", id},           {"a", a},          {"b", b}, {"gating", true},
-                {"verdict", verdict}, {"reason", reason}};
+ComparisonRecord skipped_comparison(const std::string& id, const std::string& a,
+                                    const std::string& b, Verdict verdict,
+                                    const std::string& reason) {
+    ComparisonRecord rec;
+    rec.id = id, rec.a = a, rec.b = b, rec.gating = true;
+    rec.verdict = verdict, rec.reason = reason;
+    return rec;
 }
 
-Json compare_record(Context& c, const std::string& id, const std::string& a_name,
-                    const compare::Image& a, const std::string& b_name, const compare::Image& b,
-                    const std::vector<float>& ids, const GatePlan& plan, bool gating,
-                    const std::string& rel_dir, const std::vector<std::uint8_t>* only) {
-    Json rec = {{"id", id}, {"a", a_name}, {"b", b_name}, {"gating", gating}};
+ComparisonRecord compare_record(Context& c, const std::string& id, const std::string& a_name,
+                                const compare::Image& a, const std::string& b_name,
+                                const compare::Image& b, const std::vector<float>& ids,
+                                const GatePlan& plan, bool gating, const std::string& rel_dir,
+                                const std::vector<std::uint8_t>* only) {
+    ComparisonRecord rec;
+    rec.id = id, rec.a = a_name, rec.b = b_name, rec.gating = gating;
     const GateRegion& exact = plan.regions.front();
-    rec["tolerance"] = {{"abs", exact.abs},
-                        {"rel", exact.rel},
-                        {"band_percent", plan.band_percent},
-                        {"interior_percent", plan.interior_percent},
-                        {"source", plan.source}};
+    rec.tolerance =
+        Tolerance{exact.abs, exact.rel, plan.band_percent, plan.interior_percent, plan.source};
     try {
         compare::CompareOptions o;
         o.object_id = ids;
@@ -121,25 +123,24 @@ Json compare_record(Context& c, const std::string& id, const std::string& a_name
         fs::create_directories(dir);
         const double scale = compare::default_scale(r);
         compare::write_error_maps(r, dir, scale);
-        rec["maps"] = {{"abs", rel_dir + "/abs.png"}, {"signed", rel_dir + "/signed.png"}};
-        if (!r.flip.v.empty()) rec["maps"]["flip"] = rel_dir + "/flip.png";
-        rec["map_scale"] = scale;
+        rec.maps = ErrorMapFiles{rel_dir + "/abs.png", rel_dir + "/signed.png", std::nullopt};
+        if (!r.flip.v.empty()) rec.maps->flip = rel_dir + "/flip.png";
+        rec.map_scale = scale;
         // NaN or Inf anywhere fails whatever the regions say.
         compare::Verdict measured = outcome.verdict;
         std::string reason = outcome.reason;
         for (const auto& check : r.evaluation.checks)
             if (check.test == "nonfinite" && check.outcome == compare::Verdict::fail)
                 measured = compare::Verdict::fail, reason = check.message;
-        const std::string verdict = compare::to_string(measured);
-        rec["verdict"] = gating ? verdict : "INFO";
-        rec["measured_verdict"] = verdict;
+        rec.measured_verdict = verdict_from_compare(measured);
+        rec.verdict = gating ? *rec.measured_verdict : Verdict::info;
         if (!gating) reason = "informational (not gated): " + reason;
-        rec["reason"] = reason;
-        rec["gates"] = plan_json(plan, outcome);
-        rec["metrics"] = Json::parse(compare::to_json(r));
+        rec.reason = reason;
+        rec.gates = plan_json(plan, outcome);
+        rec.metrics = Json::parse(compare::to_json(r));
     } catch (const std::exception& e) {
-        rec["verdict"] = "ERROR";
-        rec["reason"] = std::string("could not compare: ") + e.what();
+        rec.verdict = Verdict::error;
+        rec.reason = std::string("could not compare: ") + e.what();
     }
     return rec;
 }

@@ -8,9 +8,11 @@
 #include <set>
 #include <sstream>
 
-#include "util/atomic_write.h"
 #include "scene/error.h"
-#include "validate/context.h"
+#include "util/atomic_write.h"
+#include "util/read_file.h"
+#include "validate/records.h"
+#include "validate/run_context.h"
 
 namespace shadecheck::validate {
 
@@ -18,80 +20,113 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Json read_results(const fs::path& dir) {
+/// results.json of a shard is at most this large (a suite of a few hundred
+/// scenes is a few MB).
+constexpr std::uintmax_t kMaxResultsBytes = 256u << 20;
+
+/// A shard's results.json as records. Only a regular file is read (a link
+/// or a FIFO in its place is refused).
+Results read_results(const fs::path& dir) {
     const fs::path file = dir / "results.json";
-    std::ifstream in(file);
-    if (!in)
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(file, ec)))
         throw Error(
             fmt::format("{}: no results.json (is this a validate output folder?)", dir.string()));
+    const std::string text = read_regular_file(file, "results file", kMaxResultsBytes);
     try {
-        std::stringstream ss;
-        ss << in.rdbuf();
-        Json j = Json::parse(ss.str());
-        if (j.value("format", "") != "shadecheck-validate/1")
-            throw Error("format is not shadecheck-validate/1");
-        return j;
+        return results_from_json(Json::parse(text));
     } catch (const std::exception& e) {
         throw Error(fmt::format("{}: {}", file.string(), e.what()));
     }
 }
 
-void copy_tree(const fs::path& from, const fs::path& to) {
+/// Copies the regular files under `from` into `to`, keeping their relative
+/// paths. Links are never followed nor copied (a shard folder may hold one to
+/// /etc/passwd or to a folder outside): each one, and anything else that is not
+/// a regular file or a folder, is left out with a warning in `skipped`. A
+/// destination that exists and is not a regular file is an error.
+void copy_tree(const fs::path& from, const fs::path& to, std::vector<std::string>& skipped) {
     std::error_code ec;
-    if (!fs::is_directory(from, ec)) return;
+    if (fs::symlink_status(from, ec).type() != fs::file_type::directory) {
+        if (fs::is_symlink(fs::symlink_status(from, ec)))
+            skipped.push_back(
+                fmt::format("merge: left out {}: a symbolic link (merge copies regular files only)",
+                            from.string()));
+        return;
+    }
     fs::create_directories(to);
-    fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
+    // recursive_directory_iterator does not descend into linked folders by default.
+    for (auto it = fs::recursive_directory_iterator(from, ec); !ec && it != fs::end(it);
+         it.increment(ec)) {
+        const fs::file_type type = it->symlink_status(ec).type();
+        const fs::path rel = fs::relative(it->path(), from), dest = to / rel;
+        if (type == fs::file_type::directory) {
+            fs::create_directories(dest);
+            continue;
+        }
+        if (type != fs::file_type::regular) {
+            skipped.push_back(fmt::format(
+                "merge: left out {}: {} (merge copies regular files only)", it->path().string(),
+                type == fs::file_type::symlink ? "a symbolic link" : describe_file_type(type)));
+            continue;
+        }
+        const fs::file_status there = fs::symlink_status(dest, ec);
+        if (fs::exists(there) && there.type() != fs::file_type::regular)
+            throw Error(
+                ErrorKind::io,
+                fmt::format("{}: expected a regular file or nothing to copy {} onto, found "
+                            "{}",
+                            dest.string(), it->path().string(), describe_file_type(there.type())));
+        fs::copy_file(it->path(), dest, fs::copy_options::overwrite_existing, ec);
+        if (ec) break;
+    }
     if (ec)
-        throw Error(
-            fmt::format("{}: cannot copy into {}: {}", from.string(), to.string(), ec.message()));
+        throw Error(ErrorKind::io, fmt::format("{}: cannot copy into {}: {}", from.string(),
+                                               to.string(), ec.message()));
 }
 
 /// A renderer's status over all shards: available wins (with its version);
 /// two different versions are an error (the shards would not be comparable).
-Json merge_renderers(const std::vector<Json>& docs) {
-    Json out = Json::array();
-    for (const Json& d : docs)
-        for (const Json& r : d.value("renderers", Json::array())) {
+std::vector<RendererRecord> merge_renderers(const std::vector<Results>& docs) {
+    std::vector<RendererRecord> out;
+    for (const Results& d : docs)
+        for (const RendererRecord& r : d.renderers) {
             auto it = std::find_if(out.begin(), out.end(),
-                                   [&](const Json& o) { return o["name"] == r["name"]; });
+                                   [&](const RendererRecord& o) { return o.name == r.name; });
             if (it == out.end()) {
                 out.push_back(r);
                 continue;
             }
-            if (r.value("status", "") == "available" && it->value("status", "") != "available")
+            const bool available = r.status == RendererStatus::available;
+            if (available && it->status != RendererStatus::available)
                 *it = r;
-            else if (r.value("status", "") == "available" &&
-                     r.value("version", "") != it->value("version", ""))
-                throw Error(fmt::format("shards used different {} versions: {} and {}",
-                                        r.value("name", ""), r.value("version", ""),
-                                        it->value("version", "")));
+            else if (available && r.version != it->version)
+                throw Error(fmt::format("shards used different {} versions: {} and {}", r.name,
+                                        r.version.value_or(""), it->version.value_or("")));
         }
     return out;
 }
 
 /// The shards ("K/N") a results document holds: its run's shard, or a merged
 /// document's run.merged_from.
-std::vector<std::string> shards_of(const Json& doc) {
-    const Json run = doc.value("run", Json::object());
-    if (run.contains("merged_from")) return run["merged_from"].get<std::vector<std::string>>();
-    if (run.contains("shard")) return {run["shard"].get<std::string>()};
+std::vector<std::string> shards_of(const Results& doc) {
+    if (doc.run.merged_from) return *doc.run.merged_from;
+    if (doc.run.shard) return {*doc.run.shard};
     return {};
 }
 
 /// Which of shards 1..N the documents do not hold, as "K/N, …" (empty: none).
 /// Throws Error when two folders are of different splits (N) or suites.
-std::string missing_shards(const std::vector<Json>& docs, const std::vector<fs::path>& dirs) {
+std::string missing_shards(const std::vector<Results>& docs, const std::vector<fs::path>& dirs) {
     int count = 0;
     std::size_t first = 0;
     std::string first_text;
     std::set<int> held;
     for (std::size_t k = 0; k < docs.size(); ++k) {
-        if (docs[k].value("suite_size", std::size_t(0)) !=
-            docs[0].value("suite_size", std::size_t(0)))
+        if (docs[k].suite_size != docs[0].suite_size)
             throw Error(fmt::format(
                 "{} and {}: expected shards of one suite, found suites of {} and {} items",
-                dirs[0].string(), dirs[k].string(), docs[0].value("suite_size", 0),
-                docs[k].value("suite_size", 0)));
+                dirs[0].string(), dirs[k].string(), docs[0].suite_size, docs[k].suite_size));
         for (const std::string& text : shards_of(docs[k])) {
             const Shard s = parse_shard(text);
             if (count == 0) count = s.count, first = k, first_text = text;
@@ -113,61 +148,58 @@ std::string missing_shards(const std::vector<Json>& docs, const std::vector<fs::
 Json merge_results(const std::vector<fs::path>& dirs, const fs::path& out, const fs::path& junit,
                    bool allow_partial) {
     if (dirs.empty()) throw Error("merge: expected at least one shard folder");
-    std::vector<Json> docs;
+    std::vector<Results> docs;
     for (const fs::path& d : dirs) docs.push_back(read_results(d));
     // Every check before anything is copied or written.
-    std::vector<Json> items;
+    Results merged;
+    std::vector<ItemRecord> items;
     std::set<std::size_t> seen;
-    double seconds = 0;
-    Json shards = Json::array(), warnings = Json::array();
+    std::vector<std::string> shards;
     for (std::size_t k = 0; k < docs.size(); ++k) {
-        for (const char* part : {"scenes", "charts", "atlas"})
-            for (Json& item : docs[k][part]) {
-                const std::size_t index = item.value("suite_index", std::size_t(0));
-                if (!seen.insert(index).second)
+        for (const auto& [part, list] :
+             {std::pair{"scenes", &docs[k].scenes}, std::pair{"charts", &docs[k].charts},
+              std::pair{"atlas", &docs[k].atlas}})
+            for (ItemRecord& item : *list) {
+                if (!seen.insert(item.suite_index).second)
                     throw Error(fmt::format("{}: {} '{}' is also in another shard",
-                                            dirs[k].string(), part, item.value("name", "")));
+                                            dirs[k].string(), part, item.name));
                 items.push_back(std::move(item));
             }
-        const Json run = docs[k].value("run", Json::object());
-        seconds = std::max(seconds, run.value("seconds", 0.0));
+        merged.run.seconds = std::max(merged.run.seconds, docs[k].run.seconds);
         for (const std::string& s : shards_of(docs[k])) shards.push_back(s);
-        for (const Json& w : run.value("warnings", Json::array())) warnings.push_back(w);
+        for (const std::string& w : docs[k].run.warnings) merged.run.warnings.push_back(w);
     }
-    const std::size_t suite_size = docs[0].value("suite_size", std::size_t(0));
+    merged.suite_size = docs[0].suite_size;
     const std::string missing = missing_shards(docs, dirs);
     std::string partial;
-    if (!missing.empty() || seen.size() != suite_size)
-        partial =
-            fmt::format("expected every shard, found {} missing: merged {} of the suite's {} items",
-                        missing.empty() ? "some" : "shard " + missing, seen.size(), suite_size);
+    if (!missing.empty() || seen.size() != merged.suite_size)
+        partial = fmt::format(
+            "expected every shard, found {} missing: merged {} of the suite's {} items",
+            missing.empty() ? "some" : "shard " + missing, seen.size(), merged.suite_size);
     if (!partial.empty() && !allow_partial)
         throw Error(fmt::format(
             "merge: {} (give every shard's folder, or --allow-partial to merge these)", partial));
+    merged.renderers = merge_renderers(docs);
     create_output_folder(out, "output");
     for (std::size_t k = 0; k < docs.size(); ++k)
         if (fs::weakly_canonical(dirs[k]) != fs::weakly_canonical(out))
-            for (const char* sub : {"scenes", "atlas"}) copy_tree(dirs[k] / sub, out / sub);
-    std::sort(items.begin(), items.end(), [](const Json& a, const Json& b) {
-        return a.value("suite_index", std::size_t(0)) < b.value("suite_index", std::size_t(0));
+            for (const char* sub : {"scenes", "atlas"})
+                copy_tree(dirs[k] / sub, out / sub, merged.run.warnings);
+    std::sort(items.begin(), items.end(), [](const ItemRecord& a, const ItemRecord& b) {
+        return a.suite_index < b.suite_index;
     });
-    Json results = {{"format", "shadecheck-validate/1"}, {"renderers", merge_renderers(docs)}};
-    results["run"] = {{"merged_from", shards}, {"seconds", seconds}, {"warnings", warnings}};
-    results["suite_size"] = suite_size;
+    merged.run.merged_from = shards;
     if (!partial.empty()) {
-        results["run"]["partial"] = true;
-        results["run"]["warnings"].push_back("partial merge (--allow-partial): " + partial);
+        merged.run.partial = true;
+        merged.run.warnings.push_back("partial merge (--allow-partial): " + partial);
     }
-    Json scenes = Json::array(), charts = Json::array(), atlas = Json::array();
-    for (Json& item : items) {
-        const std::string kind = item.value("kind", "scene");
-        (kind == "chart" ? charts : kind == "atlas" ? atlas : scenes).push_back(std::move(item));
-    }
-    results["scenes"] = scenes;
-    results["charts"] = charts;
-    results["atlas"] = atlas;
-    write_reports(results, out, junit);
-    return results;
+    for (ItemRecord& item : items)
+        (item.kind == "chart"   ? merged.charts
+         : item.kind == "atlas" ? merged.atlas
+                                : merged.scenes)
+            .push_back(std::move(item));
+    write_reports(merged, out, junit);
+    return to_json(merged);
 }
 
 }  // namespace shadecheck::validate

@@ -5,13 +5,17 @@
 // does: data-images-loaded="k/n", data-errors="n", <pre id="errors">.
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
+#include <string_view>
 
-#include "util/atomic_write.h"
 #include "compare/png_writer.h"
 #include "compare/reports.h"
-#include "validate/context.h"
+#include "util/atomic_write.h"
 #include "validate/coverage.h"
+#include "validate/report_writers.h"
+#include "validate/run_context.h"
+#include "validate/web/web_assets.h"
 
 namespace shadecheck::validate {
 
@@ -19,25 +23,40 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string& esc_id(const std::string& s) {
-    return s;
-}  // names are [A-Za-z0-9_.-]
+// Every value this page shows goes through html_escape (util/escape.h); the
+// two kinds of value that are not text have their own encoders, whose output
+// html_escape leaves unchanged:
 
-constexpr const char* kStyle = R"CSS(
-body{font:14px/1.4 system-ui,sans-serif;margin:1em 2em;color:#222}
-table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding:2px 6px;vertical-align:top}
-th{background:#f3f3f3}.PASS,.pass{color:#070}.WARNING{color:#a60}.FAILURE,.ERROR{color:#c00;font-weight:bold}
-.SKIPPED{color:#777;font-style:italic}.INFO{color:#446}
-img.r{width:192px;image-rendering:pixelated;border:1px solid #ddd}img.m{width:192px;image-rendering:pixelated}
-.banner{background:#fee;border:2px solid #c00;padding:.5em;margin:.5em 0}
-section{border-top:2px solid #ddd;margin-top:1.5em}small{color:#555}code{font-size:12px}
-)CSS";
+/// An element id (and its "#" link) from a name that may hold any byte (a scene
+/// file's stem): [A-Za-z0-9.-] kept, every other byte as _XX (hex), so that
+/// distinct names give distinct ids and no id carries markup.
+std::string anchor_id(const std::string& prefix, const std::string& name) {
+    std::string id = prefix;
+    for (const unsigned char ch : name)
+        if (std::isalnum(ch) || ch == '.' || ch == '-')
+            id += char(ch);
+        else
+            id += fmt::format("_{:02x}", ch);
+    return id;
+}
+
+/// A relative file path as a URL: each byte outside [A-Za-z0-9._~/-]
+/// percent-encoded, so that a name holding '#', '?' or '%' still names its file.
+std::string url(const std::string& rel) {
+    std::string u;
+    for (const unsigned char ch : rel)
+        if (std::isalnum(ch) || std::string_view("._~/-").find(char(ch)) != std::string_view::npos)
+            u += char(ch);
+        else
+            u += fmt::format("%{:02X}", ch);
+    return u;
+}
 
 std::string head(const std::string& title) {
     return fmt::format(
         "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<script>{}</script>\n"
         "<title>{}</title><style>{}</style></head>\n<body>\n",
-        compare::html_health_script(), html_escape(title), kStyle);
+        compare::html_health_script(), html_escape(title), web::report_style());
 }
 
 std::string tail() {
@@ -110,7 +129,7 @@ std::string summary_rows(const Json& results) {
     s += "<th>verdict</th><th>reason</th></tr>\n";
     for (const Json& scene : results.value("scenes", Json::array())) {
         const std::string name = scene.value("name", "?");
-        s += fmt::format("<tr><td><a href=\"#scene-{}\">{}</a></td>", esc_id(name),
+        s += fmt::format("<tr><td><a href=\"#{}\">{}</a></td>", anchor_id("scene-", name),
                          html_escape(name));
         for (const auto& n : names) {
             std::string v;
@@ -133,9 +152,8 @@ std::string summary_rows(const Json& results) {
 std::string render_cell(const Json& r) {
     std::string s = fmt::format("<b>{}</b>", html_escape(r.value("id", "")));
     if (r.contains("image"))
-        s +=
-            fmt::format("<br><img class=\"r\" src=\"{}\" alt=\"{}\">",
-                        html_escape(r["image"].get<std::string>()), html_escape(r.value("id", "")));
+        s += fmt::format("<br><img class=\"r\" src=\"{}\" alt=\"{}\">",
+                         url(r["image"].get<std::string>()), html_escape(r.value("id", "")));
     if (r.contains("seconds")) s += fmt::format("<br><small>{:.3f} s", r["seconds"].get<double>());
     if (r.contains("cache")) s += " · cache " + html_escape(r["cache"].get<std::string>());
     if (r.contains("seconds")) s += "</small>";
@@ -186,7 +204,7 @@ std::string matrix(const Json& scene) {
             s += "<td>" + verdict_span(found->value("verdict", ""));
             if (found->contains("maps"))
                 s += fmt::format("<br><img class=\"m\" src=\"{}\" alt=\"|B-A|\">",
-                                 html_escape((*found)["maps"]["abs"].get<std::string>()));
+                                 url((*found)["maps"]["abs"].get<std::string>()));
             s += "<br><small>" + html_escape(found->value("reason", "")) + "</small></td>";
         }
         s += "</tr>\n";
@@ -236,7 +254,7 @@ std::string comparisons_table(const Json& scene) {
             for (const char* k : {"abs", "signed", "flip"})
                 if (c["maps"].contains(k))
                     maps += fmt::format("<img class=\"m\" src=\"{}\" alt=\"{}\"> ",
-                                        html_escape(c["maps"][k].get<std::string>()), k);
+                                        url(c["maps"][k].get<std::string>()), k);
         s += fmt::format(
             "<tr><td>{} vs {}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
             "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
@@ -255,7 +273,7 @@ std::string terms_block(const Json& scene) {
             s += fmt::format(
                 "<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
                 "<figcaption>{} {}</figcaption></figure>",
-                html_escape(t.value("image", "")), html_escape(t.value("name", "")),
+                url(t.value("image", "")), html_escape(t.value("name", "")),
                 html_escape(r.value("id", "")), html_escape(t.value("name", "")));
     return s.empty() ? "" : "<h4>Per-term images (linear, summed to the render)</h4>\n" + s + "\n";
 }
@@ -263,9 +281,9 @@ std::string terms_block(const Json& scene) {
 std::string scene_section(const Json& scene) {
     const std::string name = scene.value("name", "?");
     std::string s = fmt::format(
-        "<section id=\"scene-{}\"><h2>{} {}</h2>\n<p><small>{} · {}x{} · validates: "
+        "<section id=\"{}\"><h2>{} {}</h2>\n<p><small>{} · {}x{} · validates: "
         "{}</small></p>\n",
-        esc_id(name), html_escape(name), verdict_span(scene.value("verdict", "")),
+        anchor_id("scene-", name), html_escape(name), verdict_span(scene.value("verdict", "")),
         html_escape(scene.value("reason", "")), scene.value("width", 0), scene.value("height", 0),
         html_escape(scene.value("validates", Json::array()).dump()));
     if (!scene.contains("renders") || scene["renders"].empty()) return s + "</section>\n";
@@ -290,8 +308,8 @@ std::string charts_block(const Json& results) {
             s += fmt::format(
                 "<img src=\"{}\" alt=\"{} chart\" style=\"max-width:100%\"><br><a "
                 "href=\"{}\">{}</a>\n",
-                html_escape(c["svg"].get<std::string>()), html_escape(name),
-                html_escape(c.value("csv", "")), html_escape(c.value("csv", "")));
+                url(c["svg"].get<std::string>()), html_escape(name), url(c.value("csv", "")),
+                html_escape(c.value("csv", "")));
     }
     return s + "</section>\n";
 }
@@ -320,16 +338,17 @@ void write_atlas_page(const Json& results, const fs::path& out) {
          "<a href=\"index.html\">back to the report</a></p>\n";
     for (const Json& a : results.value("atlas", Json::array())) {
         s += fmt::format(
-            "<section id=\"atlas-{}\"><h2>{} {}</h2>\n<p>{}</p>\n<p><b>Expected:</b> {}<br>"
+            "<section id=\"{}\"><h2>{} {}</h2>\n<p>{}</p>\n<p><b>Expected:</b> {}<br>"
             "<b>Measured:</b> {}</p>\n",
-            esc_id(a.value("name", "")), html_escape(a.value("title", a.value("name", ""))),
+            anchor_id("atlas-", a.value("name", "")),
+            html_escape(a.value("title", a.value("name", ""))),
             verdict_span(a.value("verdict", "")), html_escape(a.value("why", "")),
             html_escape(a.value("expected", "")), html_escape(a.value("reason", "")));
         for (const Json& img : a.value("images", Json::array()))
             s += fmt::format(
                 "<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
                 "<figcaption>{}</figcaption></figure>\n",
-                html_escape(img.value("file", "")), html_escape(img.value("label", "")),
+                url(img.value("file", "")), html_escape(img.value("label", "")),
                 html_escape(img.value("label", "")));
         s += "</section>\n";
     }
@@ -338,16 +357,7 @@ void write_atlas_page(const Json& results, const fs::path& out) {
 
 }  // namespace
 
-std::string junit_document(const Json& results);
-void write_charts(const Json& results, const fs::path& out);
-
-void write_reports(const Json& results, const fs::path& out, const fs::path& junit) {
-    fs::create_directories(out);
-    write_charts(results, out);
-    write_text_atomically(out / "results.json", results.dump(2) + "\n");
-    write_text_atomically(junit.empty() ? out / "junit.xml" : junit, junit_document(results));
-    write_text_atomically(out / "summary.txt", summary_table(results));
-    write_coverage(results, out);
+void write_html_pages(const Json& results, const fs::path& out) {
     write_index(results, out);
     write_atlas_page(results, out);
 }

@@ -12,9 +12,9 @@
 #include <optional>
 #include <thread>
 
-#include "util/atomic_write.h"
 #include "scene/error.h"
-#include "validate/context.h"
+#include "util/atomic_write.h"
+#include "validate/run_context.h"
 
 namespace shadecheck::validate {
 
@@ -186,40 +186,56 @@ std::string moved_to_errors(const std::string& reason, int moved) {
 /// --allow-missing such a comparison is an ERROR with the same reason, and so
 /// is its scene (ERROR is the worst verdict: the scene's own rule still
 /// holds). A chart that lacks the renderer's point is an ERROR too.
-void require_renderers(const Context& c, std::vector<Json>& records) {
+void require_renderers(const Context& c, std::vector<ItemRecord>& records) {
     for (const ReferenceState& r : c.references) {
         if (r.available) continue;
         const std::string name = r.ref->name();
-        for (Json& rec : records) {
+        for (ItemRecord& rec : records) {
             int gating = 0, changed = 0;
-            if (rec.contains("comparisons"))
-                for (Json& cmp : rec["comparisons"]) {
-                    if (cmp.value("verdict", "") != "SKIPPED") continue;
-                    if (cmp.value("a", "") != name && cmp.value("b", "") != name) continue;
-                    cmp["verdict"] = "ERROR";
-                    cmp["reason"] = cmp.value("reason", "") + kRequired;
-                    gating += cmp.value("gating", true), ++changed;
+            for (ComparisonRecord& cmp : rec.comparisons) {
+                if (cmp.verdict != Verdict::skipped) continue;
+                if (cmp.a != name && cmp.b != name) continue;
+                cmp.verdict = Verdict::error;
+                cmp.reason += kRequired;
+                gating += cmp.gating, ++changed;
+            }
+            for (RenderRecord& x : rec.renders)
+                if (x.renderer == name && x.status == RenderStatus::skipped) {
+                    x.status = RenderStatus::error;
+                    x.reason = x.reason.value_or("") + kRequired;
+                    ++changed;
                 }
-            for (const char* part : {"renders", "reference_status"})
-                if (rec.contains(part))
-                    for (Json& x : rec[part])
-                        if (x.value("renderer", "") == name && x.value("status", "") == "skipped") {
-                            x["status"] = "error";
-                            x["reason"] = x.value("reason", "") + kRequired;
-                            ++changed;
-                        }
+            // A chart's reference points that could not be made (chart.cpp).
+            if (rec.document.contains("reference_status"))
+                for (Json& x : rec.document["reference_status"])
+                    if (x.value("renderer", "") == name && x.value("status", "") == "skipped") {
+                        x["status"] = "error";
+                        x["reason"] = x.value("reason", "") + kRequired;
+                        ++changed;
+                    }
             if (!changed) continue;
-            rec["verdict"] = "ERROR";
-            rec["reason"] = gating ? moved_to_errors(rec.value("reason", ""), gating)
-                                   : fmt::format("{} not available: {}{}; {}", r.ref->label(),
-                                                 r.reason, kRequired, rec.value("reason", ""));
+            rec.verdict = Verdict::error;
+            rec.reason = gating ? moved_to_errors(rec.reason, gating)
+                                : fmt::format("{} not available: {}{}; {}", r.ref->label(),
+                                              r.reason, kRequired, rec.reason);
         }
     }
 }
 
-Json run_item(Context& c, const Item& item) {
-    if (item.kind == "chart") return run_chart(c, item.name);
-    if (item.kind == "atlas") return run_atlas(c, item);
+/// A chart's or an atlas regime's record (its own document) as an item.
+ItemRecord study_item(const Json& document, const Item& item) {
+    ItemRecord rec;
+    rec.kind = item.kind;
+    rec.name = document.value("name", item.name);
+    rec.verdict = verdict_from_string(document.value("verdict", "ERROR"));
+    rec.reason = document.value("reason", "");
+    rec.document = document;
+    return rec;
+}
+
+ItemRecord run_item(Context& c, const Item& item) {
+    if (item.kind == "chart") return study_item(run_chart(c, item.name), item);
+    if (item.kind == "atlas") return study_item(run_atlas(c, item), item);
     return run_scene(c, item.file);
 }
 
@@ -242,7 +258,7 @@ Json run_validate(const ValidateOptions& o) {
         if (int(i % std::size_t(o.shard.count)) + 1 == o.shard.index) mine.emplace_back(i, &all[i]);
 
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<Json> records(mine.size());
+    std::vector<ItemRecord> records(mine.size());
     std::atomic<std::size_t> next{0}, done{0};
     const int jobs = std::max(1, o.jobs > 0 ? o.jobs : int(std::thread::hardware_concurrency()));
     auto worker = [&] {
@@ -251,16 +267,22 @@ Json run_validate(const ValidateOptions& o) {
             try {
                 records[k] = run_item(c, item);
             } catch (const std::exception& e) {
-                records[k] = {{"name", item.name},
-                              {"verdict", "ERROR"},
-                              {"reason", e.what()},
-                              {"renders", Json::array()},
-                              {"comparisons", Json::array()}};
+                ItemRecord failed;
+                failed.name = item.name;
+                failed.verdict = Verdict::error;
+                failed.reason = e.what();
+                if (item.kind != "scene")
+                    failed.document = {{"name", item.name},
+                                       {"verdict", "ERROR"},
+                                       {"reason", e.what()},
+                                       {"renders", Json::array()},
+                                       {"comparisons", Json::array()}};
+                records[k] = std::move(failed);
             }
-            records[k]["kind"] = item.kind;
-            records[k]["suite_index"] = mine[k].first;
+            records[k].kind = item.kind;
+            records[k].suite_index = mine[k].first;
             c.progress(fmt::format("[{}/{}] {} {}: {}", ++done, mine.size(), item.kind, item.name,
-                                   records[k].value("verdict", "?")));
+                                   to_string(records[k].verdict)));
         }
     };
     std::vector<std::thread> threads;
@@ -268,48 +290,41 @@ Json run_validate(const ValidateOptions& o) {
     for (auto& t : threads) t.join();
     if (!o.allow_missing) require_renderers(c, records);
 
-    Json results = {{"format", "shadecheck-validate/1"}};
-    Json renderers = Json::array();
-    if (c.native) renderers.push_back({{"name", "native"}, {"status", "available"}});
+    Results results;
+    if (c.native)
+        results.renderers.push_back({"native", {}, RendererStatus::available, {}, {}, {}, {}});
     for (const auto& r : c.references) {
-        const char* status = r.available ? "available" : o.allow_missing ? "skipped" : "missing";
-        Json j = {{"name", r.ref->name()},
-                  {"label", r.ref->label()},
-                  {"status", status},
-                  {"required", !o.allow_missing}};
+        RendererRecord j;
+        j.name = r.ref->name();
+        j.label = r.ref->label();
+        j.status = r.available       ? RendererStatus::available
+                   : o.allow_missing ? RendererStatus::skipped
+                                     : RendererStatus::missing;
+        j.required = !o.allow_missing;
         if (r.available)
-            j["version"] = r.version, j["exporter_version"] = r.ref->exporter_version();
+            j.version = r.version, j.exporter_version = r.ref->exporter_version();
         else
-            j["reason"] = r.reason + (o.allow_missing ? " (--allow-missing: skipped)" : kRequired);
-        renderers.push_back(j);
+            j.reason = r.reason + (o.allow_missing ? " (--allow-missing: skipped)" : kRequired);
+        results.renderers.push_back(std::move(j));
     }
-    results["renderers"] = renderers;
-    results["run"] = {
-        {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)},
-        {"jobs", jobs},
-        {"cache", o.use_cache ? cache_root.string() : "off"},
-        {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
-        {"warnings", c.warnings}};
-    results["suite_size"] = all.size();
-    Json scenes = Json::array(), charts = Json::array(), atlas = Json::array();
-    for (Json& r : records) {
-        const std::string kind = r.value("kind", "scene");
-        (kind == "chart" ? charts : kind == "atlas" ? atlas : scenes).push_back(std::move(r));
-    }
-    results["scenes"] = scenes;
-    results["charts"] = charts;
-    results["atlas"] = atlas;
+    results.run.shard = fmt::format("{}/{}", o.shard.index, o.shard.count);
+    results.run.jobs = jobs;
+    results.run.cache = o.use_cache ? cache_root.string() : "off";
+    results.run.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    results.run.warnings = c.warnings;
+    results.suite_size = all.size();
+    for (ItemRecord& r : records)
+        (r.kind == "chart"   ? results.charts
+         : r.kind == "atlas" ? results.atlas
+                             : results.scenes)
+            .push_back(std::move(r));
     write_reports(results, o.out, o.junit);
-    return results;
+    return to_json(results);
 }
 
 int exit_code(const Json& results) {
-    for (const char* part : {"scenes", "charts", "atlas"})
-        for (const Json& item : results.value(part, Json::array())) {
-            const std::string v = item.value("verdict", "");
-            if (v == "FAILURE" || v == "ERROR") return 2;
-        }
-    return 0;
+    return exit_code(results_from_json(results));
 }
 
 Json without_run_details(Json j) {

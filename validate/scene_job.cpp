@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <tuple>
 
 #include "compare/sha256.h"
 #include "reference/linear_image.h"
@@ -13,8 +14,9 @@
 #include "scene/error.h"
 #include "scene/loader.h"
 #include "validate/closed_form_shading.h"
-#include "validate/context.h"
 #include "validate/coverage.h"
+#include "validate/records.h"
+#include "validate/run_context.h"
 
 namespace shadecheck::validate {
 
@@ -48,8 +50,32 @@ bool casts_shadows(const scene::Scene& s) {
                        [](const scene::Light& l) { return l.shadows; });
 }
 
+/// The native methods a scene is validated with. Raytrace is the reference
+/// method: the other two, the closed-form checks and the references are
+/// compared with it.
+enum class NativeMethod { raytrace, raster, raster_map };
+
+/// The render's id in the results ("native.raytrace", ...).
+std::string native_id(NativeMethod m) {
+    switch (m) {
+        case NativeMethod::raytrace:
+            return "native.raytrace";
+        case NativeMethod::raster:
+            return "native.raster";
+        case NativeMethod::raster_map:
+            return "native.raster-map";
+    }
+    return "native.?";
+}
+
+/// The renders made beside the methods: native raytrace without shadows (for
+/// the closed-form checks) and with Gouraud meshes as Phong (for a reference
+/// without Gouraud).
+constexpr const char* kUnshadowedId = "native.raytrace-unshadowed";
+constexpr const char* kAsPhongId = "native.raytrace-as-phong";
+
 struct Variant {
-    std::string id;
+    NativeMethod method;
     renderer::RenderOptions options;
 };
 
@@ -61,12 +87,12 @@ std::vector<Variant> native_variants(const scene::Scene& s) {
     std::vector<Variant> v;
     renderer::RenderOptions o;
     o.method = scene::Method::raytrace, o.shadows = traced;
-    v.push_back({"native.raytrace", o});
+    v.push_back({NativeMethod::raytrace, o});
     o.method = scene::Method::raster;
-    v.push_back({"native.raster", o});
+    v.push_back({NativeMethod::raster, o});
     if (casts_shadows(s)) {
         o.shadows = scene::ShadowMode::map;
-        v.push_back({"native.raster-map", o});
+        v.push_back({NativeMethod::raster_map, o});
     }
     return v;
 }
@@ -109,7 +135,8 @@ void shrink(scene::Scene& s, int height) {
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s) {
     ReferenceOutcome out;
     if (!r.available) {
-        out.status = "skipped", out.reason = r.ref->label() + " not available: " + r.reason;
+        out.status = RenderStatus::skipped,
+        out.reason = r.ref->label() + " not available: " + r.reason;
         return out;
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -122,7 +149,7 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
             std::all_of(unsupported.begin(), unsupported.end(),
                         [](const auto* e) { return e->feature == "shading.gouraud"; });
         if (!unsupported.empty() && !out.gouraud_as_phong) {
-            out.status = "skipped";
+            out.status = RenderStatus::skipped;
             out.reason = "unsupported in " + r.ref->label() + ": " +
                          fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
             return out;
@@ -160,9 +187,9 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
             }
         }
         out.fidelity = out.render->fidelity;
-        out.status = "ok";
+        out.status = RenderStatus::ok;
     } catch (const std::exception& e) {
-        out.status = "error";
+        out.status = RenderStatus::error;
         out.reason = r.ref->label() + " failed: " + e.what();
     }
     out.seconds = since(t0);
@@ -178,15 +205,24 @@ struct SceneRun {
     Context& c;
     const scene::Scene& s;
     std::string dir;  ///< "scenes/NAME", relative to OUT
-    Json renders = Json::array(), comparisons = Json::array();
-    std::vector<std::pair<std::string, renderer::Render>> natives;
-    const renderer::Render* raytrace = nullptr;  ///< natives' "native.raytrace", when it rendered
+    std::vector<RenderRecord> renders;
+    std::vector<ComparisonRecord> comparisons;
+    struct NativeRender {
+        NativeMethod method;
+        std::string id;  ///< native_id(method)
+        renderer::Render render;
+    };
+    std::vector<NativeRender> natives;           ///< the methods that rendered
+    const renderer::Render* raytrace = nullptr;  ///< the raytrace among natives, when it rendered
     std::string raytrace_error;                  ///< why it did not
     std::vector<float> ids;                      ///< object ids with edges marked
     SubjectMaps subjects;
     std::vector<int> reached;                    ///< lights whose reach is in subjects.reach
     std::vector<std::string> features;           ///< scene_features(s): what the scene exercises
     std::optional<renderer::Render> unshadowed;  ///< see unshadowed_native()
+    std::optional<renderer::Render> as_phong;    ///< see as_phong_native()
+    /// The references that rendered, for the pairwise comparisons.
+    std::vector<std::pair<std::string, ReferenceRender>> refs;
 
     /// The renderer under validation (options.native_render, else renderer::render).
     renderer::Render native(const scene::Scene& scene, const renderer::RenderOptions& o) const {
@@ -195,18 +231,30 @@ struct SceneRun {
     }
     void keep_exr(const renderer::Render& r, const std::string& id) const;
     void keep_exr(const reference::LinearImage& r, const std::string& id) const;
+    /// A native render's record (its preview written): the method, shading
+    /// and shadows it was asked for, as recorded.
+    RenderRecord native_record(const std::string& id, const renderer::Render& r,
+                               scene::Method method, const std::string& shading,
+                               std::optional<scene::ShadowMode> shadows) const;
     void native_renders();
+    /// The edge-marked ids and the subject maps, from the raytrace.
+    void subject_maps();
     void native_comparisons();
-    void reference_comparison(ReferenceState& r, std::optional<renderer::Render>& as_phong,
-                              std::vector<std::pair<std::string, ReferenceRender>>& refs);
     /// Native raytrace without shadows (rendered once, when the scene casts any).
     const renderer::Render* unshadowed_native();
+    /// Native raytrace of the scene with Gouraud meshes as Phong (rendered once).
+    const renderer::Render& as_phong_native();
     /// The closed-form flat and Gouraud checks of the modes the scene's meshes use.
     void closed_form_comparisons();
     void closed_form_comparison(ClosedFormShading& form, const renderer::Render& a,
                                 const std::string& a_id);
+    RenderRecord reference_record(const std::string& id, const ReferenceOutcome& o) const;
+    void reference_comparison(ReferenceState& r);
+    /// Each pair of references that rendered (informational, not gated).
+    void reference_pairs();
     const SubjectMaps& subjects_for(const std::vector<const exporters::FidelityTable*>& tables);
-    Json verdict() const;
+    /// The scene's verdict and its "P passed, F failed, E errors, S skipped".
+    std::pair<Verdict, std::string> verdict() const;
 };
 
 void SceneRun::keep_exr(const renderer::Render& r, const std::string& id) const {
@@ -221,40 +269,58 @@ void SceneRun::keep_exr(const reference::LinearImage& r, const std::string& id) 
     reference::write_linear_exr(r, c.options.out / dir / (id + ".exr"));
 }
 
+RenderRecord SceneRun::native_record(const std::string& id, const renderer::Render& r,
+                                     scene::Method method, const std::string& shading,
+                                     std::optional<scene::ShadowMode> shadows) const {
+    RenderRecord rec;
+    rec.id = id, rec.renderer = "native";
+    rec.method = scene::to_string(method);
+    rec.shading = shading;
+    if (shadows) rec.shadows = scene::to_string(*shadows);
+    rec.seconds = r.seconds;
+    rec.image = write_preview(c, to_image(r), dir + "/" + id + ".png");
+    return rec;
+}
+
 void SceneRun::native_renders() {
     for (const Variant& v : native_variants(s)) {
-        c.progress(fmt::format("{}: {}", s.name, v.id));
-        Json r = {{"id", v.id},
-                  {"renderer", "native"},
-                  {"method", scene::to_string(*v.options.method)},
-                  {"shading", scene::to_string(v.options.shading.value_or(s.render.shading))},
-                  {"shadows", scene::to_string(*v.options.shadows)}};
+        const std::string id = native_id(v.method);
+        c.progress(fmt::format("{}: {}", s.name, id));
+        const std::string shading = scene::to_string(v.options.shading.value_or(s.render.shading));
         try {
             renderer::Render out = native(s, v.options);
-            r["status"] = "ok";
-            r["seconds"] = out.seconds;
-            r["image"] = write_preview(c, to_image(out), dir + "/" + v.id + ".png");
-            keep_exr(out, v.id);
-            Json choices = Json::array();
+            RenderRecord r = native_record(id, out, *v.options.method, shading, v.options.shadows);
+            keep_exr(out, id);
+            r.shading_used.emplace();
             for (const auto& ch : out.choices)
-                choices.push_back(ch.shape + ": " + scene::to_string(ch.used));
-            r["shading_used"] = choices;
-            r["warnings"] = out.warnings;
-            natives.emplace_back(v.id, std::move(out));
+                r.shading_used->push_back(ch.shape + ": " + scene::to_string(ch.used));
+            r.warnings = out.warnings;
+            renders.push_back(std::move(r));
+            natives.push_back({v.method, id, std::move(out)});
         } catch (const std::exception& e) {
-            r["status"] = "error";
-            r["reason"] = e.what();
-            if (v.id == "native.raytrace")
-                raytrace_error = fmt::format("native.raytrace failed: {}", e.what());
+            RenderRecord r;
+            r.id = id, r.renderer = "native";
+            r.method = scene::to_string(*v.options.method);
+            r.shading = shading;
+            r.shadows = scene::to_string(*v.options.shadows);
+            r.status = RenderStatus::error;
+            r.reason = e.what();
+            renders.push_back(std::move(r));
+            const std::string failed = fmt::format("{} failed: {}", id, e.what());
+            if (v.method == NativeMethod::raytrace)
+                raytrace_error = failed;
             else
-                comparisons.push_back(
-                    skipped_comparison("native.raytrace--" + v.id, "native.raytrace", v.id, "ERROR",
-                                       fmt::format("{} failed: {}", v.id, e.what())));
+                comparisons.push_back(skipped_comparison(
+                    native_id(NativeMethod::raytrace) + "--" + id,
+                    native_id(NativeMethod::raytrace), id, Verdict::error, failed));
         }
-        renders.push_back(r);
     }
-    if (!natives.empty() && natives[0].first == "native.raytrace") raytrace = &natives[0].second;
-    if (!raytrace) return;
+    for (const NativeRender& n : natives)
+        if (n.method == NativeMethod::raytrace) raytrace = &n.render;
+    if (raytrace) subject_maps();
+}
+
+void SceneRun::subject_maps() {
     std::vector<std::uint32_t> shadowed;
     if (casts_shadows(s)) shadowed = shadow_signature(s);
     ids = edge_ids(*raytrace, shadowed.empty() ? nullptr : &shadowed);
@@ -280,22 +346,22 @@ const SubjectMaps& SceneRun::subjects_for(
 }
 
 void SceneRun::native_comparisons() {
-    for (std::size_t i = 0; raytrace && i < natives.size(); ++i) {
-        const auto& [id, img] = natives[i];
-        if (id == "native.raytrace") continue;
-        const GatePlan plan =
-            id == "native.raster-map" ? shadow_map_plan(subjects) : method_plan(subjects);
-        Json rec =
-            compare_record(c, "native.raytrace--" + id, "native.raytrace", to_image(*raytrace), id,
-                           to_image(img), ids, plan, true, dir + "/native.raytrace--" + id);
-        rec["features_checked"] = comparison_coverage(features, id, nullptr, false);
-        comparisons.push_back(rec);
+    const std::string rt = native_id(NativeMethod::raytrace);
+    for (const NativeRender& n : natives) {
+        if (n.method == NativeMethod::raytrace) continue;
+        const std::string cid = rt + "--" + n.id;
+        if (!raytrace) {
+            comparisons.push_back(
+                skipped_comparison(cid, rt, n.id, Verdict::error, raytrace_error));
+            continue;
+        }
+        const GatePlan plan = n.method == NativeMethod::raster_map ? shadow_map_plan(subjects)
+                                                                   : method_plan(subjects);
+        ComparisonRecord rec = compare_record(c, cid, rt, to_image(*raytrace), n.id,
+                                              to_image(n.render), ids, plan, true, dir + "/" + cid);
+        rec.features_checked = comparison_coverage(features, n.id, nullptr, false);
+        comparisons.push_back(std::move(rec));
     }
-    if (!raytrace)
-        for (std::size_t i = 0; i < natives.size(); ++i)
-            comparisons.push_back(skipped_comparison("native.raytrace--" + natives[i].first,
-                                                     "native.raytrace", natives[i].first, "ERROR",
-                                                     raytrace_error));
 }
 
 const renderer::Render* SceneRun::unshadowed_native() {
@@ -304,32 +370,40 @@ const renderer::Render* SceneRun::unshadowed_native() {
         renderer::RenderOptions ro;
         ro.method = scene::Method::raytrace, ro.shadows = scene::ShadowMode::none;
         unshadowed = native(s, ro);
-        renders.push_back({{"id", "native.raytrace-unshadowed"},
-                           {"renderer", "native"},
-                           {"method", "raytrace"},
-                           {"shading", scene::to_string(s.render.shading)},
-                           {"shadows", "none"},
-                           {"status", "ok"},
-                           {"seconds", unshadowed->seconds},
-                           {"image", write_preview(c, to_image(*unshadowed),
-                                                   dir + "/native.raytrace-unshadowed.png")}});
+        renders.push_back(native_record(kUnshadowedId, *unshadowed, scene::Method::raytrace,
+                                        scene::to_string(s.render.shading),
+                                        scene::ShadowMode::none));
     }
     return &*unshadowed;
+}
+
+const renderer::Render& SceneRun::as_phong_native() {
+    if (!as_phong) {
+        renderer::RenderOptions ro;
+        ro.method = scene::Method::raytrace;
+        ro.shadows = raytrace->shadows;
+        as_phong = native(gouraud_as_phong(s), ro);
+        // Listed after the native methods' renders, before the references'.
+        renders.insert(renders.begin() + std::ptrdiff_t(natives.size()),
+                       native_record(kAsPhongId, *as_phong, scene::Method::raytrace,
+                                     "phong (Gouraud meshes as Phong)", std::nullopt));
+    }
+    return *as_phong;
 }
 
 void SceneRun::closed_form_comparisons() {
     if (!raytrace) return;
     // The checks have no shadows: compare with a native render that has none either.
-    const std::string a_id = casts_shadows(s) ? "native.raytrace-unshadowed" : "native.raytrace";
+    const std::string a_id = casts_shadows(s) ? kUnshadowedId : native_id(NativeMethod::raytrace);
     std::vector<ClosedFormShading> forms;
     const renderer::Render* a = nullptr;
     try {
         forms = closed_form_shading(s);
         if (!forms.empty()) a = unshadowed_native();
     } catch (const std::exception& e) {
-        comparisons.push_back(
-            skipped_comparison("native.raytrace--closed-form", a_id, "closed-form", "ERROR",
-                               fmt::format("the closed-form checks failed: {}", e.what())));
+        comparisons.push_back(skipped_comparison(
+            native_id(NativeMethod::raytrace) + "--closed-form", a_id, "closed-form",
+            Verdict::error, fmt::format("the closed-form checks failed: {}", e.what())));
         return;
     }
     for (ClosedFormShading& g : forms) closed_form_comparison(g, *a, a_id);
@@ -339,12 +413,13 @@ void SceneRun::closed_form_comparison(ClosedFormShading& g, const renderer::Rend
                                       const std::string& a_id) {
     const std::string name = scene::to_string(g.mode),
                       Name = g.mode == scene::Shading::flat ? "Flat" : "Gouraud";
-    const std::string id = "closed-form." + name, cid = "native.raytrace--" + id;
+    const std::string id = "closed-form." + name,
+                      cid = native_id(NativeMethod::raytrace) + "--" + id;
     std::size_t inside = 0;  // covered pixels off the edge band
     for (std::size_t p = 0; p < g.covered.size(); ++p) inside += g.covered[p] && !subjects.band[p];
     if (inside == 0) {
         comparisons.push_back(skipped_comparison(
-            cid, a_id, id, "SKIPPED",
+            cid, a_id, id, Verdict::skipped,
             g.pixels == 0
                 ? fmt::format("no pixel of a {}-shaded mesh is visible: nothing to check", name)
                 : fmt::format("all {} pixels of the {} meshes lie on the edge band: the image "
@@ -353,173 +428,161 @@ void SceneRun::closed_form_comparison(ClosedFormShading& g, const renderer::Rend
         return;
     }
     fill_uncovered(g, a);
-    renders.push_back({{"id", id},
-                       {"renderer", "closed-form"},
-                       {"method", "raytrace visibility"},
-                       {"shading", name + " (from its definition)"},
-                       {"status", "ok"},
-                       {"pixels", g.pixels},
-                       {"image", write_preview(c, g.image, dir + "/" + id + ".png")}});
+    RenderRecord r;
+    r.id = id, r.renderer = "closed-form";
+    r.method = "raytrace visibility";
+    r.shading = name + " (from its definition)";
+    r.pixels = g.pixels;
+    r.image = write_preview(c, g.image, dir + "/" + id + ".png");
+    renders.push_back(std::move(r));
     const GatePlan plan = plan_uniform(
         2e-5, 2e-5, 0, kBandPercentFidelity, subjects,
         fmt::format("closed-form {} (2e-5 absolute and relative on the {} meshes' pixels)", name,
                     name));
-    Json rec = compare_record(c, cid, a_id, to_image(a), id, g.image, ids, plan, true,
-                              dir + "/" + cid, &g.covered);
-    rec["reason"] =
-        fmt::format("{} meshes ({} pixels): ", Name, g.pixels) + rec.value("reason", "");
+    ComparisonRecord rec = compare_record(c, cid, a_id, to_image(a), id, g.image, ids, plan, true,
+                                          dir + "/" + cid, &g.covered);
+    rec.reason = fmt::format("{} meshes ({} pixels): ", Name, g.pixels) + rec.reason;
     // It checks how the mode places the equation (face centroid, vertex
     // normals, interpolation) and nothing else: the equation is the renderer's own.
-    rec["features_checked"] = {{"shading." + name, "exact"}};
-    comparisons.push_back(rec);
+    rec.features_checked = {{"shading." + name, "exact"}};
+    comparisons.push_back(std::move(rec));
 }
 
-void SceneRun::reference_comparison(ReferenceState& r, std::optional<renderer::Render>& as_phong,
-                                    std::vector<std::pair<std::string, ReferenceRender>>& refs) {
-    const std::string id = r.ref->name();
+RenderRecord SceneRun::reference_record(const std::string& id, const ReferenceOutcome& o) const {
+    RenderRecord rr;
+    rr.id = id, rr.renderer = id, rr.status = o.status;
+    if (!o.reason.empty()) rr.reason = o.reason;
+    if (!o.cache.empty()) rr.cache = o.cache;
+    if (!o.fidelity.entries.empty()) rr.fidelity = fidelity_json(o.fidelity, s.name);
+    if (!o.render) return rr;
+    rr.version = o.render->version;
+    rr.seconds = o.render->seconds;
+    rr.render_seconds = o.render->render_seconds;
+    rr.image = write_preview(c, to_image(o.render->image), dir + "/" + id + ".png");
+    rr.terms.emplace();
+    for (std::size_t k = 0; k < o.render->terms.size(); ++k)
+        rr.terms->push_back(
+            {o.render->terms[k].name, write_preview(c, to_image(o.render->terms[k].image),
+                                                    fmt::format("{}/{}.term-{}.png", dir, id, k))});
+    return rr;
+}
+
+void SceneRun::reference_comparison(ReferenceState& r) {
+    const std::string id = r.ref->name(), rt = native_id(NativeMethod::raytrace);
     ReferenceOutcome o = reference_render(c, r, s);
-    Json rr = {{"id", id}, {"renderer", id}, {"status", o.status}};
-    if (!o.reason.empty()) rr["reason"] = o.reason;
-    if (!o.cache.empty()) rr["cache"] = o.cache;
-    if (!o.fidelity.entries.empty()) rr["fidelity"] = fidelity_json(o.fidelity, s.name);
-    if (o.render) {
-        rr["version"] = o.render->version;
-        rr["seconds"] = o.render->seconds;
-        rr["render_seconds"] = o.render->render_seconds;
-        rr["image"] = write_preview(c, to_image(o.render->image), dir + "/" + id + ".png");
-        keep_exr(o.render->image, id);
-        Json terms = Json::array();
-        for (std::size_t k = 0; k < o.render->terms.size(); ++k)
-            terms.push_back(
-                {{"name", o.render->terms[k].name},
-                 {"image", write_preview(c, to_image(o.render->terms[k].image),
-                                         fmt::format("{}/{}.term-{}.png", dir, id, k))}});
-        rr["terms"] = terms;
-    }
-    renders.push_back(rr);
-    const std::string cid = "native.raytrace--" + id;
+    renders.push_back(reference_record(id, o));
+    if (o.render) keep_exr(o.render->image, id);
+    const std::string cid = rt + "--" + id;
     if (!o.render) {
         comparisons.push_back(skipped_comparison(
-            cid, "native.raytrace", id, o.status == "error" ? "ERROR" : "SKIPPED", o.reason));
+            cid, rt, id, o.status == RenderStatus::error ? Verdict::error : Verdict::skipped,
+            o.reason));
         return;
     }
     if (!raytrace) {
         comparisons.push_back(skipped_comparison(
-            cid, "native.raytrace", id, c.native ? "ERROR" : "SKIPPED",
+            cid, rt, id, c.native ? Verdict::error : Verdict::skipped,
             c.native ? "no native raytrace render to compare with: " + raytrace_error
                      : "native is not in --renderers: nothing to compare with"));
         return;
     }
     if (o.render->image.width != s.image.width || o.render->image.height != s.image.height) {
         comparisons.push_back(skipped_comparison(
-            cid, "native.raytrace", id, "ERROR",
+            cid, rt, id, Verdict::error,
             fmt::format("{} image is {}x{}, expected {}x{}", r.ref->label(), o.render->image.width,
                         o.render->image.height, s.image.width, s.image.height)));
         return;
     }
     // A = native (the subject; fidelity bounds are relative to native values), B = the reference.
     const renderer::Render* a = raytrace;
-    std::string a_id = "native.raytrace", note;
+    std::string a_id = rt, note;
     if (o.gouraud_as_phong) {
-        if (!as_phong) {
-            renderer::RenderOptions ro;
-            ro.method = scene::Method::raytrace;
-            ro.shadows = raytrace->shadows;
-            as_phong = native(gouraud_as_phong(s), ro);
-            Json nr = {{"id", "native.raytrace-as-phong"},
-                       {"renderer", "native"},
-                       {"method", "raytrace"},
-                       {"shading", "phong (Gouraud meshes as Phong)"},
-                       {"status", "ok"},
-                       {"seconds", as_phong->seconds},
-                       {"image", write_preview(c, to_image(*as_phong),
-                                               dir + "/native.raytrace-as-phong.png")}};
-            renders.insert(renders.begin() + std::ptrdiff_t(natives.size()), nr);
-        }
-        a = &*as_phong;
-        a_id = "native.raytrace-as-phong";
+        a = &as_phong_native();
+        a_id = kAsPhongId;
         note = fmt::format(
             "Gouraud not checked by {} (it has no Gouraud: {}); its meshes are compared as Phong: ",
             r.ref->label(), o.gouraud_reason);
     }
     const std::vector<const exporters::FidelityTable*> tables = {&o.fidelity};
     const GatePlan plan = plan_from_fidelity(tables, subjects_for(tables), "fidelity: " + id);
-    Json rec = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image), ids, plan,
-                              true, dir + "/" + cid);
+    ComparisonRecord rec = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image),
+                                          ids, plan, true, dir + "/" + cid);
     if (!note.empty()) {
-        rec["reason"] = note + rec.value("reason", "");
-        rec["not_checked"] = Json::array({"shading.gouraud"});
+        rec.reason = note + rec.reason;
+        rec.not_checked = {"shading.gouraud"};
     }
-    rec["features_checked"] = comparison_coverage(features, id, &o.fidelity, o.gouraud_as_phong);
-    comparisons.push_back(rec);
+    rec.features_checked = comparison_coverage(features, id, &o.fidelity, o.gouraud_as_phong);
+    comparisons.push_back(std::move(rec));
     refs.emplace_back(id, std::move(*o.render));
 }
 
-Json SceneRun::verdict() const {
+void SceneRun::reference_pairs() {
+    for (std::size_t i = 0; i < refs.size(); ++i)
+        for (std::size_t j = i + 1; j < refs.size(); ++j) {
+            const std::vector<const exporters::FidelityTable*> tables = {&refs[i].second.fidelity,
+                                                                         &refs[j].second.fidelity};
+            const GatePlan plan = plan_from_fidelity(tables, subjects_for(tables),
+                                                     "both references' bounds, per pixel");
+            const std::string cid = refs[i].first + "--" + refs[j].first;
+            comparisons.push_back(
+                compare_record(c, cid, refs[i].first, to_image(refs[i].second.image), refs[j].first,
+                               to_image(refs[j].second.image), ids, plan, false, dir + "/" + cid));
+        }
+}
+
+std::pair<Verdict, std::string> SceneRun::verdict() const {
     int failed = 0, errored = 0, passed = 0, skipped = 0;
-    for (const Json& cmp : comparisons) {
-        if (!cmp.value("gating", true)) continue;
-        const std::string v = cmp.value("verdict", "");
-        failed += v == "FAILURE", errored += v == "ERROR", skipped += v == "SKIPPED";
-        passed += v == "PASS" || v == "WARNING";
+    for (const ComparisonRecord& cmp : comparisons) {
+        if (!cmp.gating) continue;
+        failed += cmp.verdict == Verdict::failure, errored += cmp.verdict == Verdict::error;
+        skipped += cmp.verdict == Verdict::skipped;
+        passed += cmp.verdict == Verdict::pass || cmp.verdict == Verdict::warning;
     }
-    return {{"verdict", errored  ? "ERROR"
-                        : failed ? "FAILURE"
-                        : passed ? "PASS"
-                                 : "SKIPPED"},
-            {"reason", fmt::format("{} passed, {} failed, {} errors, {} skipped", passed, failed,
-                                   errored, skipped)}};
+    const Verdict v = errored  ? Verdict::error
+                      : failed ? Verdict::failure
+                      : passed ? Verdict::pass
+                               : Verdict::skipped;
+    return {v, fmt::format("{} passed, {} failed, {} errors, {} skipped", passed, failed, errored,
+                           skipped)};
 }
 
 }  // namespace
 
-Json run_scene(Context& c, const fs::path& file) {
-    Json rec = {{"name", file.stem().string()}, {"file", file.filename().string()}};
+ItemRecord run_scene(Context& c, const fs::path& file) {
+    ItemRecord rec;
+    rec.name = file.stem().string();
+    rec.file = file.filename().string();
     scene::Scene s;
     try {
         s = scene::load_scene(file);
         shrink(s, c.options.max_height);
     } catch (const std::exception& e) {
-        rec["verdict"] = "ERROR";
-        rec["reason"] = e.what();
-        rec["renders"] = Json::array();
-        rec["comparisons"] = Json::array();
+        rec.verdict = Verdict::error;
+        rec.reason = e.what();
         return rec;
     }
-    rec["name"] = s.name;
-    rec["validates"] = s.validates;
-    rec["width"] = s.image.width, rec["height"] = s.image.height;
-    rec["scene_sha256"] = compare::sha256_file(file);
+    rec.name = s.name;
+    rec.validates = s.validates;
+    rec.width = s.image.width, rec.height = s.image.height;
+    rec.scene_sha256 = compare::sha256_file(file);
     SceneRun run(c, s);
     try {
         run.features = scene_features(s);
     } catch (const std::exception& e) {
         c.warn(fmt::format("{}: could not tell the features it exercises: {}", s.name, e.what()));
     }
-    rec["features"] = run.features;
+    rec.features = run.features;
     if (c.native) {
         run.native_renders();
         run.native_comparisons();
         run.closed_form_comparisons();
     }
     // References, each against native raytrace, then pairwise (informational).
-    std::vector<std::pair<std::string, ReferenceRender>> refs;
-    std::optional<renderer::Render> as_phong;
-    for (ReferenceState& r : c.references) run.reference_comparison(r, as_phong, refs);
-    for (std::size_t i = 0; i < refs.size(); ++i)
-        for (std::size_t j = i + 1; j < refs.size(); ++j) {
-            const std::vector<const exporters::FidelityTable*> tables = {&refs[i].second.fidelity,
-                                                                         &refs[j].second.fidelity};
-            const GatePlan plan = plan_from_fidelity(tables, run.subjects_for(tables),
-                                                     "both references' bounds, per pixel");
-            const std::string cid = refs[i].first + "--" + refs[j].first;
-            run.comparisons.push_back(compare_record(
-                c, cid, refs[i].first, to_image(refs[i].second.image), refs[j].first,
-                to_image(refs[j].second.image), run.ids, plan, false, run.dir + "/" + cid));
-        }
-    rec["renders"] = run.renders;
-    rec["comparisons"] = run.comparisons;
-    rec.update(run.verdict());
+    for (ReferenceState& r : c.references) run.reference_comparison(r);
+    run.reference_pairs();
+    std::tie(rec.verdict, rec.reason) = run.verdict();
+    rec.renders = std::move(run.renders);
+    rec.comparisons = std::move(run.comparisons);
     return rec;
 }
 

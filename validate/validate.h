@@ -4,9 +4,10 @@
 /// comparisons whose thresholds come from the exporters' fidelity tables, and
 /// the reports (results.json, junit.xml, index.html, a summary table).
 ///
-/// The results are one JSON document ("shadecheck-validate/1", docs/validate.md);
-/// every report is made from it alone, so that `shadecheck merge` can join
-/// shards' results and write the same reports as one run.
+/// The results are typed records (records.h) written as one JSON document
+/// ("shadecheck-validate/1", docs/validate.md); every report is made from it
+/// alone, so that `shadecheck merge` can read shards' results back into
+/// records, join them and write the same reports as one run.
 #include <filesystem>
 #include <functional>
 #include <string>

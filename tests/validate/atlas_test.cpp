@@ -4,7 +4,7 @@
 #include <deque>
 
 #include "tests/validate/validate_support.h"
-#include "validate/context.h"
+#include "validate/run_context.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;

@@ -128,6 +128,32 @@ int main() {
     std::ofstream(o.out / "broken.html") << broken;
     const bool broken_ok =
         healthy(dump_dom(chromium, o.out / "broken.html", dir / "p3"), "broken control", 1);
+    // A scene file named like markup fails to load and is reported under its
+    // stem: in the page it is text, never an element or an attribute.
+    {
+        const fs::path hostile = dir / "hostile";
+        fs::create_directories(hostile);
+        const fs::path file = hostile / "x\"><svg onload=alert(1)>.json";
+        std::ofstream(file) << "{ not a scene";
+        shadecheck::validate::ValidateOptions h = o;
+        h.scenes = {file, fs::path(SHADECHECK_SCENES) / "ambient-only.json"};
+        h.renderers = {"native"};
+        h.out = hostile / "report";
+        h.chart = h.atlas = false;
+        shadecheck::validate::run_validate(h);
+        const std::string dom = dump_dom(chromium, h.out / "index.html", dir / "p4");
+        const bool live = dom.find("<svg") != std::string::npos ||
+                          dom.find("onload=\"alert") != std::string::npos;
+        const bool shown = dom.find("x\"&gt;&lt;svg onload=alert(1)&gt;") != std::string::npos;
+        std::cout << "markup-named scene: " << (live ? "live markup" : "no live markup") << ", "
+                  << (shown ? "its name shown as text" : "its name not shown") << "\n";
+        if (live || !shown) {
+            std::cerr << "FAILED: the markup-named scene's stem reached the page as markup, or "
+                         "is not shown as text\n";
+            ok = false;
+        }
+        ok &= healthy(dom, "markup-named scene's index.html", 1);
+    }
     if (!ok)
         std::cerr << "FAILED: the report did not load cleanly in " << chromium << " (" << dir
                   << ")\n";

@@ -10,6 +10,7 @@
 #include "reference/linear_image.h"
 #include "tests/validate/validate_support.h"
 #include "tests/validate/xml_check.h"
+#include "validate/records.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
@@ -234,4 +235,174 @@ TEST_CASE("validate: a reference that disagrees fails the scene and the run exit
             CHECK_THAT(c["reason"].get<std::string>(), Catch::Contains("have |B-A| >"));
         }
     CHECK_THAT(test::slurp(dir / "out" / "junit.xml"), Catch::Contains("<failure"));
+}
+
+TEST_CASE(
+    "validate: a scene file named like markup is reported under its stem as text, with ids and "
+    "links made of [A-Za-z0-9._-] only") {
+    const auto dir = test::scratch("markup-name");
+    const std::string stem = "x\"><svg onload=alert(1)>";
+    const fs::path file = dir / (stem + ".json");
+    std::ofstream(file) << "{ not a scene";
+    auto o = test::small_options(dir / "out", dir / "cache");
+    o.renderers = {"native"};
+    o.scenes = {file, fs::path(SHADECHECK_SCENES) / "ambient-only.json"};
+    const Json r = validate::run_validate(o);
+    CHECK(validate::exit_code(r) == 2);
+    REQUIRE(r["scenes"][0]["name"] == stem);
+    CHECK(r["scenes"][0]["verdict"] == "ERROR");
+    const std::string page = test::slurp(dir / "out" / "index.html");
+    CHECK(page.find("<svg") == std::string::npos);
+    CHECK_THAT(page, Catch::Contains("x&quot;&gt;&lt;svg onload=alert(1)&gt;"));
+    // Its anchor: every byte outside [A-Za-z0-9.-] as _XX, the link to it the same.
+    const std::string anchor = "scene-x_22_3e_3csvg_20onload_3dalert_281_29_3e";
+    CHECK_THAT(page, Catch::Contains("id=\"" + anchor + "\"") &&
+                         Catch::Contains("href=\"#" + anchor + "\""));
+    const std::regex attr("(?:id|href)=\"#?([^\"]*)\"");
+    const std::regex safe("[A-Za-z0-9._/-]+");
+    std::size_t checked = 0;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), attr);
+         it != std::sregex_iterator(); ++it, ++checked) {
+        INFO((*it)[0].str());
+        CHECK(std::regex_match((*it)[1].str(), safe));
+    }
+    CHECK(checked > 5);
+}
+
+TEST_CASE(
+    "merge: only regular files are copied; links in a shard folder, to a file or to a folder "
+    "outside, are left out with a warning") {
+    const auto dir = test::scratch("merge-links");
+    auto o = test::small_options(dir / "shard", dir / "cache");
+    o.renderers = {"native"};
+    o.scenes = {fs::path(SHADECHECK_SCENES) / "ambient-only.json"};
+    const Json one = validate::run_validate(o);
+    // Outside the shard: a secret file and a folder holding another.
+    const fs::path outside = dir / "outside";
+    fs::create_directories(outside / "private");
+    std::ofstream(outside / "passwd") << "secret-passwd\n";
+    std::ofstream(outside / "private" / "key.pem") << "secret-key\n";
+    const fs::path scene_dir = dir / "shard" / "scenes" / "ambient-only";
+    REQUIRE(fs::is_directory(scene_dir));
+    fs::create_symlink(outside / "passwd", scene_dir / "passwd.png");
+    fs::create_directory_symlink(outside / "private", dir / "shard" / "scenes" / "private");
+    fs::create_directory_symlink(outside / "private", dir / "shard" / "atlas");
+
+    const Json merged = validate::merge_results({dir / "shard"}, dir / "merged");
+    CHECK(validate::without_run_details(merged) == validate::without_run_details(one));
+    const fs::path m = dir / "merged";
+    for (const fs::path& p :
+         {m / "scenes" / "ambient-only" / "passwd.png", m / "scenes" / "private", m / "atlas"}) {
+        INFO(p);
+        CHECK(!fs::exists(fs::symlink_status(p)));
+    }
+    // The shard's own files are there, as regular files, and nothing from outside is.
+    std::size_t files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(m)) {
+        INFO(e.path());
+        CHECK(!e.is_symlink());
+        if (!e.is_regular_file()) continue;
+        ++files;
+        const std::string text = test::slurp(e.path());
+        CHECK(text.find("secret-") == std::string::npos);
+    }
+    CHECK(fs::is_regular_file(
+        fs::symlink_status(m / "scenes" / "ambient-only" / "native.raytrace.png")));
+    CHECK(files > 5);
+    std::string warnings;
+    for (const Json& w : merged["run"]["warnings"]) warnings += w.get<std::string>() + "\n";
+    CHECK_THAT(warnings, Catch::Contains("passwd.png: a symbolic link") &&
+                             Catch::Contains("private: a symbolic link") &&
+                             Catch::Contains("atlas: a symbolic link"));
+}
+
+TEST_CASE(
+    "records: results.json of a real run reads back into records that write the same document, "
+    "key for key") {
+    if (!test::have_povray()) return;
+    const auto dir = test::scratch("records");
+    auto o = test::small_options(dir / "out", dir / "cache");
+    // Every kind of record: shadows (raster-map, unshadowed), Gouraud compared as
+    // Phong (not_checked, as-phong), the closed form, both charts, the atlas.
+    o.scenes_dir = test::small_suite(dir / "suite", {"shadow-sphere-on-plane", "teapot-gouraud",
+                                                     "tessellated-sphere-phong", "teapot-phong"});
+    o.chart = o.atlas = true;
+    o.atlas_dir = fs::path(SHADECHECK_SCENES) / "atlas";
+    validate::run_validate(o);
+    const Json file = test::read_json(dir / "out" / "results.json");
+    const validate::Results records = validate::results_from_json(file);
+    CHECK(records.scenes.size() == 4);
+    CHECK(records.charts.size() == 2);
+    CHECK(!records.atlas.empty());
+    const Json again = validate::to_json(records);
+    CHECK(again.dump() == file.dump());  // ordered: the same keys in the same order
+    CHECK(validate::to_json(validate::results_from_json(again)).dump() == again.dump());
+    // The typed side: the teapot's POV-Ray comparison as the record holds it.
+    const validate::ItemRecord& teapot = records.scenes.at(1);
+    REQUIRE(teapot.name == "teapot-gouraud");
+    bool seen = false;
+    for (const validate::ComparisonRecord& c : teapot.comparisons)
+        if (c.id == "native.raytrace--povray") {
+            seen = true;
+            CHECK(c.a == "native.raytrace-as-phong");
+            CHECK(c.not_checked == std::vector<std::string>{"shading.gouraud"});
+            REQUIRE(c.measured_verdict);
+            CHECK(c.verdict == *c.measured_verdict);
+            REQUIRE(c.maps);
+            CHECK(fs::exists(dir / "out" / c.maps->abs));
+        }
+    CHECK(seen);
+    CHECK(validate::exit_code(records) == validate::exit_code(file));
+}
+
+TEST_CASE(
+    "records: a results document that does not follow the schema is refused, naming the key and "
+    "what was found") {
+    const Json good = {{"format", "shadecheck-validate/1"},
+                       {"renderers", Json::array({{{"name", "native"}, {"status", "available"}}})},
+                       {"run", {{"shard", "1/1"}, {"seconds", 1.5}, {"warnings", Json::array()}}},
+                       {"suite_size", 1},
+                       {"scenes", Json::array({{{"name", "s"},
+                                                {"renders", Json::array()},
+                                                {"comparisons", Json::array()},
+                                                {"verdict", "SKIPPED"},
+                                                {"reason", "nothing"},
+                                                {"kind", "scene"},
+                                                {"suite_index", 0}}})},
+                       {"charts", Json::array()},
+                       {"atlas", Json::array()}};
+    CHECK(validate::to_json(validate::results_from_json(good)).dump() == good.dump());
+    Json bad = good;
+    bad["scenes"][0]["verdict"] = "MAYBE";
+    CHECK_THROWS_WITH(validate::results_from_json(bad),
+                      Catch::Contains("'MAYBE'") && Catch::Contains("PASS, WARNING, FAILURE"));
+    bad = good;
+    bad["scenes"][0].erase("suite_index");
+    CHECK_THROWS_WITH(validate::results_from_json(bad), Catch::Contains("\"suite_index\""));
+    bad = good;
+    bad["format"] = "shadecheck-validate/0";
+    CHECK_THROWS_WITH(validate::results_from_json(bad),
+                      Catch::Contains("expected format \"shadecheck-validate/1\"") &&
+                          Catch::Contains("shadecheck-validate/0"));
+    bad = good;
+    bad["renderers"][0]["status"] = "gone";
+    CHECK_THROWS_WITH(validate::results_from_json(bad), Catch::Contains("'gone'"));
+}
+
+TEST_CASE(
+    "records: compare's pass, warn and fail are PASS, WARNING and FAILURE; only FAILURE and ERROR "
+    "make a run exit 2") {
+    using validate::Verdict;
+    CHECK(validate::verdict_from_compare(compare::Verdict::pass) == Verdict::pass);
+    CHECK(validate::verdict_from_compare(compare::Verdict::warn) == Verdict::warning);
+    CHECK(validate::verdict_from_compare(compare::Verdict::fail) == Verdict::failure);
+    for (const Verdict v : {Verdict::pass, Verdict::warning, Verdict::failure, Verdict::error,
+                            Verdict::skipped, Verdict::info}) {
+        INFO(validate::to_string(v));
+        CHECK(validate::verdict_from_string(validate::to_string(v)) == v);
+        CHECK(validate::is_problem(v) == (v == Verdict::failure || v == Verdict::error));
+        CHECK(kVerdicts.count(validate::to_string(v)));
+    }
+    CHECK(validate::to_string(validate::verdict_from_compare(compare::Verdict::warn)) ==
+          compare::to_string(compare::Verdict::warn));
 }

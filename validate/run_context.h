@@ -1,6 +1,7 @@
 #pragma once
-/// What the parts of a validate run share: the options, the renderers found,
-/// the cache, and the helpers that render, compare and record.
+/// The state one validate run shares between its steps (the options, the
+/// renderers found, the cache, the warnings) and the helpers that render,
+/// compare and record.
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -13,6 +14,7 @@
 #include "renderer/render.h"
 #include "validate/cache.h"
 #include "validate/gate_plan.h"
+#include "validate/records.h"
 #include "validate/renderers.h"
 #include "validate/validate.h"
 
@@ -45,7 +47,7 @@ struct ReferenceOutcome {
     std::optional<ReferenceRender> render;
     exporters::FidelityTable fidelity;  ///< the export's table (the render's when rendered)
     std::string cache;                  ///< hit / miss / corrupted: … / off
-    std::string status;                 ///< "ok", "skipped", "error"
+    RenderStatus status = RenderStatus::error;
     std::string reason;
     double seconds = 0;  ///< this run's wall time for it (0 on a hit)
     /// Gouraud is the only unsupported feature: the renderer shaded those
@@ -78,15 +80,21 @@ std::string write_preview(const Context& c, const compare::Image& image, const s
 /// Compares B against A: per-region gates from `plan` (gate_plan.h), the
 /// metrics of compare's masks (from `ids`), error maps under OUT/`rel_dir`;
 /// returns the comparison's record. With `only`, just those pixels count.
-Json compare_record(Context& c, const std::string& id, const std::string& a_name,
-                    const compare::Image& a, const std::string& b_name, const compare::Image& b,
-                    const std::vector<float>& ids, const GatePlan& plan, bool gating,
-                    const std::string& rel_dir, const std::vector<std::uint8_t>* only = nullptr);
-Json skipped_comparison(const std::string& id, const std::string& a, const std::string& b,
-                        const std::string& verdict, const std::string& reason);
+ComparisonRecord compare_record(Context& c, const std::string& id, const std::string& a_name,
+                                const compare::Image& a, const std::string& b_name,
+                                const compare::Image& b, const std::vector<float>& ids,
+                                const GatePlan& plan, bool gating, const std::string& rel_dir,
+                                const std::vector<std::uint8_t>* only = nullptr);
+/// A comparison that was not made: `verdict` (SKIPPED or ERROR) and why.
+ComparisonRecord skipped_comparison(const std::string& id, const std::string& a,
+                                    const std::string& b, Verdict verdict,
+                                    const std::string& reason);
 
-/// The whole record of one scene (renders, comparisons, verdicts).
-Json run_scene(Context& c, const std::filesystem::path& file);
+/// The whole record of one scene (renders, comparisons, verdicts): loads it,
+/// renders it natively with each method and compares them with raytrace, runs
+/// the closed-form checks, renders and compares each reference, then each pair
+/// of references. A scene that does not load is an ERROR record.
+ItemRecord run_scene(Context& c, const std::filesystem::path& file);
 
 /// Scales a scene's image to `height` rows (keeping the aspect ratio).
 void shrink(scene::Scene& s, int height);
@@ -102,7 +110,5 @@ Json run_atlas(Context& c, const Item& item);
 /// The failure atlas's regimes, in order (files under the atlas folder).
 std::vector<Item> atlas_items(const std::filesystem::path& atlas_dir);
 std::vector<std::string> chart_studies();
-
-/// HTML escaping for reports.
 
 }  // namespace shadecheck::validate

@@ -1,0 +1,132 @@
+// The one-screen summary table (summary.txt and the terminal), from the
+// results' records.
+#include <fmt/format.h>
+
+#include <map>
+
+#include "validate/records.h"
+#include "validate/run_context.h"
+
+namespace shadecheck::validate {
+
+namespace {
+
+std::string short_verdict(Verdict v) {
+    switch (v) {
+        case Verdict::pass:
+            return "pass";
+        case Verdict::warning:
+            return "warn";
+        case Verdict::failure:
+            return "FAIL";
+        case Verdict::error:
+            return "ERROR";
+        case Verdict::skipped:
+            return "skip";
+        case Verdict::info:
+            return "info";
+    }
+    return "-";
+}
+
+/// Worst first: ERROR, FAILURE, SKIPPED, WARNING, PASS, INFO.
+int rank(Verdict v) {
+    switch (v) {
+        case Verdict::error:
+            return 5;
+        case Verdict::failure:
+            return 4;
+        case Verdict::skipped:
+            return 3;
+        case Verdict::warning:
+            return 2;
+        case Verdict::pass:
+            return 1;
+        case Verdict::info:
+            return 0;
+    }
+    return 0;
+}
+
+/// The verdict of a renderer on a scene: its comparison against native
+/// raytrace (for native: the worst of its method comparisons and of the
+/// closed-form Gouraud check). "pass*": passed, but a feature of the scene
+/// was not checked by this renderer (Gouraud compared as Phong).
+std::string renderer_cell(const ItemRecord& scene, const std::string& renderer) {
+    std::optional<Verdict> worst;
+    bool partial = false;
+    for (const ComparisonRecord& c : scene.comparisons) {
+        const bool mine = renderer == "native"
+                              ? c.id.rfind("native.raytrace--native", 0) == 0 ||
+                                    c.id.rfind("native.raytrace--closed-form.", 0) == 0
+                              : c.id == "native.raytrace--" + renderer;
+        if (!mine) continue;
+        if (!worst || rank(c.verdict) > rank(*worst)) worst = c.verdict;
+        partial |= !c.not_checked.empty();
+    }
+    if (!worst) return "-";
+    const std::string cell = short_verdict(*worst);
+    return partial && (*worst == Verdict::pass || *worst == Verdict::warning) ? cell + "*" : cell;
+}
+
+}  // namespace
+
+std::string summary_table(const Json& results) {
+    return summary_table(results_from_json(results));
+}
+
+std::string summary_table(const Results& results) {
+    std::vector<std::string> refs;
+    std::string header_notes;
+    for (const RendererRecord& r : results.renderers) {
+        refs.push_back(r.name);
+        if (r.status != RendererStatus::available)
+            header_notes += fmt::format(
+                "{} {}: {}\n",
+                r.status == RendererStatus::missing ? "MISSING (an ERROR: required)" : "SKIPPED",
+                r.name, r.reason.value_or(""));
+    }
+    std::string s = fmt::format("{:<34}", "scene");
+    for (const auto& r : refs) s += fmt::format(" {:>8}", r);
+    s += "  verdict\n";
+    std::map<Verdict, int> counts;
+    bool starred = false;
+    for (const ItemRecord& scene : results.scenes) {
+        s += fmt::format("{:<34}", scene.name.substr(0, 34));
+        for (const auto& r : refs) {
+            const std::string cell = renderer_cell(scene, r);
+            starred |= cell.back() == '*';
+            s += fmt::format(" {:>8}", cell);
+        }
+        counts[scene.verdict]++;
+        s += "  " + short_verdict(scene.verdict);
+        if (is_problem(scene.verdict))
+            for (const ComparisonRecord& c : scene.comparisons)
+                if (is_problem(c.verdict)) {
+                    s += fmt::format("  ({}: {})", c.id, c.reason.substr(0, 60));
+                    break;
+                }
+        s += "\n";
+    }
+    for (const auto& [part, items] :
+         {std::pair{"chart", &results.charts}, std::pair{"atlas", &results.atlas}})
+        for (const ItemRecord& item : *items) {
+            counts[item.verdict]++;
+            s += fmt::format("{:<34}", fmt::format("{} {}", part, item.name).substr(0, 34));
+            for (std::size_t k = 0; k < refs.size(); ++k) s += fmt::format(" {:>8}", "");
+            s += "  " + short_verdict(item.verdict) + "\n";
+        }
+    s += header_notes;
+    if (starred)
+        s += "pass*: passed, but Gouraud was not checked by that renderer (it has none: compared "
+             "as Phong;\n"
+             "       the native column's closed-form Gouraud check covers it)\n";
+    s += fmt::format("{} pass, {} fail, {} error, {} skipped",
+                     counts[Verdict::pass] + counts[Verdict::warning], counts[Verdict::failure],
+                     counts[Verdict::error], counts[Verdict::skipped]);
+    s += fmt::format(" in {:.1f} s", results.run.seconds);
+    s += fmt::format(" -> {}\n", exit_code(results) == 0 ? "PASS" : "FAILURE");
+    return s;
+}
+
+}  // namespace shadecheck::validate
