@@ -13,6 +13,7 @@
 #include "compare/reports.h"
 #include "util/atomic_write.h"
 #include "validate/coverage.h"
+#include "validate/records.h"
 #include "validate/report_writers.h"
 #include "validate/run_context.h"
 #include "validate/web/web_assets.h"
@@ -73,11 +74,13 @@ std::string verdict_span(const std::string& v) {
     return fmt::format("<span class=\"{}\">{}</span>", html_escape(v),
                        html_escape(v.empty() ? "–" : v));
 }
+std::string verdict_span(Verdict v) {
+    return verdict_span(to_string(v));
+}
 
-const Json* find_mask(const Json& cmp, const std::string& name) {
-    // A reference into the document, never into a copy (value() copies).
-    if (!cmp.contains("metrics") || !cmp["metrics"].contains("masks")) return nullptr;
-    for (const Json& m : cmp["metrics"]["masks"])
+const Json* find_mask(const ComparisonRecord& cmp, const std::string& name) {
+    if (!cmp.metrics.is_object() || !cmp.metrics.contains("masks")) return nullptr;
+    for (const Json& m : cmp.metrics["masks"])
         if (m.value("name", "") == name) return &m;
     return nullptr;
 }
@@ -98,84 +101,82 @@ std::string metric(const Json* mask, const std::string& path) {
     return num(*j);
 }
 
-std::string renderers_block(const Json& results) {
+std::string renderers_block(const Results& results) {
     std::string s = "<p>Renderers: ";
     std::string banners;
-    for (const Json& r : results.value("renderers", Json::array())) {
-        const std::string name = r.value("name", "");
-        if (r.value("status", "") == "available")
-            s += fmt::format("<b>{}</b> {} · ", html_escape(name),
-                             html_escape(r.value("version", "")));
-        else if (r.value("status", "") == "missing")
+    for (const RendererRecord& r : results.renderers) {
+        if (r.status == RendererStatus::available)
+            s += fmt::format("<b>{}</b> {} · ", html_escape(r.name),
+                             html_escape(r.version.value_or("")));
+        else if (r.status == RendererStatus::missing)
             banners += fmt::format(
                 "<div class=\"banner\">MISSING <b>{}</b>: {} — it was asked for, so every "
                 "comparison with it is an ERROR (--allow-missing skips it).</div>\n",
-                html_escape(name), html_escape(r.value("reason", "")));
+                html_escape(r.name), html_escape(r.reason.value_or("")));
         else
             banners += fmt::format(
                 "<div class=\"banner\">SKIPPED <b>{}</b>: {} — no comparison against it "
                 "passed; every scene shows it as skipped.</div>\n",
-                html_escape(name), html_escape(r.value("reason", "")));
+                html_escape(r.name), html_escape(r.reason.value_or("")));
     }
     return s + "</p>\n" + banners;
 }
 
-std::string summary_rows(const Json& results) {
-    std::vector<std::string> names;
-    for (const Json& r : results.value("renderers", Json::array()))
-        names.push_back(r.value("name", ""));
+std::string summary_rows(const Results& results) {
     std::string s = "<table><tr><th>scene</th>";
-    for (const auto& n : names) s += "<th>" + html_escape(n) + "</th>";
+    for (const RendererRecord& r : results.renderers) s += "<th>" + html_escape(r.name) + "</th>";
     s += "<th>verdict</th><th>reason</th></tr>\n";
-    for (const Json& scene : results.value("scenes", Json::array())) {
-        const std::string name = scene.value("name", "?");
-        s += fmt::format("<tr><td><a href=\"#{}\">{}</a></td>", anchor_id("scene-", name),
-                         html_escape(name));
-        for (const auto& n : names) {
-            std::string v;
-            for (const Json& c : scene.value("comparisons", Json::array())) {
-                const std::string id = c.value("id", "");
-                if ((n == "native" && id.rfind("native.raytrace--native", 0) == 0 &&
-                     (v.empty() || v == "PASS")) ||
-                    id == "native.raytrace--" + n)
-                    v = c.value("verdict", "");
-            }
-            s += "<td>" + verdict_span(v) + "</td>";
+    for (const ItemRecord& scene : results.scenes) {
+        s += fmt::format("<tr><td><a href=\"#{}\">{}</a></td>", anchor_id("scene-", scene.name),
+                         html_escape(scene.name));
+        for (const RendererRecord& r : results.renderers) {
+            // native: the first method comparison that did not pass, else PASS.
+            std::optional<Verdict> v;
+            for (const ComparisonRecord& c : scene.comparisons)
+                if ((r.name == "native" && c.id.rfind("native.raytrace--native", 0) == 0 &&
+                     (!v || *v == Verdict::pass)) ||
+                    c.id == "native.raytrace--" + r.name)
+                    v = c.verdict;
+            s += "<td>" + (v ? verdict_span(*v) : verdict_span(std::string())) + "</td>";
         }
         s += fmt::format("<td>{}</td><td><small>{}</small></td></tr>\n",
-                         verdict_span(scene.value("verdict", "")),
-                         html_escape(scene.value("reason", "")));
+                         verdict_span(scene.verdict), html_escape(scene.reason));
     }
     return s + "</table>\n";
 }
 
-std::string render_cell(const Json& r) {
-    std::string s = fmt::format("<b>{}</b>", html_escape(r.value("id", "")));
-    if (r.contains("image"))
-        s += fmt::format("<br><img class=\"r\" src=\"{}\" alt=\"{}\">",
-                         url(r["image"].get<std::string>()), html_escape(r.value("id", "")));
-    if (r.contains("seconds")) s += fmt::format("<br><small>{:.3f} s", r["seconds"].get<double>());
-    if (r.contains("cache")) s += " · cache " + html_escape(r["cache"].get<std::string>());
-    if (r.contains("seconds")) s += "</small>";
-    if (r.value("status", "ok") != "ok")
-        s += fmt::format("<br>{} <small>{}</small>",
-                         verdict_span(r.value("status", "") == "error" ? "ERROR" : "SKIPPED"),
-                         html_escape(r.value("reason", "")));
+std::string render_cell(const RenderRecord& r) {
+    std::string s = fmt::format("<b>{}</b>", html_escape(r.id));
+    if (r.image)
+        s += fmt::format("<br><img class=\"r\" src=\"{}\" alt=\"{}\">", url(*r.image),
+                         html_escape(r.id));
+    if (r.seconds) s += fmt::format("<br><small>{:.3f} s", *r.seconds);
+    if (r.cache) s += " · cache " + html_escape(*r.cache);
+    if (r.seconds) s += "</small>";
+    if (r.status != RenderStatus::ok)
+        s += fmt::format(
+            "<br>{} <small>{}</small>",
+            verdict_span(r.status == RenderStatus::error ? Verdict::error : Verdict::skipped),
+            html_escape(r.reason.value_or("")));
     return s;
 }
 
 /// Rows and columns: native raytrace and each reference; the diagonal shows
 /// the render, the upper triangle the |B−A| map of the pair and its verdict.
-std::string matrix(const Json& scene) {
-    std::vector<const Json*> axes;
-    for (const Json& r : scene["renders"])
-        if (r.value("id", "") == "native.raytrace" || r.value("renderer", "") != "native")
-            axes.push_back(&r);
+std::string matrix(const ItemRecord& scene) {
+    std::vector<const RenderRecord*> axes;
+    for (const RenderRecord& r : scene.renders)
+        if (r.id == "native.raytrace" || r.renderer != "native") axes.push_back(&r);
     std::string s = "<table><tr><th></th>";
-    for (const Json* a : axes) s += "<th>" + html_escape(a->value("id", "")) + "</th>";
+    for (const RenderRecord* a : axes) s += "<th>" + html_escape(a->id) + "</th>";
     s += "</tr>\n";
+    // native.raytrace-as-phong stands in for native.raytrace where a reference has no Gouraud
+    auto same = [](std::string x, const std::string& y) {
+        if (x.rfind("native.raytrace", 0) == 0) x = "native.raytrace";
+        return x == y;
+    };
     for (std::size_t i = 0; i < axes.size(); ++i) {
-        s += "<tr><th>" + html_escape(axes[i]->value("id", "")) + "</th>";
+        s += "<tr><th>" + html_escape(axes[i]->id) + "</th>";
         for (std::size_t j = 0; j < axes.size(); ++j) {
             if (i == j) {
                 s += "<td>" + render_cell(*axes[i]) + "</td>";
@@ -185,125 +186,119 @@ std::string matrix(const Json& scene) {
                 s += "<td></td>";
                 continue;
             }
-            const std::string a = axes[i]->value("id", ""), b = axes[j]->value("id", "");
-            const Json* found = nullptr;
-            // native.raytrace-as-phong stands in for native.raytrace where a reference has no
-            // Gouraud
-            auto same = [](std::string x, const std::string& y) {
-                if (x.rfind("native.raytrace", 0) == 0) x = "native.raytrace";
-                return x == y;
-            };
-            for (const Json& c : scene["comparisons"])
-                if ((same(c.value("a", ""), a) && same(c.value("b", ""), b)) ||
-                    (same(c.value("a", ""), b) && same(c.value("b", ""), a)))
-                    found = &c;
+            const std::string& a = axes[i]->id;
+            const std::string& b = axes[j]->id;
+            const ComparisonRecord* found = nullptr;
+            for (const ComparisonRecord& c : scene.comparisons)
+                if ((same(c.a, a) && same(c.b, b)) || (same(c.a, b) && same(c.b, a))) found = &c;
             if (!found) {
                 s += "<td>–</td>";
                 continue;
             }
-            s += "<td>" + verdict_span(found->value("verdict", ""));
-            if (found->contains("maps"))
+            s += "<td>" + verdict_span(found->verdict);
+            if (found->maps)
                 s += fmt::format("<br><img class=\"m\" src=\"{}\" alt=\"|B-A|\">",
-                                 url((*found)["maps"]["abs"].get<std::string>()));
-            s += "<br><small>" + html_escape(found->value("reason", "")) + "</small></td>";
+                                 url(found->maps->abs));
+            s += "<br><small>" + html_escape(found->reason) + "</small></td>";
         }
         s += "</tr>\n";
     }
     return s + "</table>\n";
 }
 
-std::string comparisons_table(const Json& scene) {
+/// A comparison's gates, one line per region: its thresholds, its pixels over
+/// them, its worst error; then the edge band. And the pixels over their own
+/// region's thresholds (band included), of all compared.
+std::pair<std::string, std::string> gates_cells(const ComparisonRecord& c) {
+    if (!c.gates.is_object()) return {"–", "–"};
+    std::size_t n = 0, bad = 0;
+    for (const Json& g : c.gates["regions"]) {
+        n += g.value("pixels", std::size_t(0)) + g.value("band_pixels", std::size_t(0));
+        bad += g.value("over", std::size_t(0)) + g.value("band_over", std::size_t(0));
+    }
+    const std::string over =
+        n > 0 ? fmt::format("{} of {} ({:.3g}%)", bad, n, 100.0 * double(bad) / double(n)) : "–";
+    std::string tol;
+    for (const Json& g : c.gates["regions"]) {
+        if (g.value("pixels", 0) == 0 && g.value("band_pixels", 0) == 0) continue;
+        tol +=
+            fmt::format("{}{}: &le; {} abs / {} rel, {} of {} over, max {}",
+                        tol.empty() ? "" : "<br>", html_escape(g.value("name", "")), num(g["abs"]),
+                        num(g["rel"]), g.value("over", 0), g.value("pixels", 0), num(g["max_abs"]));
+    }
+    const Json& band = c.gates["band"];
+    tol += fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>",
+                       band.value("over", 0), band.value("pixels", 0), num(band["cap_percent"]),
+                       html_escape(c.gates.value("source", "")));
+    return {tol, over};
+}
+
+std::string comparisons_table(const ItemRecord& scene) {
     std::string s =
         "<table><tr><th>comparison (A vs B)</th><th>verdict</th><th>tolerance</th>"
         "<th>interior max</th><th>all max</th><th>pixels over their region's gate</th>"
         "<th>PSNR</th><th>SSIM</th>"
         "<th>FLIP mean</th><th>maps: |B−A|, B−A, FLIP</th></tr>\n";
-    for (const Json& c : scene["comparisons"]) {
+    for (const ComparisonRecord& c : scene.comparisons) {
         const Json* all = find_mask(c, "all");
         const Json* interior = find_mask(c, "interior");
-        // Pixels over their own region's thresholds (band included), of all compared.
-        std::string over = "–";
-        if (c.contains("gates")) {
-            std::size_t n = 0, bad = 0;
-            for (const Json& g : c["gates"]["regions"]) {
-                n += g.value("pixels", std::size_t(0)) + g.value("band_pixels", std::size_t(0));
-                bad += g.value("over", std::size_t(0)) + g.value("band_over", std::size_t(0));
-            }
-            if (n > 0)
-                over = fmt::format("{} of {} ({:.3g}%)", bad, n, 100.0 * double(bad) / double(n));
-        }
-        // One line per region: its thresholds, its pixels over them, its worst error.
-        std::string tol = "–";
-        if (c.contains("gates")) {
-            tol.clear();
-            for (const Json& g : c["gates"]["regions"]) {
-                if (g.value("pixels", 0) == 0 && g.value("band_pixels", 0) == 0) continue;
-                tol += fmt::format("{}{}: &le; {} abs / {} rel, {} of {} over, max {}",
-                                   tol.empty() ? "" : "<br>", html_escape(g.value("name", "")),
-                                   num(g["abs"]), num(g["rel"]), g.value("over", 0),
-                                   g.value("pixels", 0), num(g["max_abs"]));
-            }
-            const Json& band = c["gates"]["band"];
-            tol +=
-                fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>",
-                            band.value("over", 0), band.value("pixels", 0),
-                            num(band["cap_percent"]), html_escape(c["gates"].value("source", "")));
-        }
+        const auto [tol, over] = gates_cells(c);
         std::string maps;
-        if (c.contains("maps"))
-            for (const char* k : {"abs", "signed", "flip"})
-                if (c["maps"].contains(k))
-                    maps += fmt::format("<img class=\"m\" src=\"{}\" alt=\"{}\"> ",
-                                        url(c["maps"][k].get<std::string>()), k);
+        if (c.maps) {
+            for (const auto& [file, alt] :
+                 {std::pair{&c.maps->abs, "abs"}, std::pair{&c.maps->signed_map, "signed"}})
+                maps += fmt::format("<img class=\"m\" src=\"{}\" alt=\"{}\"> ", url(*file), alt);
+            if (c.maps->flip)
+                maps +=
+                    fmt::format("<img class=\"m\" src=\"{}\" alt=\"flip\"> ", url(*c.maps->flip));
+        }
         s += fmt::format(
             "<tr><td>{} vs {}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
             "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            html_escape(c.value("a", "")), html_escape(c.value("b", "")),
-            html_escape(c.value("reason", "")), verdict_span(c.value("verdict", "")), tol,
+            html_escape(c.a), html_escape(c.b), html_escape(c.reason), verdict_span(c.verdict), tol,
             metric(interior, "max_abs.error"), metric(all, "max_abs.error"), over,
             metric(all, "psnr_db"), metric(all, "ssim"), metric(all, "flip.mean"), maps);
     }
     return s + "</table>\n";
 }
 
-std::string terms_block(const Json& scene) {
+std::string terms_block(const ItemRecord& scene) {
     std::string s;
-    for (const Json& r : scene["renders"])
-        for (const Json& t : r.value("terms", Json::array()))
+    for (const RenderRecord& r : scene.renders)
+        for (const RenderTerm& t : r.terms.value_or(std::vector<RenderTerm>{}))
             s += fmt::format(
                 "<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
                 "<figcaption>{} {}</figcaption></figure>",
-                url(t.value("image", "")), html_escape(t.value("name", "")),
-                html_escape(r.value("id", "")), html_escape(t.value("name", "")));
+                url(t.image), html_escape(t.name), html_escape(r.id), html_escape(t.name));
     return s.empty() ? "" : "<h4>Per-term images (linear, summed to the render)</h4>\n" + s + "\n";
 }
 
-std::string scene_section(const Json& scene) {
-    const std::string name = scene.value("name", "?");
+std::string scene_section(const ItemRecord& scene) {
     std::string s = fmt::format(
         "<section id=\"{}\"><h2>{} {}</h2>\n<p><small>{} · {}x{} · validates: "
         "{}</small></p>\n",
-        anchor_id("scene-", name), html_escape(name), verdict_span(scene.value("verdict", "")),
-        html_escape(scene.value("reason", "")), scene.value("width", 0), scene.value("height", 0),
-        html_escape(scene.value("validates", Json::array()).dump()));
-    if (!scene.contains("renders") || scene["renders"].empty()) return s + "</section>\n";
+        anchor_id("scene-", scene.name), html_escape(scene.name), verdict_span(scene.verdict),
+        html_escape(scene.reason), scene.width.value_or(0), scene.height.value_or(0),
+        html_escape(Json(scene.validates.value_or(std::vector<std::string>{})).dump()));
+    if (scene.renders.empty()) return s + "</section>\n";
     s += "<h4>Renderers (diagonal) and pairwise |B−A| (upper triangle)</h4>\n" + matrix(scene);
     s += "<h4>Native methods</h4><p>";
-    for (const Json& r : scene["renders"])
-        if (r.value("renderer", "") == "native")
+    for (const RenderRecord& r : scene.renders)
+        if (r.renderer == "native")
             s += "<span style=\"display:inline-block;margin-right:1em\">" + render_cell(r) +
                  "</span>";
     s += "</p>\n" + terms_block(scene) + "<h4>Comparisons</h4>\n" + comparisons_table(scene);
     return s + "</section>\n";
 }
 
-std::string charts_block(const Json& results) {
-    if (results.value("charts", Json::array()).empty()) return "";
+std::string charts_block(const Results& results) {
+    if (results.charts.empty()) return "";
     std::string s = "<section id=\"charts\"><h2>Speed against accuracy</h2>\n";
-    for (const Json& c : results["charts"]) {
-        const std::string name = c.value("name", "");
+    for (const ItemRecord& chart : results.charts) {
+        const std::string& name = chart.name;
+        const Json& c = chart.document;
         s += fmt::format("<h3>{} {}</h3><p><small>{}</small></p>\n", html_escape(name),
-                         verdict_span(c.value("verdict", "")), html_escape(c.value("reason", "")));
+                         verdict_span(chart.verdict), html_escape(chart.reason));
         if (c.contains("svg"))
             s += fmt::format(
                 "<img src=\"{}\" alt=\"{} chart\" style=\"max-width:100%\"><br><a "
@@ -314,7 +309,7 @@ std::string charts_block(const Json& results) {
     return s + "</section>\n";
 }
 
-void write_index(const Json& results, const fs::path& out) {
+void write_index(const Results& results, const fs::path& out) {
     std::string s = head("shadecheck validate");
     const std::string verdict = exit_code(results) == 0 ? "PASS" : "FAILURE";
     s += fmt::format("<h1>shadecheck validate: {}</h1>\n", verdict_span(verdict));
@@ -326,24 +321,24 @@ void write_index(const Json& results, const fs::path& out) {
         "<a href=\"#charts\">speed against accuracy</a></p>\n";
     s += "<pre>" + html_escape(summary_table(results)) + "</pre>\n";
     s += summary_rows(results) + charts_block(results);
-    for (const Json& scene : results.value("scenes", Json::array())) s += scene_section(scene);
+    for (const ItemRecord& scene : results.scenes) s += scene_section(scene);
     write_text_atomically(out / "index.html", s + tail());
 }
 
-void write_atlas_page(const Json& results, const fs::path& out) {
+void write_atlas_page(const Results& results, const fs::path& out) {
     std::string s = head("shadecheck validate: failure atlas");
     s += "<h1>Failure atlas</h1>\n<p>Each regime drives a method into the place where theory says "
          "it "
          "fails, and checks that the failure is the expected one (and never a crash or a NaN). "
          "<a href=\"index.html\">back to the report</a></p>\n";
-    for (const Json& a : results.value("atlas", Json::array())) {
+    for (const ItemRecord& regime : results.atlas) {
+        const Json& a = regime.document;
         s += fmt::format(
             "<section id=\"{}\"><h2>{} {}</h2>\n<p>{}</p>\n<p><b>Expected:</b> {}<br>"
             "<b>Measured:</b> {}</p>\n",
-            anchor_id("atlas-", a.value("name", "")),
-            html_escape(a.value("title", a.value("name", ""))),
-            verdict_span(a.value("verdict", "")), html_escape(a.value("why", "")),
-            html_escape(a.value("expected", "")), html_escape(a.value("reason", "")));
+            anchor_id("atlas-", regime.name), html_escape(a.value("title", regime.name)),
+            verdict_span(regime.verdict), html_escape(a.value("why", "")),
+            html_escape(a.value("expected", "")), html_escape(regime.reason));
         for (const Json& img : a.value("images", Json::array()))
             s += fmt::format(
                 "<figure style=\"display:inline-block\"><img class=\"r\" src=\"{}\" alt=\"{}\">"
@@ -357,7 +352,7 @@ void write_atlas_page(const Json& results, const fs::path& out) {
 
 }  // namespace
 
-void write_html_pages(const Json& results, const fs::path& out) {
+void write_html_pages(const Results& results, const fs::path& out) {
     write_index(results, out);
     write_atlas_page(results, out);
 }

@@ -27,6 +27,6 @@ void write_summary(const Results& results, const std::filesystem::path& out);
 void write_charts(const Json& results, const std::filesystem::path& out);
 
 /// OUT/index.html and OUT/atlas.html.
-void write_html_pages(const Json& results, const std::filesystem::path& out);
+void write_html_pages(const Results& results, const std::filesystem::path& out);
 
 }  // namespace shadecheck::validate

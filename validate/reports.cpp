@@ -19,7 +19,7 @@ void write_reports(const Results& records, const fs::path& out, const fs::path& 
     write_junit(records, junit.empty() ? out / "junit.xml" : junit);
     write_summary(records, out);
     write_coverage(results, out);
-    write_html_pages(results, out);
+    write_html_pages(records, out);
 }
 
 void write_reports(const Json& results, const fs::path& out, const fs::path& junit) {
