@@ -55,7 +55,7 @@ struct Atlas {
                                  {"file", dir + "/" + file}});
     }
     void verdict(bool ok, const std::string& measured) {
-        rec["verdict"] = ok ? "PASS" : "FAILURE";
+        rec["verdict"] = to_string(ok ? Verdict::pass : Verdict::failure);
         rec["reason"] = measured;
     }
 };
@@ -401,7 +401,7 @@ Json run_atlas(Context& c, const Item& item) {
     for (const Regime& r : regimes())
         if (item.name == r.file) regime = &r;
     Json rec = {{"name", item.name}};
-    if (!regime) return {{"name", item.name}, {"verdict", "ERROR"}, {"reason", "unknown atlas regime"}};
+    if (!regime) return {{"name", item.name}, {"verdict", to_string(Verdict::error)}, {"reason", "unknown atlas regime"}};
     c.progress("atlas " + item.name);
     const scene::Scene s = scene::load_scene(item.file);
     Atlas a{c, s, "atlas/" + item.name, rec};

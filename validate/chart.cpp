@@ -175,7 +175,7 @@ Json run_chart(Context& c, const std::string& name) {
         why += fmt::format("{} phong: {:.3g} at {} {} -> {:.3g} at {}; ", method, errs.front(),
                            st.levels.front(), st.level_name, errs.back(), st.levels.back());
     }
-    rec["verdict"] = converges ? "PASS" : "FAILURE";
+    rec["verdict"] = to_string(converges ? Verdict::pass : Verdict::failure);
     rec["reason"] = why + (converges ? "error falls with tessellation as expected"
                                      : "error does not fall with tessellation");
     rec["svg"] = "chart-" + name + ".svg";

@@ -40,6 +40,20 @@ Results read_results(const fs::path& dir) {
     }
 }
 
+/// Makes `dir` a folder of its own: an existing link or file in its place
+/// is an error (the merged report must not write through a link in OUT).
+void own_folder(const fs::path& dir) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(dir, ec);
+    if (fs::exists(st) && st.type() != fs::file_type::directory)
+        throw Error(
+            ErrorKind::io,
+            fmt::format("{}: expected a folder or nothing, found {}", dir.string(),
+                        st.type() == fs::file_type::symlink ? "a symbolic link"
+                                                            : describe_file_type(st.type())));
+    fs::create_directory(dir);
+}
+
 /// Copies the regular files under `from` into `to`, keeping their relative
 /// paths. Links are never followed nor copied (a shard folder may hold one to
 /// /etc/passwd or to a folder outside): each one, and anything else that is not
@@ -54,14 +68,14 @@ void copy_tree(const fs::path& from, const fs::path& to, std::vector<std::string
                             from.string()));
         return;
     }
-    fs::create_directories(to);
+    own_folder(to);
     // recursive_directory_iterator does not descend into linked folders by default.
     for (auto it = fs::recursive_directory_iterator(from, ec); !ec && it != fs::end(it);
          it.increment(ec)) {
         const fs::file_type type = it->symlink_status(ec).type();
         const fs::path rel = fs::relative(it->path(), from), dest = to / rel;
         if (type == fs::file_type::directory) {
-            fs::create_directories(dest);
+            own_folder(dest);
             continue;
         }
         if (type != fs::file_type::regular) {

@@ -311,7 +311,7 @@ std::string charts_block(const Results& results) {
 
 void write_index(const Results& results, const fs::path& out) {
     std::string s = head("shadecheck validate");
-    const std::string verdict = exit_code(results) == 0 ? "PASS" : "FAILURE";
+    const Verdict verdict = exit_code(results) == 0 ? Verdict::pass : Verdict::failure;
     s += fmt::format("<h1>shadecheck validate: {}</h1>\n", verdict_span(verdict));
     s += renderers_block(results);
     s +=

@@ -273,7 +273,7 @@ Json run_validate(const ValidateOptions& o) {
                 failed.reason = e.what();
                 if (item.kind != "scene")
                     failed.document = {{"name", item.name},
-                                       {"verdict", "ERROR"},
+                                       {"verdict", to_string(Verdict::error)},
                                        {"reason", e.what()},
                                        {"renders", Json::array()},
                                        {"comparisons", Json::array()}};

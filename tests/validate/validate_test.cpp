@@ -311,6 +311,14 @@ TEST_CASE(
     CHECK(files > 5);
     std::string warnings;
     for (const Json& w : merged["run"]["warnings"]) warnings += w.get<std::string>() + "\n";
+    // A link already in the output folder is not written through.
+    const fs::path elsewhere = dir / "elsewhere", trap = dir / "trap";
+    fs::create_directories(elsewhere);
+    fs::create_directories(trap);
+    fs::create_directory_symlink(elsewhere, trap / "scenes");
+    CHECK_THROWS_WITH(validate::merge_results({dir / "shard"}, trap),
+                      Catch::Contains("expected a folder or nothing, found a symbolic link"));
+    CHECK(fs::is_empty(elsewhere));
     CHECK_THAT(warnings, Catch::Contains("passwd.png: a symbolic link") &&
                              Catch::Contains("private: a symbolic link") &&
                              Catch::Contains("atlas: a symbolic link"));
