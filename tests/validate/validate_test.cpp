@@ -270,7 +270,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "merge: only regular files are copied; links in a shard folder, to a file or to a folder "
+    "merge: only regular files are copied, and links in a shard folder, to a file or to a folder "
     "outside, are left out with a warning") {
     const auto dir = test::scratch("merge-links");
     auto o = test::small_options(dir / "shard", dir / "cache");
@@ -398,7 +398,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "records: compare's pass, warn and fail are PASS, WARNING and FAILURE; only FAILURE and ERROR "
+    "records: compare's pass, warn and fail are PASS, WARNING and FAILURE, and only FAILURE and "
+    "ERROR "
     "make a run exit 2") {
     using validate::Verdict;
     CHECK(validate::verdict_from_compare(compare::Verdict::pass) == Verdict::pass);
