@@ -60,14 +60,8 @@ void check_builtin_scene(const fs::path& file) {
     test::require_povray();
     scene::Scene s = scene::load_scene(file);
     test::shrink(s, kTestHeight);
-    exporters::povray::ExportOptions eo;
-    std::optional<scene::ShadowMode> native_shadows;
     const bool shadowed = any_shadowed_light(s);
-    if (shadowed && !test::native_honours_shadows()) {
-        WARN(s.name << ": renderer::render does not honour shadows yet: compared unshadowed");
-        eo.shadows = native_shadows = scene::ShadowMode::none;
-    }
-    const exporters::povray::Export e = exporters::povray::export_scene(s, eo);
+    const exporters::povray::Export e = exporters::povray::export_scene(s);
     if (e.fidelity.overall() == Fidelity::unsupported) {
         std::string why;
         for (const auto* row : e.fidelity.with(Fidelity::unsupported))
@@ -77,18 +71,13 @@ void check_builtin_scene(const fs::path& file) {
     }
     const reference::PovrayResult pov = reference::render_povray(e, test::test_options());
     for (const scene::Method method : test::kBuiltinMethods) {
-        std::optional<renderer::Render> native;
-        try {
-            native = test::render_native(s, native_shadows, method);
-        } catch (const Error& err) {
-            WARN(s.name << ": native " << scene::to_string(method)
-                        << " not available: " << err.what());
-            continue;
-        }
+        INFO(s.name << ": native " << scene::to_string(method));
+        // A native render that throws fails the test (Catch2 reports the message).
+        const renderer::Render native = test::render_native(s, std::nullopt, method);
         const std::vector<bool> shadow =
-            shadowed && !native_shadows ? test::shadow_mask(s, method) : std::vector<bool>();
-        check_against(s, e.fidelity, *native, pov,
-                      test::interior_mask(*native, shadow.empty() ? nullptr : &shadow));
+            shadowed ? test::shadow_mask(s, method) : std::vector<bool>();
+        check_against(s, e.fidelity, native, pov,
+                      test::interior_mask(native, shadow.empty() ? nullptr : &shadow));
     }
 }
 

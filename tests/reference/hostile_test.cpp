@@ -24,10 +24,6 @@ TEST_CASE("povray: hostile strings render the same image as clean ones") {
     CHECK(c.image.max_value() > 0.1);  // something was rendered
     CHECK_FALSE(fs::exists("/tmp/shadecheck-pwned"));
     // And it agrees with the native renderer like any exact scene.
-    if (!test::native_honours_shadows()) {
-        WARN("renderer::render does not honour shadows yet: native comparison skipped");
-        return;
-    }
     const renderer::Render native = test::render_native(hostile);
     const std::vector<bool> shadowed = test::shadow_mask(hostile);
     const test::Agreement a = test::agreement(

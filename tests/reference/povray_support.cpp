@@ -4,29 +4,6 @@
 
 namespace shadecheck::test {
 
-bool native_honours_shadows() {
-    static const bool honoured = [] {
-        const scene::Scene s = scene::parse_scene(R"({
-          "format": "shadecheck-scene/1", "name": "shadow-probe",
-          "image": {"width": 9, "height": 9},
-          "camera": {"type": "orthographic", "position": [0, 5, 0], "look_at": [0, 0, 0],
-                     "up": [0, 0, -1], "height": 4},
-          "lights": [{"type": "point", "position": [0, 4, 0], "intensity": [1, 1, 1]}],
-          "materials": {"m": {"ka": 0, "kd": 1, "ks": 0, "m": 1}},
-          "objects": [
-            {"shape": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "size": 4, "material": "m"},
-            {"shape": "sphere", "center": [0.6, 2, 0], "radius": 0.3, "material": "m"}]
-        })",
-                                                  "shadow-probe.json", ".");
-        // Pixel (7, 4) sees the floor at x = 4/3, whose ray to the light passes 0.07 from
-        // the sphere's centre: in its shadow, and not hidden by it (the sphere spans x ≤ 0.9).
-        const renderer::Render on = render_native(s),
-                               off = render_native(s, scene::ShadowMode::none);
-        return renderer::pixel(on, 7, 4)[0] < 0.5 * renderer::pixel(off, 7, 4)[0];
-    }();
-    return honoured;
-}
-
 namespace {
 
 /// The cosine below which two neighbours' shading normals mark a geometric

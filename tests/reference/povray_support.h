@@ -82,10 +82,6 @@ inline renderer::Render render_native(const scene::Scene& s,
     return renderer::render(s, o);
 }
 
-/// True if renderer::render darkens a point behind an occluder (native
-/// shadows landed); the shadow comparisons fall back to unshadowed otherwise.
-bool native_honours_shadows();
-
 /// Interior: no edge in the 3×3 neighbourhood, from the native AOVs: no
 /// object-id change, no shading-normal break within an object (creases,
 /// self-intersections, internal silhouettes: N·N' < 0.8) and, when

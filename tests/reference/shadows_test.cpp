@@ -88,10 +88,6 @@ TEST_CASE("povray fact: mixed shadow flags are exact as two passes summed, highl
     CHECK(std::abs(r.image.at(23, 15, 0) - floor_closed_form(23, 15, false, true)) <= tol);
     CHECK(std::abs(r.image.at(8, 15, 0) - floor_closed_form(8, 15, true, true)) <= tol);
     CHECK(std::abs(r.image.at(16, 2, 0) - floor_closed_form(16, 2, true, true)) <= tol);
-    if (!test::native_honours_shadows()) {
-        WARN("renderer::render does not honour shadows yet: whole-image comparison skipped");
-        return;
-    }
     const renderer::Render native = test::render_native(s);
     const std::vector<bool> shadowed = test::shadow_mask(s);
     const test::Agreement a =

@@ -45,11 +45,14 @@ scene::Scene sphere_over_plane(std::vector<scene::Light> lights) {
 }
 
 struct Counts {
-    int inside = 0, outside = 0;
+    int inside = 0, outside = 0;  ///< checked pixels in some light's shadow, and lit by all
+    int blocked = 0;              ///< checked pixels whose segment to some light the sphere blocks
 };
 
 /// Checks every floor pixel whose shadow state is at least `margin` from a
-/// boundary for every light; returns how many were checked in and out of shadow.
+/// boundary for every light; returns how many were checked in and out of shadow,
+/// and how many lie behind the sphere from a light (in its shadow had it
+/// cast one).
 Counts check_floor(const scene::Scene& s, const renderer::Render& r) {
     const renderer::CameraModel cam(s.camera, s.image.width, s.image.height);
     const scene::Material& floor = s.materials[0];
@@ -60,13 +63,16 @@ Counts check_floor(const scene::Scene& s, const renderer::Render& r) {
             const renderer::Ray ray = cam.ray(i + 0.5, j + 0.5);
             const Vec3 Q = ray.o + (-ray.o.y() / ray.d.y()) * ray.d;
             Color expected = s.ambient * floor.ka * floor.Od;
-            bool near_boundary = false, any_shadow = false;
+            bool near_boundary = false, any_shadow = false, any_blocked = false;
             for (const scene::Light& l : s.lights) {
                 const double c = clearance(l, Q);
                 near_boundary |= std::abs(c) < 0.03;
                 const bool shadowed = l.shadows && c < 0;
                 any_shadow |= shadowed;
-                const Vec3 L = l.type == scene::LightType::directional ? Vec3(-l.direction) : Vec3((l.position - Q).normalized());
+                any_blocked |= c < 0;
+                const Vec3 L = l.type == scene::LightType::directional
+                                   ? Vec3(-l.direction)
+                                   : Vec3((l.position - Q).normalized());
                 if (!shadowed) expected += l.intensity * floor.kd * floor.Od * std::max(L.y(), 0.0);
             }
             if (near_boundary) continue;
@@ -74,6 +80,7 @@ Counts check_floor(const scene::Scene& s, const renderer::Render& r) {
             const Color got = renderer::pixel(r, i, j);
             REQUIRE(((got - expected).abs() <= 1e-5 * expected.max(1e-3)).all());
             (any_shadow ? n.inside : n.outside)++;
+            n.blocked += any_blocked;
         }
     return n;
 }
@@ -111,7 +118,7 @@ TEST_CASE("shadows: several lights shadow independently, and shadows=false light
     check_methods(sphere_over_plane({a, b, c}), 300);
 }
 
-TEST_CASE("shadows: --shadows none renders every light unshadowed") {
+TEST_CASE("shadows: --shadows none renders every light unshadowed, also behind the sphere") {
     auto light = test::point_light(Vec3(1.5, 5, 1), Color::Constant(1));
     light.shadows = true;
     scene::Scene s = sphere_over_plane({light});
@@ -121,6 +128,8 @@ TEST_CASE("shadows: --shadows none renders every light unshadowed") {
     const scene::Scene expected = s;
     s.lights[0].shadows = true;
     const renderer::Render r = renderer::render(s, o);
+    // Floor pixels behind the sphere from the light hold the unshadowed value.
     const Counts n = check_floor(expected, r);
-    CHECK(n.inside == 0);
+    CHECK(n.blocked >= 200);
+    CHECK(n.outside > 1000);
 }
