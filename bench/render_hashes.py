@@ -13,7 +13,7 @@ renders the scene to OpenEXR and prints one line per render:
 The hash covers the EXR's pixel data as written (the offset table and the
 compressed chunks of all eight channels) and every header attribute except the two
 that differ between two runs of the same render: `shadecheck:render_seconds`
-and `DateTime`. The writer is deterministic otherwise (zip compression of the
+and `capDate` (the date and time of writing). The writer is deterministic otherwise (zip compression of the
 same floats gives the same bytes); `--determinism` renders everything twice
 and fails if any hash differs, which checks that claim.
 
@@ -37,7 +37,7 @@ ROOT = Path(__file__).resolve().parent.parent
 METHODS = ("raster", "raytrace")
 SHADINGS = ("flat", "gouraud", "phong", "auto")
 SHADOWS = ("ray", "map", "none")
-VOLATILE = {b"shadecheck:render_seconds", b"DateTime"}
+VOLATILE = {b"shadecheck:render_seconds", b"capDate"}  # the render time, the date (OIIO DateTime)
 EXR_MAGIC = 20000630
 
 
