@@ -1,7 +1,8 @@
-// shadecheck render SCENE -o OUT.exr [--method] [--shading] [--display] [--png]
+// shadecheck render SCENE -o OUT.exr [--method] [--shading] [--display] [--png] [--time-limit]
 #include <fmt/format.h>
 
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.h"
 #include "renderer/image_io.h"
@@ -17,6 +18,7 @@ struct RenderArgs {
     std::string scene, output, png, method, shading, shadows, display = "clamp";
     bool quiet = false;
     renderer::raster::ShadowMapSettings shadow_map;
+    std::optional<double> time_limit;  ///< seconds
 };
 
 renderer::RenderOptions to_options(const RenderArgs& a) {
@@ -25,6 +27,7 @@ renderer::RenderOptions to_options(const RenderArgs& a) {
     if (!a.shading.empty()) o.shading = scene::shading_from_string(a.shading);
     if (!a.shadows.empty()) o.shadows = scene::shadow_mode_from_string(a.shadows);
     o.shadow_map = a.shadow_map;
+    o.time_limit = a.time_limit;
     return o;
 }
 
@@ -40,9 +43,10 @@ int run_render(const RenderArgs& a) {
                 std::cout << fmt::format("objects[{}] ({}): auto -> {}: {}\n", c.object, c.shape,
                                          scene::to_string(c.used), c.reason);
             else if (!a.shading.empty() && c.requested != r.shading && c.reason == "requested")
-                std::cout << fmt::format("objects[{}] ({}): keeps its own shading '{}' (--shading "
-                                         "applies to meshes without one)\n",
-                                         c.object, c.shape, scene::to_string(c.used));
+                std::cout << fmt::format(
+                    "objects[{}] ({}): keeps its own shading '{}' (--shading "
+                    "applies to meshes without one)\n",
+                    c.object, c.shape, scene::to_string(c.used));
         }
         std::cout << fmt::format("{}: {} {}x{} {} in {:.3f} s -> {}\n", s.name,
                                  scene::to_string(r.method), r.width, r.height,
@@ -76,6 +80,11 @@ Run add_render_command(CLI::App& app) {
     cmd->add_option("--shadow-pcf", args->shadow_map.pcf,
                     "Percentage-closer filter width in texels (1 = off)")
         ->capture_default_str();
+    cmd->add_option_function<double>(
+           "--time-limit", [args](double seconds) { args->time_limit = seconds; },
+           "Seconds the render may take (set-up, visibility, shading); past it the command "
+           "fails (exit 1) and writes nothing. Default: no limit")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--display", args->display, "Display transform for --png")
         ->check(CLI::IsMember({"clamp", "normalize", "log"}));
     cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG of the display transform");

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "renderer/deadline.h"
 #include "renderer/parallel.h"
 #include "renderer/raster/rasterizer.h"
 #include "renderer/raytrace/bvh.h"
@@ -30,7 +31,8 @@ bool any_shadowed_light(const scene::Scene& scene) {
 /// pixels directly, Phong mesh pixels in batches (SurfaceShader::shade_batch,
 /// the same values), the rest one at a time.
 void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb, int x0, int x1,
-                 int y0, int y1, Render& out) {
+                 int y0, int y1, Render& out, const Deadline& deadline) {
+    deadline.check();
     // Raw pointers: stores through them cannot move the planes' own pointers,
     // so they stay in registers.
     float* const rgb = out.rgb.data();
@@ -68,7 +70,8 @@ void shade_block(const SurfaceShader& shader, const raster::VisibilityBuffer& vb
                 // written plane by plane without a call.
                 int end = i + 1;
                 while (end < x1 && row_depth[end] == kNone) ++end;
-                const std::size_t p0 = row_start + std::size_t(i), p1 = row_start + std::size_t(end);
+                const std::size_t p0 = row_start + std::size_t(i),
+                                  p1 = row_start + std::size_t(end);
                 for (std::size_t p = p0; p < p1; ++p)
                     for (std::size_t c = 0; c < 3; ++c) rgb[3 * p + c] = bg[c];
                 std::fill(normal + 3 * p0, normal + 3 * p1, 0.0f);
@@ -106,13 +109,18 @@ bool terms_need_visibility(const World& world) {
 
 Render render(const scene::Scene& scene, const RenderOptions& options) {
     const auto start = std::chrono::steady_clock::now();
+    if (options.time_limit && !(*options.time_limit > 0))
+        throw Error(fmt::format("--time-limit: expected a positive number of seconds, found {:g}",
+                                *options.time_limit));
+    const Deadline deadline(start, options.time_limit);
     Render out;
     out.method = options.method.value_or(scene.render.method);
     out.shading = options.shading.value_or(scene.render.shading);
     out.shadows = options.shadows.value_or(scene.render.shadows);
     if (out.method == scene::Method::raytrace && out.shadows == scene::ShadowMode::map)
-        throw Error("--shadows map: shadow maps are a rasterizer technique; with --method "
-                    "raytrace use --shadows ray or none");
+        throw Error(
+            "--shadows map: shadow maps are a rasterizer technique; with --method "
+            "raytrace use --shadows ray or none");
     out.warnings = scene.warnings;
 
     out.width = scene.image.width;
@@ -124,33 +132,37 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
     out.object_id.resize(n);
 
     const World world(scene, out.shading);
+    deadline.check();
     out.choices = world.choices();
     out.warnings.insert(out.warnings.end(), world.warnings().begin(), world.warnings().end());
     const bool shadowed = out.shadows != scene::ShadowMode::none && any_shadowed_light(scene);
     // The BVH serves the ray tracer and shadow rays from either method.
     std::optional<raytrace::Bvh> bvh;
-    if (out.method == scene::Method::raytrace || (shadowed && out.shadows == scene::ShadowMode::ray))
+    if (out.method == scene::Method::raytrace ||
+        (shadowed && out.shadows == scene::ShadowMode::ray))
         bvh.emplace(world);
     std::unique_ptr<ShadowOracle> shadows;
     if (shadowed && out.shadows == scene::ShadowMode::ray)
         shadows = std::make_unique<raytrace::RayShadows>(world, *bvh);
     if (shadowed && out.shadows == scene::ShadowMode::map)
         shadows = std::make_unique<raster::ShadowMaps>(world, options.shadow_map);
+    deadline.check();
     if (terms_need_visibility(world)) {
         const raster::VisibilityBuffer vb = out.method == scene::Method::raytrace
                                                 ? raytrace::trace_primary(world, *bvh)
                                                 : raster::rasterize(world);
+        deadline.check();
         const SurfaceShader shader(world, shadows.get(), vb.hits);
         const int rows = std::max(1, kPixelGrain / std::max(1, out.width));
         parallel_chunks(0, (out.height + rows - 1) / rows, 1, [&](int b) {
             shade_block(shader, vb, 0, out.width, b * rows, std::min(out.height, (b + 1) * rows),
-                        out);
+                        out, deadline);
         });
     } else {
         // Each block is shaded as soon as it is visible, on the same thread.
         const SurfaceShader shader(world, shadows.get());
         const auto shade = [&](const raster::VisibilityBuffer& vb, int x0, int x1, int y0, int y1) {
-            shade_block(shader, vb, x0, x1, y0, y1, out);
+            shade_block(shader, vb, x0, x1, y0, y1, out, deadline);
         };
         if (out.method == scene::Method::raytrace)
             raytrace::trace_streamed(world, *bvh, shade);

@@ -20,6 +20,10 @@ struct RenderOptions {
     std::optional<scene::Shading> shading;
     std::optional<scene::ShadowMode> shadows;
     raster::ShadowMapSettings shadow_map;  ///< for --shadows map
+    /// Seconds the render may take (set-up, visibility and shading): checked
+    /// after each set-up step and at each block of rows or tile that is
+    /// shaded; past it render() throws Error naming the limit. None: no limit.
+    std::optional<double> time_limit;
 };
 
 /// std::allocator, except that resize() leaves new elements uninitialised
@@ -58,7 +62,7 @@ struct Render {
     scene::Method method = scene::Method::raster;
     scene::Shading shading = scene::Shading::phong;  ///< the mode requested
     scene::ShadowMode shadows = scene::ShadowMode::ray;
-    std::vector<ShadingChoice> choices;              ///< what each object used, and why
+    std::vector<ShadingChoice> choices;  ///< what each object used, and why
     std::vector<std::string> warnings;
     double seconds = 0;  ///< wall time of the render (set-up, visibility, shading)
 };
@@ -66,7 +70,8 @@ struct Render {
 /// Depth written for background pixels (as Cycles does).
 inline constexpr float kBackgroundDepth = 1e10f;
 
-/// Renders `scene`. Throws Error for a method or mode that is not available.
+/// Renders `scene`. Throws Error for a method or mode that is not available,
+/// or when the render outlives options.time_limit.
 Render render(const scene::Scene& scene, const RenderOptions& options = {});
 
 /// Linear RGB at pixel (i, j).
