@@ -188,26 +188,26 @@ ClosedForm closed_form(const scene::Scene& s) {
                 }
                 const scene::Material& mat =
                     s.materials[std::size_t(s.objects[std::size_t(h.object)].material)];
-                I = renderer::ambient_term(s.ambient, mat);
                 const renderer::SurfacePoint sp{P, N, V};
-                for (std::size_t l = 0; l < L; ++l) {
+                // The equation's own light sum, with S = 0 or 1 from an exact
+                // segment test (recorded per pixel for the interior mask).
+                const auto visibility = [&](std::size_t l) {
                     const scene::Light& light = s.lights[l];
-                    const Color direct = renderer::direct_term(light, mat, sp);
-                    if ((direct == 0).all()) continue;
-                    if (shadows && light.shadows) {
-                        const renderer::LightVector lv = renderer::light_vector(light, P);
-                        const double eps = 1e-9 * std::max(g.scale, P.cwiseAbs().maxCoeff());
-                        const double side = Ng.dot(lv.L) >= 0 ? 1.0 : -1.0;
-                        const Vec3 o = P + side * eps * Ng;
-                        const double t_max =
-                            light.type == scene::LightType::directional ? kInf : lv.d - eps;
-                        if (occluded(g, o, lv.L, 0.0, t_max, h.triangle)) {
-                            shadow_bits[p] |= 1u << (l % 32);
-                            continue;
-                        }
-                    }
-                    I += direct;
-                }
+                    if (!shadows || !light.shadows) return 1.0;
+                    const renderer::LightVector lv = renderer::light_vector(light, P);
+                    const double eps = 1e-9 * std::max(g.scale, P.cwiseAbs().maxCoeff());
+                    const double side = Ng.dot(lv.L) >= 0 ? 1.0 : -1.0;
+                    const Vec3 o = P + side * eps * Ng;
+                    const double t_max =
+                        light.type == scene::LightType::directional ? kInf : lv.d - eps;
+                    if (!occluded(g, o, lv.L, 0.0, t_max, h.triangle)) return 1.0;
+                    shadow_bits[p] |= 1u << (l % 32);
+                    return 0.0;
+                };
+                I = renderer::sum_lights(
+                    renderer::ambient_term(s.ambient, mat), L,
+                    [&](std::size_t l) { return renderer::direct_term(s.lights[l], mat, sp); },
+                    visibility);
                 if (s.depth_cue)
                     I = renderer::apply_depth_cue(*s.depth_cue, I, camera.view_depth(P));
                 object[p] = h.object;

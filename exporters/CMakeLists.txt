@@ -28,5 +28,5 @@ add_library(shadecheck_exporters STATIC
 )
 add_library(shadecheck::exporters ALIAS shadecheck_exporters)
 target_link_libraries(shadecheck_exporters
-  PUBLIC shadecheck::scene
+  PUBLIC shadecheck::scene shadecheck::illumination
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt shadecheck::warnings shadecheck::sanitizers)

@@ -1,5 +1,11 @@
+# The illumination equation's terms (illumination.h), header-only: the
+# renderer and the exporters' derived bounds share them, and the exporters
+# must not link the renderer.
+add_library(shadecheck_illumination INTERFACE)
+add_library(shadecheck::illumination ALIAS shadecheck_illumination)
+target_link_libraries(shadecheck_illumination INTERFACE shadecheck::scene)
+
 add_library(shadecheck_renderer STATIC
-  illumination.cpp
   camera.cpp
   geometry.cpp
   world.cpp
@@ -19,7 +25,7 @@ add_library(shadecheck_renderer STATIC
 )
 add_library(shadecheck::renderer ALIAS shadecheck_renderer)
 target_link_libraries(shadecheck_renderer
-  PUBLIC shadecheck::scene TBB::tbb
+  PUBLIC shadecheck::scene shadecheck::illumination TBB::tbb
   PRIVATE OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings shadecheck::sanitizers)
 # The batch shader's loops overlap (and vectorise) only at -O3, with sqrt
 # inlined and both sides of a select evaluated. None of these flags changes a

@@ -6,7 +6,9 @@
 namespace shadecheck::renderer {
 
 CameraModel::CameraModel(const scene::Camera& camera, int width, int height)
-    : m_position(camera.position), m_width(width), m_height(height),
+    : m_position(camera.position),
+      m_width(width),
+      m_height(height),
       m_orthographic(camera.type == scene::CameraType::orthographic) {
     const Vec3 view = camera.look_at - camera.position;
     m_forward = view.normalized();
@@ -35,11 +37,6 @@ Vec2 CameraModel::raster_from_camera(const Vec3& pc) const {
     const double sx = m_orthographic ? pc.x() : pc.x() / pc.z();
     const double sy = m_orthographic ? pc.y() : pc.y() / pc.z();
     return {0.5 * m_width * (sx / m_half_w + 1.0), 0.5 * m_height * (1.0 - sy / m_half_h)};
-}
-
-Vec3 CameraModel::to_viewer(const Vec3& P) const {
-    if (m_orthographic) return -m_forward;
-    return (m_position - P).normalized();
 }
 
 }  // namespace shadecheck::renderer

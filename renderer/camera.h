@@ -2,6 +2,7 @@
 /// The camera model shared by every method: DESIGN.md's pixel-center
 /// convention, camera space with x right, y up and z the view-axis depth
 /// (positive in front of the eye).
+#include "renderer/illumination.h"
 #include "scene/scene.h"
 
 namespace shadecheck::renderer {
@@ -13,7 +14,7 @@ struct Ray {
 };
 
 class CameraModel {
-public:
+  public:
     CameraModel(const scene::Camera& camera, int width, int height);
 
     /// The primary ray through continuous raster position (x, y); pixel (i, j)
@@ -26,8 +27,11 @@ public:
     Vec2 raster_from_camera(const Vec3& pc) const;
     /// Distance along the view axis from the eye plane.
     double view_depth(const Vec3& p) const { return (p - m_position).dot(m_forward); }
-    /// Unit vector from P towards the viewer (constant −forward for orthographic).
-    Vec3 to_viewer(const Vec3& P) const;
+    /// V: the unit vector from P towards the viewer (constant −forward for
+    /// orthographic). Inline, so that the batch shader's loops over it vectorise.
+    Vec3 to_viewer(const Vec3& P) const {
+        return m_orthographic ? Vec3(-m_forward) : towards_eye(m_position, P);
+    }
 
     bool orthographic() const { return m_orthographic; }
     /// The rasterizer's near plane and the minimum view depth of a visible hit
@@ -43,7 +47,7 @@ public:
     const Vec3& position() const { return m_position; }
     const Vec3& forward() const { return m_forward; }
 
-private:
+  private:
     Vec3 m_position, m_forward, m_right, m_up;
     double m_half_w, m_half_h, m_near;
     int m_width, m_height;

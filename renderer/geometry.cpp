@@ -2,34 +2,27 @@
 
 #include <cmath>
 
+#include "renderer/illumination.h"
+
 namespace shadecheck::renderer {
 
-std::optional<TriangleHit> intersect_triangle(const Ray& ray, const Vec3& p0, const Vec3& p1,
-                                              const Vec3& p2, double t_min, double t_max) {
-    const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-    const Vec3 pvec = ray.d.cross(e2);
-    const double det = e1.dot(pvec);
-    if (det == 0 || !std::isfinite(det)) return std::nullopt;
-    const double inv_det = 1.0 / det;
-    const Vec3 tvec = ray.o - p0;
-    const double b1 = tvec.dot(pvec) * inv_det;
-    if (b1 < 0 || b1 > 1) return std::nullopt;
-    const Vec3 qvec = tvec.cross(e1);
-    const double b2 = ray.d.dot(qvec) * inv_det;
-    if (b2 < 0 || b1 + b2 > 1) return std::nullopt;
-    const double t = e2.dot(qvec) * inv_det;
-    if (!(t > t_min && t < t_max)) return std::nullopt;
-    return TriangleHit{t, b1, b2};
+Vec3 face_normal(const scene::TriangleMesh& mesh, std::uint32_t tri) {
+    const auto& t = mesh.triangles[tri];
+    const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]])
+                       .cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+    return unit_or_zero(n);
 }
 
 SphereGeometry::SphereGeometry(const Affine& world_from_object_, const Vec3& center_,
                                double radius_)
-    : world_from_object(world_from_object_), object_from_world(world_from_object_.inverse()),
-      normal_from_object(world_from_object_.linear().inverse().transpose()), center(center_),
-      radius(radius_), untransformed(world_from_object_.matrix().isIdentity(0.0)) {}
+    : world_from_object(world_from_object_),
+      object_from_world(world_from_object_.inverse()),
+      normal_from_object(world_from_object_.linear().inverse().transpose()),
+      center(center_),
+      radius(radius_),
+      untransformed(world_from_object_.matrix().isIdentity(0.0)) {}
 
-std::optional<double> SphereGeometry::intersect(const Ray& ray, double t_min,
-                                                double t_max) const {
+std::optional<double> SphereGeometry::intersect(const Ray& ray, double t_min, double t_max) const {
     // Solve |o' + t·d' − c|² = r² in object space; t stays the world-space parameter.
     // (The identity's product is exact for finite input: skip it.)
     const Vec3 o = untransformed ? Vec3(ray.o - center) : Vec3(object_from_world * ray.o - center);

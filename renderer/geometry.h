@@ -1,18 +1,27 @@
 #pragma once
-/// Ray–primitive intersection shared by every method.
+/// Geometry shared by every method: triangle normals, ray–sphere
+/// intersection.
+#include <cstdint>
 #include <optional>
 
 #include "renderer/camera.h"
 
 namespace shadecheck::renderer {
 
-/// Barycentric ray–triangle intersection (Möller–Trumbore). Returns t and the
-/// weights (b1, b2) of vertices 1 and 2 for t in (t_min, t_max); no culling.
+/// A ray's hit on a triangle: t and the weights (b1, b2) of vertices 1 and 2.
 struct TriangleHit {
     double t, b1, b2;
 };
-std::optional<TriangleHit> intersect_triangle(const Ray& ray, const Vec3& p0, const Vec3& p1,
-                                              const Vec3& p2, double t_min, double t_max);
+
+/// The value at weights (b1, b2) of vertices 1 and 2 (b0 = 1 − b1 − b2) of
+/// a, b, c given at a triangle's vertices: b0·a + b1·b + b2·c.
+inline Vec3 interpolate(const Vec3& a, const Vec3& b, const Vec3& c, double b1, double b2) {
+    return (1.0 - b1 - b2) * a + b1 * b + b2 * c;
+}
+
+/// The geometric (face) normal of a triangle, unit, counter-clockwise
+/// vertices seen from the side it points to; zero for a degenerate one.
+Vec3 face_normal(const scene::TriangleMesh& mesh, std::uint32_t tri);
 
 /// A sphere in object space seen through world_from_object (an ellipsoid when
 /// the transform scales unevenly).

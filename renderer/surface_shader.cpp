@@ -14,42 +14,19 @@ namespace {
 /// the equation per light).
 constexpr std::uint32_t kTermGrain = 512;
 
-Vec3 interpolate(const Vec3& a, const Vec3& b, const Vec3& c, double b1, double b2) {
-    return (1.0 - b1 - b2) * a + b1 * b + b2 * c;
-}
-
 Vec3 centroid(const scene::TriangleMesh& mesh, std::uint32_t tri) {
     const auto& t = mesh.triangles[tri];
     return (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
 }
 
-bool usable(const Vec3& n) {
-    const double len = n.norm();
-    return len > 0 && std::isfinite(len);
-}
-
-/// n / |n| where |n| is positive and finite (the bits of usable(n) ?
-/// n.normalized() : 0, with one square root), else zero.
-Vec3 unit_or_zero(const Vec3& n) {
-    const double len = n.norm();
-    return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3::Zero();
-}
-
 }  // namespace
-
-Vec3 face_normal(const scene::TriangleMesh& mesh, std::uint32_t tri) {
-    const auto& t = mesh.triangles[tri];
-    const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]])
-                       .cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
-    return unit_or_zero(n);
-}
 
 void evaluate_terms(const World& world, const scene::Material& material, const Vec3& P,
                     const Vec3& N, Color* out) {
     const scene::Scene& s = world.scene();
     out[0] = ambient_term(s.ambient, material);
     const bool lit = usable(N);
-    const SurfacePoint sp{P, lit ? Vec3(N.normalized()) : N, world.camera().to_viewer(P)};
+    const SurfacePoint sp{P, lit ? unit_or_zero(N) : N, world.camera().to_viewer(P)};
     for (std::size_t l = 0; l < s.lights.size(); ++l)
         out[1 + l] = lit ? direct_term(s.lights[l], material, sp) : Color::Zero();
 }
@@ -59,13 +36,13 @@ Color evaluate_at(const World& world, const scene::Material& material, const Vec
     const Vec3 V = world.camera().to_viewer(P);
     // A zero or non-finite normal cannot be lit; only the ambient term remains.
     if (!usable(N)) return ambient_term(world.scene().ambient, material);
-    return shade(world.scene(), material, {P, N.normalized(), V});
+    return shade(world.scene(), material, {P, unit_or_zero(N), V});
 }
 
 double seen_side(const World& world, const scene::TriangleMesh& mesh, std::uint32_t tri) {
     // (eye − P)·Ng has one sign over the whole plane of the triangle.
     const Vec3 P = centroid(mesh, tri);
-    return face_normal(mesh, tri).dot(world.camera().to_viewer(P)) < 0 ? -1.0 : 1.0;
+    return seen_side(face_normal(mesh, tri), world.camera().to_viewer(P));
 }
 
 namespace {
@@ -85,7 +62,7 @@ struct TrianglePoint {
         interpolate(mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]], b1, b2);
     const Vec3 V = world.camera().to_viewer(P);
     const Vec3& Ng_front = inst.face_normals[t];
-    return {P, V, Ng_front, Ng_front.dot(V) < 0 ? -1.0 : 1.0};
+    return {P, V, Ng_front, seen_side(Ng_front, V)};
 }
 
 }  // namespace
@@ -167,7 +144,8 @@ SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst,
                 const auto& tri = mesh.triangles[t];
                 const scene::Material& material = m_world.material(inst, t);
                 for (std::size_t c = 0; c < 3; ++c) {
-                    const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[c]] : inst.face_normals[t];
+                    const Vec3 N =
+                        mesh.has_vertex_normals() ? mesh.normals[tri[c]] : inst.face_normals[t];
                     const std::size_t k = S * (3 * std::size_t(t) + c);
                     if (side & kFront)
                         evaluate_terms(m_world, material, mesh.positions[tri[c]], N, &out.front[k]);
@@ -195,17 +173,11 @@ SurfaceShader::MeshTerms SurfaceShader::precompute(const MeshInstance& inst,
     return out;
 }
 
-template <class Term>
-Color SurfaceShader::add_lights(Color I, const Vec3& P, const Vec3& Ng, std::uint32_t primitive,
-                                const Term& term) const {
-    const auto& lights = m_world.scene().lights;
-    for (std::size_t l = 0; l < lights.size(); ++l) {
-        const Color direct = term(l);
-        if ((direct == 0).all()) continue;
-        const double S = m_shadows && lights[l].shadows ? m_shadows->visibility(l, P, Ng, primitive) : 1.0;
-        I += S * direct;
-    }
-    return I;
+template <class Direct>
+Color SurfaceShader::add_lights(const Color& I, const Vec3& P, const Vec3& Ng,
+                                std::uint32_t primitive, const Direct& direct) const {
+    return sum_lights(I, m_world.scene().lights.size(), direct,
+                      [&](std::size_t l) { return visibility(l, P, Ng, primitive); });
 }
 
 Color SurfaceShader::finish(const Color& I, double depth) const {
@@ -229,12 +201,11 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTe
     const Vec3 &P = tp.P, &V = tp.V;
     const double side = tp.side;
     const Vec3 Ng = side * tp.Ng_front;
-    Vec3 N = Ng;
-    if (inst.shading != scene::Shading::flat && mesh.has_vertex_normals()) {
-        const Vec3 n = unit_or_zero(
-            interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]], mesh.normals[tri[2]], b1, b2));
-        if (n != Vec3::Zero()) N = side * n;
-    }
+    const Vec3 N = inst.shading != scene::Shading::flat && mesh.has_vertex_normals()
+                       ? mesh_shading_normal(interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]],
+                                                         mesh.normals[tri[2]], b1, b2),
+                                             side, Ng)
+                       : Ng;
     const std::uint32_t prim = inst.first_primitive + t;
     const scene::Material& material = m_world.material(inst, t);
     const std::size_t S = m_stride;
@@ -249,7 +220,9 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTe
         };
         const Color *c0 = at(0), *c1 = at(1), *c2 = at(2);
         const double b0 = 1.0 - b1 - b2;
-        const auto lerp = [&](std::size_t k) -> Color { return b0 * c0[k] + b1 * c1[k] + b2 * c2[k]; };
+        const auto lerp = [&](std::size_t k) -> Color {
+            return b0 * c0[k] + b1 * c1[k] + b2 * c2[k];
+        };
         I = add_lights(lerp(0), P, Ng, prim, [&](std::size_t l) { return lerp(1 + l); });
     } else {
         const SurfacePoint sp{P, N, V};
@@ -264,15 +237,17 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTe
     return {finish(I, depth), depth, N, std::uint32_t(inst.object + 1)};
 }
 
-PixelSample SurfaceShader::shade_sphere(const SphereInstance& sphere, const Ray& primary, double t) const {
+PixelSample SurfaceShader::shade_sphere(const SphereInstance& sphere, const Ray& primary,
+                                        double t) const {
     const Vec3 P = primary.o + t * primary.d;
     const Vec3 V = m_world.camera().to_viewer(P);
     const Vec3 N = facing_viewer(sphere.geometry.normal_at(P), V);
     const scene::Material& material = m_world.material_of_object(sphere.object);
     const SurfacePoint sp{P, N, V};
     const auto& lights = m_world.scene().lights;
-    const Color I = add_lights(ambient_term(m_world.scene().ambient, material), P, N, sphere.primitive,
-                               [&](std::size_t l) { return direct_term(lights[l], material, sp); });
+    const Color I =
+        add_lights(ambient_term(m_world.scene().ambient, material), P, N, sphere.primitive,
+                   [&](std::size_t l) { return direct_term(lights[l], material, sp); });
     const double depth = m_world.camera().view_depth(P);
     return {finish(I, depth), depth, N, std::uint32_t(sphere.object + 1)};
 }

@@ -21,18 +21,10 @@
 #include <vector>
 
 #include "renderer/shadows.h"
+#include "renderer/surface_hit.h"
 #include "renderer/world.h"
 
 namespace shadecheck::renderer {
-
-/// The surface seen through one pixel center: a triangle with the weights
-/// (b1, b2) of its vertices 1 and 2, or a sphere; t is the ray parameter
-/// (required for spheres).
-struct SurfaceHit {
-    std::uint32_t primitive = kNoPrimitive;
-    double b1 = 0, b2 = 0;
-    double t = 0;
-};
 
 struct PixelSample {
     Color rgb = Color::Zero();    ///< linear, depth cue applied
@@ -42,38 +34,39 @@ struct PixelSample {
 };
 
 class SurfaceShader {
-public:
-  /// Precomputes flat face terms and Gouraud vertex terms (in parallel),
-  /// for the faces, and the vertices on the seen side, that `visible` hits
-  /// (the visibility buffer the shader will be asked about); for every face
-  /// and vertex, both sides, when `visible` is empty. `shadows` may be null
-  /// (every light visible).
-  SurfaceShader(const World& world, const ShadowOracle* shadows = nullptr,
-                std::span<const SurfaceHit> visible = {});
-  /// The sample at pixel (i, j) (column, row from the top); its camera ray
-  /// is formed only where a sphere needs it.
-  PixelSample shade(const SurfaceHit& hit, int i, int j) const;
-  /// The colour shade() gives a pixel that hits nothing.
-  const Color& background() const { return m_world.scene().background; }
+  public:
+    /// Precomputes flat face terms and Gouraud vertex terms (in parallel),
+    /// for the faces, and the vertices on the seen side, that `visible` hits
+    /// (the visibility buffer the shader will be asked about); for every face
+    /// and vertex, both sides, when `visible` is empty. `shadows` may be null
+    /// (every light visible).
+    SurfaceShader(const World& world, const ShadowOracle* shadows = nullptr,
+                  std::span<const SurfaceHit> visible = {});
+    /// The sample at pixel (i, j) (column, row from the top); its camera ray
+    /// is formed only where a sphere needs it.
+    PixelSample shade(const SurfaceHit& hit, int i, int j) const;
+    /// The colour shade() gives a pixel that hits nothing.
+    const Color& background() const { return m_world.scene().background; }
 
-  /// The batch path (shade_batch.cpp): the largest batch shade_batch takes.
-  static constexpr int kBatch = 64;
-  /// The index (into World::meshes()) of the mesh holding triangle
-  /// `primitive` when shade_batch serves it (a Phong mesh with one material),
-  /// else −1 (spheres, flat and Gouraud meshes, per-face materials).
-  /// Asked once per pixel: a binary search over the served meshes' ranges
-  /// (in primitive order, as World numbers them).
-  int batch_mesh(std::uint32_t primitive) const {
-      const auto r = std::upper_bound(m_batch.begin(), m_batch.end(), primitive,
-                                      [](std::uint32_t p, const BatchRange& b) { return p < b.end; });
-      return r != m_batch.end() && primitive >= r->first ? r->mesh : -1;
-  }
-  /// The samples shade() gives for `n` ≤ kBatch hits on triangles of mesh
-  /// `mesh` (batch_mesh() of each), bit for bit, computed a step at a time
-  /// over the whole batch.
-  void shade_batch(int mesh, const SurfaceHit* const* hits, int n, PixelSample* out) const;
+    /// The batch path (shade_batch.cpp): the largest batch shade_batch takes.
+    static constexpr int kBatch = 64;
+    /// The index (into World::meshes()) of the mesh holding triangle
+    /// `primitive` when shade_batch serves it (a Phong mesh with one material),
+    /// else −1 (spheres, flat and Gouraud meshes, per-face materials).
+    /// Asked once per pixel: a binary search over the served meshes' ranges
+    /// (in primitive order, as World numbers them).
+    int batch_mesh(std::uint32_t primitive) const {
+        const auto r =
+            std::upper_bound(m_batch.begin(), m_batch.end(), primitive,
+                             [](std::uint32_t p, const BatchRange& b) { return p < b.end; });
+        return r != m_batch.end() && primitive >= r->first ? r->mesh : -1;
+    }
+    /// The samples shade() gives for `n` ≤ kBatch hits on triangles of mesh
+    /// `mesh` (batch_mesh() of each), bit for bit, computed a step at a time
+    /// over the whole batch.
+    void shade_batch(int mesh, const SurfaceHit* const* hits, int n, PixelSample* out) const;
 
-private:
+  private:
     /// Ambient and per-light direct terms, stride 1 + lights, for faces
     /// (flat) or vertices / triangle corners (Gouraud), front and back side.
     struct MeshTerms {
@@ -84,13 +77,21 @@ private:
     /// (flat uses any bit), or empty for every triangle and both sides.
     MeshTerms precompute(const MeshInstance& inst, const std::vector<std::uint8_t>& needed) const;
     static constexpr std::uint8_t kFront = 1, kBack = 2;
-    PixelSample shade_triangle(const MeshInstance& mesh, const MeshTerms& terms,
-                               std::uint32_t tri, double b1, double b2) const;
+    PixelSample shade_triangle(const MeshInstance& mesh, const MeshTerms& terms, std::uint32_t tri,
+                               double b1, double b2) const;
     PixelSample shade_sphere(const SphereInstance& sphere, const Ray& primary, double t) const;
-    /// Σ over lights of S·term(l), S from the oracle for shadowed lights.
-    template <class Term>
-    Color add_lights(Color I, const Vec3& P, const Vec3& Ng, std::uint32_t primitive,
-                     const Term& term) const;
+    /// I + Σ over lights of S·direct(l) (renderer/illumination.h's
+    /// sum_lights), S from the oracle for shadowed lights at P on
+    /// `primitive`, Ng its seen-side geometric normal.
+    template <class Direct>
+    Color add_lights(const Color& I, const Vec3& P, const Vec3& Ng, std::uint32_t primitive,
+                     const Direct& direct) const;
+    /// S for light l at P on `primitive` (1 for an unshadowed light or no oracle).
+    double visibility(std::size_t l, const Vec3& P, const Vec3& Ng, std::uint32_t primitive) const {
+        return m_shadows && m_world.scene().lights[l].shadows
+                   ? m_shadows->visibility(l, P, Ng, primitive)
+                   : 1.0;
+    }
     Color finish(const Color& I, double depth) const;
 
     /// Primitives [first, end) of a mesh that shade_batch serves.
@@ -119,8 +120,5 @@ Color evaluate_at(const World& world, const scene::Material& material, const Vec
 /// +1 when the viewer sees the front of triangle `tri` (the side its
 /// counter-clockwise normal points to), −1 when it sees the back.
 double seen_side(const World& world, const scene::TriangleMesh& mesh, std::uint32_t tri);
-
-/// The geometric (face) normal of a triangle, unit; zero for a degenerate one.
-Vec3 face_normal(const scene::TriangleMesh& mesh, std::uint32_t tri);
 
 }  // namespace shadecheck::renderer

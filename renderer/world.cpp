@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "renderer/geometry.h"
 #include "renderer/parallel.h"
 #include "renderer/shading_choice.h"
-#include "renderer/surface_shader.h"
 #include "scene/error.h"
 
 namespace shadecheck::renderer {
@@ -21,7 +21,8 @@ bool usable(const Vec3& n) {
 
 /// Replaces zero or non-finite vertex normals by the area-weighted mean of the
 /// adjacent face normals; counts what it repaired and what cannot be drawn.
-void repair(scene::TriangleMesh& mesh, const std::string& label, std::vector<std::string>& warnings) {
+void repair(scene::TriangleMesh& mesh, const std::string& label,
+            std::vector<std::string>& warnings) {
     std::size_t non_finite = 0, zero_area = 0, normals = 0;
     std::vector<Vec3> face_sum;
     const bool check_normals = mesh.has_vertex_normals();
@@ -43,13 +44,16 @@ void repair(scene::TriangleMesh& mesh, const std::string& label, std::vector<std
         mesh.normals[v] = usable(face_sum[v]) ? Vec3(face_sum[v].normalized()) : Vec3::UnitY();
     }
     if (non_finite)
-        warnings.push_back(fmt::format("{}: {} triangles with non-finite vertices are not drawn", label, non_finite));
+        warnings.push_back(fmt::format("{}: {} triangles with non-finite vertices are not drawn",
+                                       label, non_finite));
     if (zero_area)
-        warnings.push_back(fmt::format("{}: {} zero-area triangles cover no pixel and cast no shadow", label, zero_area));
+        warnings.push_back(fmt::format(
+            "{}: {} zero-area triangles cover no pixel and cast no shadow", label, zero_area));
     if (normals)
-        warnings.push_back(fmt::format("{}: {} zero or non-finite vertex normals replaced by the "
-                                       "area-weighted mean of the adjacent face normals",
-                                       label, normals));
+        warnings.push_back(
+            fmt::format("{}: {} zero or non-finite vertex normals replaced by the "
+                        "area-weighted mean of the adjacent face normals",
+                        label, normals));
 }
 
 }  // namespace
@@ -60,8 +64,8 @@ World::World(const scene::Scene& scene, scene::Shading shading)
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const scene::Object& object = scene.objects[i];
         if (const auto* s = std::get_if<scene::Sphere>(&object.shape)) {
-            m_spheres.push_back({int(i), SphereGeometry(object.world_from_object, s->center,
-                                                        s->radius), 0});
+            m_spheres.push_back(
+                {int(i), SphereGeometry(object.world_from_object, s->center, s->radius), 0});
             m_choices.push_back({int(i), "sphere", object.shading.value_or(shading),
                                  scene::Shading::phong,
                                  "analytic sphere: evaluated exactly at every pixel"});
@@ -72,12 +76,14 @@ World::World(const scene::Scene& scene, scene::Shading shading)
         instance.mesh = scene::transformed(object.mesh, object.world_from_object);
         instance.first_primitive = std::uint32_t(triangles);
         instance.analytic = scene::is_analytic(object.shape);
-        repair(instance.mesh, fmt::format("objects[{}] ({})", i, scene::shape_name(object.shape)), m_warnings);
+        repair(instance.mesh, fmt::format("objects[{}] ({})", i, scene::shape_name(object.shape)),
+               m_warnings);
         triangles += instance.mesh.triangle_count();
         instance.face_normals.resize(instance.mesh.triangle_count());
-        parallel_chunks(std::size_t(0), instance.face_normals.size(), kItemGrain, [&](std::size_t t) {
-            instance.face_normals[t] = face_normal(instance.mesh, std::uint32_t(t));
-        });
+        parallel_chunks(std::size_t(0), instance.face_normals.size(), kItemGrain,
+                        [&](std::size_t t) {
+                            instance.face_normals[t] = face_normal(instance.mesh, std::uint32_t(t));
+                        });
         m_meshes.push_back(std::move(instance));
     }
     if (triangles + m_spheres.size() >= kNoPrimitive)
@@ -89,8 +95,8 @@ World::World(const scene::Scene& scene, scene::Shading shading)
     for (MeshInstance& instance : m_meshes) {
         const scene::Object& object = scene.objects[std::size_t(instance.object)];
         const scene::Shading requested = object.shading.value_or(shading);
-        ShadingChoice choice{instance.object, scene::shape_name(object.shape), requested,
-                             requested, "requested"};
+        ShadingChoice choice{instance.object, scene::shape_name(object.shape), requested, requested,
+                             "requested"};
         if (instance.analytic) {
             choice.used = scene::Shading::phong;
             choice.reason = "analytic shape: evaluated exactly at every pixel";
@@ -115,12 +121,12 @@ World::World(const scene::Scene& scene, scene::Shading shading)
 }
 
 PrimitiveRef World::resolve(std::uint32_t primitive) const {
-    if (primitive >= m_triangle_count) return {nullptr, 0, &m_spheres[primitive - m_triangle_count]};
+    if (primitive >= m_triangle_count)
+        return {nullptr, 0, &m_spheres[primitive - m_triangle_count]};
     // Meshes are numbered in order: find the last whose first primitive ≤ primitive.
-    auto it = std::upper_bound(m_meshes.begin(), m_meshes.end(), primitive,
-                               [](std::uint32_t p, const MeshInstance& m) {
-                                   return p < m.first_primitive;
-                               });
+    auto it = std::upper_bound(
+        m_meshes.begin(), m_meshes.end(), primitive,
+        [](std::uint32_t p, const MeshInstance& m) { return p < m.first_primitive; });
     const MeshInstance& mesh = *(it - 1);
     return {&mesh, primitive - mesh.first_primitive, nullptr};
 }

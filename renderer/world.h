@@ -8,11 +8,10 @@
 
 #include "renderer/camera.h"
 #include "renderer/geometry.h"
+#include "renderer/surface_hit.h"
 #include "scene/scene.h"
 
 namespace shadecheck::renderer {
-
-inline constexpr std::uint32_t kNoPrimitive = std::numeric_limits<std::uint32_t>::max();
 
 /// A mesh object's triangles in world space, with the shading mode it uses.
 struct MeshInstance {
@@ -49,7 +48,7 @@ struct PrimitiveRef {
 };
 
 class World {
-public:
+  public:
     /// `shading` is the requested mode for meshes (objects' own `shading` wins).
     World(const scene::Scene& scene, scene::Shading shading);
 
@@ -62,7 +61,9 @@ public:
     /// vertex normals, non-finite vertices, zero-area triangles).
     const std::vector<std::string>& warnings() const { return m_warnings; }
     std::uint32_t triangle_count() const { return m_triangle_count; }
-    std::uint32_t primitive_count() const { return m_triangle_count + std::uint32_t(m_spheres.size()); }
+    std::uint32_t primitive_count() const {
+        return m_triangle_count + std::uint32_t(m_spheres.size());
+    }
     /// World-space axis-aligned bounds of everything drawn: the union of the
     /// finite mesh positions and of the finite SphereGeometry::bounds().
     /// Empty (isEmpty()) for a world with no finite geometry.
@@ -73,7 +74,7 @@ public:
     const scene::Material& material(const MeshInstance& mesh, std::uint32_t triangle) const;
     const scene::Material& material_of_object(int object) const;
 
-private:
+  private:
     const scene::Scene& m_scene;
     CameraModel m_camera;
     std::vector<MeshInstance> m_meshes;

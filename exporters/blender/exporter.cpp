@@ -9,6 +9,7 @@
 #include "exporters/blender/fidelity_rows.h"
 #include "exporters/blender/sphere_tessellation.h"
 #include "exporters/povray/mesh_shading.h"
+#include "renderer/illumination.h"
 #include "scene/atomic_write.h"
 #include "scene/error.h"
 
@@ -106,7 +107,7 @@ json material_json(const scene::Scene& s, const scene::Material& m) {
             {"specular", colour(m.ks * m.Os)},
             {"m", m.m},
             {"highlight", m.highlight == scene::Highlight::blinn ? "blinn" : "phong"},
-            {"ambient", colour(s.ambient * m.ka * m.Od)}};
+            {"ambient", colour(renderer::ambient_term(s.ambient, m))}};
 }
 
 /// The mesh in Blender axes; smooth with its normals, or faceted.

@@ -12,8 +12,10 @@
 #include <numbers>
 
 #include "exporters/blender/specular.h"
+#include "exporters/lobe.h"
 #include "exporters/povray/fade.h"
 #include "exporters/povray/mesh_shading.h"
+#include "renderer/illumination.h"
 
 namespace shadecheck::exporters::blender {
 
@@ -146,28 +148,6 @@ void scene_rows(const scene::Scene& s, FidelityTable& t) {
     if (transform)
         t.add({"transform", "", Fidelity::exact,
                "vertices and normals transformed as native before export", std::nullopt});
-}
-
-double angle(const Vec3& a, const Vec3& b) {
-    return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-/// max(cos θ, 0)^m on θ ∈ [0, π], decreasing.
-double lobe(double theta, double m) {
-    return std::pow(std::max(std::cos(std::clamp(theta, 0.0, std::numbers::pi)), 0.0), m);
-}
-
-/// The largest change of max(cos θ, 0)^m for some θ in [lo, hi] moving by at
-/// most d: at an end, or where the slope m·cos^(m−1)·sin peaks.
-double lobe_change(double lo, double hi, double d, double m) {
-    const auto at = [&](double t) {
-        const double here = lobe(t, m);
-        return std::max(lobe(t - d, m) - here, here - lobe(t + d, m));
-    };
-    double worst = std::max(at(lo), at(hi));
-    const double peak = m > 1 ? std::atan(1 / std::sqrt(m - 1)) : std::numbers::pi / 2;
-    if (peak > lo && peak < hi) worst = std::max(worst, at(peak));
-    return worst;
 }
 
 /// Cycles 3.4's ensure_valid_reflection(Ng, I, N) keeps N when the view
@@ -339,9 +319,10 @@ SmoothMeshBound smooth_mesh_bound(const scene::Scene& s, int index, const scene:
                 const double side = N.dot(V) >= 0 ? 1.0 : -1.0;
                 const Vec3 n = side * N;
                 const double phi = angle(n, L);
-                const double th = mat.highlight == scene::Highlight::phong
-                                      ? angle(2 * n.dot(L) * n - L, V)
-                                      : angle(n, (L + V).normalized());
+                const double th =
+                    mat.highlight == scene::Highlight::phong
+                        ? angle(renderer::phong_reflection(n, L, renderer::lambert_cosine(n, L)), V)
+                        : angle(n, (L + V).normalized());
                 phi_lo = std::min(phi_lo, phi), phi_hi = std::max(phi_hi, phi);
                 th_lo = std::min(th_lo, th), th_hi = std::max(th_hi, th);
                 jump = std::min(jump, mat.highlight == scene::Highlight::phong

@@ -8,6 +8,7 @@
 
 #include "exporters/lobe.h"
 #include "exporters/povray/fade.h"
+#include "renderer/illumination.h"
 #include "scene/tessellate.h"
 
 namespace shadecheck::exporters::blender {
@@ -51,22 +52,8 @@ double shell_reach(double r, double depth, double cos_a) {
 /// (depth-cued at view depth z when the scene has a cue).
 Color shade(const scene::Scene& s, const scene::Material& mat, const Vec3& P, const Vec3& N,
             const Vec3& V, double z) {
-    Color I = s.ambient * mat.ka * mat.Od;
-    for (const scene::Light& l : s.lights) {
-        const auto [L, f] = povray::native_light_at(l, P);
-        const double nl = N.dot(L);
-        if (nl <= 0) continue;
-        const double c = mat.highlight == scene::Highlight::phong ? (2 * nl * N - L).dot(V)
-                                                                  : N.dot((L + V).normalized());
-        I += f * l.intensity *
-             (mat.kd * mat.Od * nl + mat.ks * mat.Os * std::pow(std::max(c, 0.0), mat.m));
-    }
-    if (const auto& cue = s.depth_cue) {
-        const double u = std::clamp((z - cue->near) / (cue->far - cue->near), 0.0, 1.0);
-        const double sc = cue->s_near + (cue->s_far - cue->s_near) * u;
-        I = sc * I + (1 - sc) * cue->color;
-    }
-    return I;
+    const Color I = renderer::shade(s, mat, {P, N, V});
+    return s.depth_cue ? renderer::apply_depth_cue(*s.depth_cue, I, z) : I;
 }
 
 /// What the 16-bit custom normals add at one point: the change of each
@@ -78,10 +65,11 @@ double quantisation_bound(const scene::Scene& s, const scene::Material& mat, con
         const auto [L, f] = povray::native_light_at(l, p);
         const double phi = angle(n, L), d = kCustomNormalTurn;
         const bool phong = mat.highlight == scene::Highlight::phong;
-        const double theta = phong ? angle(2 * n.dot(L) * n - L, V) : angle(n, L + V);
-        const double d_spec = std::abs(phi - std::numbers::pi / 2) <= d
-                                  ? lobe(theta - 2 * d, mat.m)
-                                  : lobe_change(theta, phong ? 2 * d : d, mat.m);
+        const double theta =
+            phong ? angle(renderer::phong_reflection(n, L, renderer::lambert_cosine(n, L)), V)
+                  : angle(n, L + V);
+        const double d_spec =
+            highlight_change(near_terminator(phi, d), theta, phong ? 2 * d : d, 2 * d, mat.m);
         sum += f * l.intensity *
                (mat.kd * mat.Od * lobe_change(phi, d, 1.0) + mat.ks * mat.Os * d_spec);
     }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "renderer/illumination.h"
+
 namespace shadecheck::exporters::povray {
 
 using scene::AttenuationModel;
@@ -15,26 +17,13 @@ double LightFade::at(double d) const {
     return colour_scale * 2.0 / (1.0 + std::pow(d / *distance, *power));
 }
 
-double native_attenuation(const scene::Attenuation& a, double d) {
-    switch (a.model) {
-        case AttenuationModel::none:
-            return 1.0;
-        case AttenuationModel::inverse_square:
-            return 1.0 / (d * d);
-        case AttenuationModel::quadratic:
-            return std::min(1.0 / (a.c1 + a.c2 * d + a.c3 * d * d), 1.0);
-    }
-    return 1.0;
-}
-
 LightAt native_light_at(const scene::Light& light, const Vec3& P) {
-    if (light.type != scene::LightType::point) return {-light.direction.normalized(), 1.0};
-    const double D = (light.position - P).norm();
-    return {(light.position - P) / D, native_attenuation(light.attenuation, D)};
+    const renderer::LightVector lv = renderer::light_vector(light, P);
+    return {lv.L, renderer::attenuation_factor(light, lv.d)};
 }
 
 double max_attenuation(const scene::Attenuation& a, const DistanceRange& reach) {
-    const double f = native_attenuation(a, reach.min);
+    const double f = renderer::attenuation_factor(a, reach.min);
     return std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
 }
 
@@ -125,7 +114,7 @@ double sampled_relative_error(double c1, double b, double p, const scene::Attenu
     const int n = 1024;
     for (int k = 0; k <= n; ++k) {
         const double d = lo * std::pow(hi / lo, double(k) / n);
-        const double ref = native_attenuation(a, d);
+        const double ref = renderer::attenuation_factor(a, d);
         worst = std::max(worst, std::abs(1.0 / (c1 + b * std::pow(d, p)) - ref) / ref);
     }
     return worst;

@@ -43,11 +43,10 @@ inline constexpr double kMinFadeDistance = 1e-10;
 FadeMapping map_attenuation(const scene::Attenuation& a, const DistanceRange& reach,
                             const std::string& subject);
 
-/// The native f_att of a point light at distance d (DESIGN.md).
-double native_attenuation(const scene::Attenuation& a, double d);
-
 /// The unit vector from P towards `light` and the native f_att it arrives
-/// with at P (1 for a directional light): what the derived bounds evaluate.
+/// with at P (1 for a directional light): what the derived bounds evaluate,
+/// from the native equation's own light_vector and attenuation_factor
+/// (renderer/illumination.h).
 struct LightAt {
     Vec3 L;
     double f_att = 1;

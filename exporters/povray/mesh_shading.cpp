@@ -8,6 +8,7 @@
 
 #include "exporters/lobe.h"
 #include "exporters/povray/fade.h"
+#include "renderer/illumination.h"
 
 namespace shadecheck::exporters::povray {
 
@@ -53,19 +54,20 @@ Face face_at(const scene::TriangleMesh& m, std::size_t t, const Vec3& eye, const
 Color light_bound(const scene::Light& light, const scene::Material& mat, const Face& f,
                   const Vec3& V, double theta_v) {
     double theta_l = 0, f_max = 1, df = 0;
-    Vec3 L = -light.direction.normalized();
+    const renderer::LightVector lv = renderer::light_vector(light, f.c);
+    const Vec3& L = lv.L;
     if (light.type == scene::LightType::point) {
-        const double D = (light.position - f.c).norm();
-        L = (light.position - f.c) / D;
+        const double D = lv.d;
         theta_l = angular_radius(f.r, D);
-        const double here = native_attenuation(light.attenuation, D);
-        f_max = native_attenuation(light.attenuation, std::max(D - f.r, 0.0));
-        df = std::max(f_max - here, here - native_attenuation(light.attenuation, D + f.r));
+        const double here = renderer::attenuation_factor(light.attenuation, D);
+        f_max = renderer::attenuation_factor(light.attenuation, std::max(D - f.r, 0.0));
+        df =
+            std::max(f_max - here, here - renderer::attenuation_factor(light.attenuation, D + f.r));
     }
     const double phi = angle(f.N, L);
     double theta, dtheta;
     if (mat.highlight == scene::Highlight::phong) {
-        theta = angle(2 * f.N.dot(L) * f.N - L, V);
+        theta = angle(renderer::phong_reflection(f.N, L, renderer::lambert_cosine(f.N, L)), V);
         dtheta = theta_l + theta_v;
     } else {
         const double u = (L + V).norm();
@@ -75,9 +77,9 @@ Color light_bound(const scene::Light& light, const scene::Material& mat, const F
     }
     // spec = 0 where N·L ≤ 0: where that changes sign across the face the
     // highlight can jump on or off.
-    const bool terminator = std::abs(phi - std::numbers::pi / 2) <= theta_l;
     const double spec = lobe(theta - dtheta, mat.m);
-    const double d_spec = terminator ? spec : lobe_change(theta, dtheta, mat.m);
+    const double d_spec =
+        highlight_change(near_terminator(phi, theta_l), theta, dtheta, dtheta, mat.m);
     const double d_diffuse = lobe_change(phi, theta_l, 1.0);
     const Color kd = mat.kd * mat.Od, ks = mat.ks * mat.Os;
     return light.intensity * (f_max * (kd * d_diffuse + ks * d_spec) +

@@ -11,7 +11,7 @@
 #include <limits>
 #include <vector>
 
-#include "renderer/surface_shader.h"
+#include "renderer/surface_hit.h"
 #include "renderer/world.h"
 
 namespace shadecheck::renderer::raster {
@@ -45,7 +45,7 @@ struct VisibilityBuffer {
         return std::size_t(j - row0) * std::size_t(width) + std::size_t(i);
     }
 
-private:
+  private:
     /// Sets the rows held and fills `depth` with +∞; returns the pixel count.
     std::size_t set_rows(int width_, int row0_, int rows) {
         width = width_;
@@ -58,9 +58,9 @@ private:
 };
 
 struct RasterStats {
-    std::size_t triangles_in = 0;     ///< triangles given
-    std::size_t triangles_set_up = 0; ///< screen triangles after clipping
-    std::size_t fragments = 0;        ///< pixel centers covered (before the depth test)
+    std::size_t triangles_in = 0;      ///< triangles given
+    std::size_t triangles_set_up = 0;  ///< screen triangles after clipping
+    std::size_t fragments = 0;         ///< pixel centers covered (before the depth test)
 };
 
 /// Called with a finished block, pixels [x0, x1) × [y0, y1), of a buffer

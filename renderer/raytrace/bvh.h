@@ -7,7 +7,7 @@
 /// Build: binned surface-area heuristic (16 bins per axis, on centroids),
 /// leaves of at most 4 primitives, subtrees built in parallel with TBB.
 /// Primitives with a non-finite vertex (or a sphere with non-finite bounds)
-/// are left out: no ray can hit them (intersect_triangle rejects them too).
+/// are left out: no ray can hit them (the watertight triangle test rejects them too).
 /// Zero-area triangles stay in and are never hit.
 ///
 /// Layout: 32-byte nodes, world-space bounds stored as floats rounded outward
@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "renderer/geometry.h"
-#include "renderer/surface_shader.h"
+#include "renderer/surface_hit.h"
 #include "renderer/world.h"
 
 namespace shadecheck::renderer::raytrace {
@@ -50,7 +50,7 @@ class Bvh {
     /// The nearest hit along a world-space ray with t in (t_min, t_max),
     /// t measured in units of |ray.d| (the ray parameter, for every primitive).
     /// Triangles fill (primitive, b1, b2, t) with b1, b2 the barycentric
-    /// weights of vertices 1 and 2 (renderer::intersect_triangle's
+    /// weights of vertices 1 and 2 (TriangleHit's
     /// convention, no back-face culling; computed by the watertight test of
     /// raytrace/triangle.h); spheres fill (primitive, 0, 0, t) with
     /// SphereGeometry::intersect.

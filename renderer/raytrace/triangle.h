@@ -1,6 +1,6 @@
 #pragma once
 /// Watertight ray–triangle intersection (Woop, Benthin and Wald 2013, as in
-/// pbrt-v4), the ray tracer's triangle test. It has intersect_triangle's
+/// pbrt-v4), the ray tracer's triangle test. It has TriangleHit's
 /// output convention (t, and the weights b1, b2 of vertices 1 and 2; no
 /// culling) and two properties Möller–Trumbore lacks in floating point:
 /// a ray through an edge shared by two triangles (with identical vertex

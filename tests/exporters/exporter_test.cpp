@@ -10,6 +10,7 @@
 #include "exporters/povray/exporter.h"
 #include "exporters/povray/fade.h"
 #include "exporters/povray/mesh_shading.h"
+#include "renderer/illumination.h"
 #include "scene/loader.h"
 #include "scene/mesh.h"
 
@@ -215,7 +216,7 @@ Color direct(const scene::Scene& s, const scene::Material& m, const Vec3& P, con
         double f = 1;
         if (l.type == scene::LightType::point) {
             L = (l.position - P).normalized();
-            f = pov::native_attenuation(l.attenuation, (l.position - P).norm());
+            f = renderer::attenuation_factor(l.attenuation, (l.position - P).norm());
         }
         const double nl = N.dot(L);
         if (nl <= 0) continue;

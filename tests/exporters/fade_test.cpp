@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "exporters/povray/fade.h"
+#include "renderer/illumination.h"
 
 using namespace shadecheck;
 using namespace shadecheck::exporters;
@@ -19,7 +20,7 @@ double worst_relative(const FadeMapping& m, const scene::Attenuation& a, double 
     double worst = 0;
     for (int k = 0; k <= 400; ++k) {
         const double d = lo * std::pow(hi / lo, k / 400.0);
-        worst = std::max(worst, std::abs(m.fade.at(d) / native_attenuation(a, d) - 1));
+        worst = std::max(worst, std::abs(m.fade.at(d) / renderer::attenuation_factor(a, d) - 1));
     }
     return worst;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "moller_trumbore.h"
 #include "renderer/illumination.h"
 #include "renderer/raster/rasterizer.h"
 #include "renderer/render.h"
@@ -37,7 +38,7 @@ Reference reference_pixel(const scene::Scene& s, const renderer::CameraModel& ca
         const scene::TriangleMesh m = scene::transformed(o.mesh, o.world_from_object);
         for (const auto& tri : m.triangles) {
             const Vec3 &a = m.positions[tri[0]], &b = m.positions[tri[1]], &c = m.positions[tri[2]];
-            if (auto h = renderer::intersect_triangle(ray, a, b, c, t_min, best))
+            if (auto h = test::intersect_triangle(ray, a, b, c, t_min, best))
                 best = h->t, object = int(k), N = (b - a).cross(c - a).normalized();
         }
     }

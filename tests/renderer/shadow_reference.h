@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "moller_trumbore.h"
 #include "renderer/illumination.h"
 #include "renderer/raster/rasterizer.h"
 #include "renderer/shadows.h"
@@ -24,7 +25,7 @@ inline Vec3 to_light(const scene::Light& light, const Vec3& P) {
 /// the origin moves 1e-9·max(1, |P|∞) along ±Ng towards the light and the
 /// primitive P lies on is skipped.
 class ReferenceShadows {
-public:
+  public:
     explicit ReferenceShadows(const renderer::World& world) : m_world(world) {}
     double visibility(std::size_t l, const Vec3& P, const Vec3& Ng, std::uint32_t skip) const {
         const scene::Light& light = m_world.scene().lights[l];
@@ -39,9 +40,9 @@ public:
             for (std::uint32_t t = 0; t < m.mesh.triangle_count(); ++t) {
                 if (m.first_primitive + t == skip) continue;
                 const auto& tri = m.mesh.triangles[t];
-                if (renderer::intersect_triangle(ray, m.mesh.positions[tri[0]],
-                                                 m.mesh.positions[tri[1]], m.mesh.positions[tri[2]],
-                                                 0, t_max))
+                if (test::intersect_triangle(ray, m.mesh.positions[tri[0]],
+                                             m.mesh.positions[tri[1]], m.mesh.positions[tri[2]], 0,
+                                             t_max))
                     return 0;
             }
         for (const auto& s : m_world.spheres())
@@ -49,7 +50,7 @@ public:
         return 1;
     }
 
-private:
+  private:
     const renderer::World& m_world;
 };
 

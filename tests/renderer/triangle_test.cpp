@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "moller_trumbore.h"
 #include "scene/tessellate.h"
 
 using namespace shadecheck;
@@ -45,7 +46,7 @@ TEST_CASE(
             std::uniform_real_distribution<double> u(-0.2, 1.2);
             const Vec3 o = random_point(rng, 4), target = a + u(rng) * (b - a) + u(rng) * (c - a);
             const Ray ray{o, (target - o).normalized()};
-            const auto mt = renderer::intersect_triangle(ray, a, b, c, 0, kInf);
+            const auto mt = test::intersect_triangle(ray, a, b, c, 0, kInf);
             const auto wt = intersect_triangle_watertight(ray, a, b, c, 0, kInf);
             // Where Möller–Trumbore's answer is within 1e-9 of an edge either may hold.
             if (mt && std::min({mt->b1, mt->b2, 1 - mt->b1 - mt->b2}) < 1e-9) continue;
