@@ -39,7 +39,7 @@ TEST_CASE(
         CHECK(entry.path().filename().string().find("late") == std::string::npos);
 }
 
-TEST_CASE("cli: render within its --time-limit writes the EXR; a limit <= 0 is a usage error") {
+TEST_CASE("cli: render within its --time-limit writes the EXR, and a limit <= 0 is a usage error") {
     const fs::path exr = scratch() / "in-time.exr";
     fs::remove(exr);
     const auto ok = render("-q -o '" + exr.string() + "' --time-limit 600");
