@@ -21,7 +21,12 @@ ALLOWED = {
     "validate": {"reference", "exporters", "renderer", "compare", "scene", "util"},
     "cli": {"validate", "reference", "exporters", "renderer", "compare", "scene", "util"},
 }
-INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"/]+)/')
+# Single headers another layer may use: the illumination equation is
+# header-only (CMake target shadecheck::illumination, which links scene only),
+# so that the exporters evaluate the renderer's own formulas without linking
+# the renderer. Such a header may itself include only what its users may.
+SHARED_HEADERS = {"renderer/illumination.h": {"exporters"}}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"(([^"/]+)/[^"]*)"')
 
 
 def main(root: pathlib.Path) -> int:
@@ -36,7 +41,15 @@ def main(root: pathlib.Path) -> int:
                 if not m:
                     continue
                 checked += 1
-                target = m.group(1)
+                header, target = m.group(1), m.group(2)
+                if layer in SHARED_HEADERS.get(header, ()):
+                    continue
+                rel = str(f.relative_to(root))
+                if rel in SHARED_HEADERS and header not in SHARED_HEADERS and any(
+                        target not in ALLOWED[user] | {user} for user in SHARED_HEADERS[rel]):
+                    bad.append(f"{rel}:{n}: {rel} is shared with "
+                               f"{', '.join(sorted(SHARED_HEADERS[rel]))} and may not include {target}/")
+                    continue
                 if target != layer and target in ALLOWED and target not in allowed:
                     bad.append(f"{f.relative_to(root)}:{n}: {layer}/ may not include {target}/ "
                                f"(allowed: {', '.join(sorted(allowed)) or 'nothing'})")
