@@ -16,6 +16,7 @@ namespace shadecheck::cli {
 namespace {
 
 struct ExportArgs {
+    scene::Limits limits;
     std::string scene, out, shading, shadows, blender;
     bool quiet = false, blend = false;
 };
@@ -41,7 +42,7 @@ void print_fidelity(const exporters::FidelityTable& t) {
 }
 
 int run_export_povray(const ExportArgs& a) {
-    const scene::Scene s = scene::load_scene(a.scene);
+    const scene::Scene s = scene::load_scene(a.scene, a.limits);
     print_warnings(s.warnings);
     const auto e = exporters::povray::export_scene(s, export_options(a.shading, a.shadows));
     const auto files = exporters::povray::write_export(e, a.out);
@@ -55,7 +56,7 @@ int run_export_povray(const ExportArgs& a) {
 }
 
 int run_export_blender(const ExportArgs& a) {
-    const scene::Scene s = scene::load_scene(a.scene);
+    const scene::Scene s = scene::load_scene(a.scene, a.limits);
     print_warnings(s.warnings);
     const auto po = export_options(a.shading, a.shadows);
     const auto e = exporters::blender::export_scene(s, {po.shading, po.shadows});
@@ -86,6 +87,7 @@ Run add_export_command(CLI::App& app) {
     CLI::App* pov = cmd->add_subcommand(
         "povray", "Write NAME.pov, NAME.ini and NAME.fidelity.json for POV-Ray 3.7");
     pov->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    add_limit_options(pov, args->limits);
     pov->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
     add_shading_option(pov, args->shading);
     add_shadows_option(pov, args->shadows, "Shadows (none: no object casts any)");
@@ -95,6 +97,7 @@ Run add_export_command(CLI::App& app) {
         "Write NAME.json (scene data), driver.py (the fixed Blender driver) and "
         "NAME.fidelity.json for Blender 3.4+ Cycles");
     bl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    add_limit_options(bl, args->limits);
     bl->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
     bl->add_flag("--blend", args->blend, "Also run Blender to save NAME.blend (opens in Blender)");
     bl->add_option("--blender", args->blender, "Blender executable for --blend (default: PATH)");

@@ -27,6 +27,7 @@ exporters::povray::ExportOptions export_options(const std::string& shading,
 }
 
 struct ReferenceArgs {
+    scene::Limits limits;
     std::string scene, output, povray, blender, blend, shading, shadows, precision = "png16";
     double timeout = 600;
     int threads = 0;
@@ -46,7 +47,7 @@ reference::PovrayOptions povray_options(const ReferenceArgs& a) {
 }
 
 int run_reference_povray(const ReferenceArgs& a) {
-    const scene::Scene s = scene::load_scene(a.scene);
+    const scene::Scene s = scene::load_scene(a.scene, a.limits);
     print_warnings(s.warnings);
     const auto e = exporters::povray::export_scene(s, export_options(a.shading, a.shadows));
     const reference::PovrayResult r = reference::render_povray(e, povray_options(a));
@@ -63,7 +64,7 @@ int run_reference_povray(const ReferenceArgs& a) {
 }
 
 int run_reference_blender(const ReferenceArgs& a) {
-    const scene::Scene s = scene::load_scene(a.scene);
+    const scene::Scene s = scene::load_scene(a.scene, a.limits);
     print_warnings(s.warnings);
     const auto po = export_options(a.shading, a.shadows);
     const auto e = exporters::blender::export_scene(s, {po.shading, po.shadows});
@@ -93,6 +94,7 @@ Run add_reference_command(CLI::App& app) {
     CLI::App* pov = cmd->add_subcommand(
         "povray", "Export to POV-Ray 3.7, render it in a sandbox, write linear float OpenEXR");
     pov->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    add_limit_options(pov, args->limits);
     pov->add_option("-o,--output", args->output, "Output OpenEXR (32-bit float, linear RGB)")
         ->required();
     pov->add_option("--povray", args->povray, "POV-Ray executable (default: povray on PATH)");
@@ -115,6 +117,7 @@ Run add_reference_command(CLI::App& app) {
         "Export to Blender 3.4+, render with Cycles (one process, one term at a time), write "
         "linear float OpenEXR");
     bl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    add_limit_options(bl, args->limits);
     bl->add_option("-o,--output", args->output, "Output OpenEXR (32-bit float, linear RGB)")
         ->required();
     bl->add_option("--blender", args->blender, "Blender executable (default: blender on PATH)");

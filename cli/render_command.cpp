@@ -19,6 +19,7 @@ struct RenderArgs {
     bool quiet = false;
     renderer::raster::ShadowMapSettings shadow_map;
     std::optional<double> time_limit;  ///< seconds
+    scene::Limits limits;
 };
 
 renderer::RenderOptions to_options(const RenderArgs& a) {
@@ -32,8 +33,11 @@ renderer::RenderOptions to_options(const RenderArgs& a) {
 }
 
 int run_render(const RenderArgs& a) {
-    const scene::Scene s = scene::load_scene(a.scene);
-    const renderer::Render r = renderer::render(s, to_options(a));
+    const scene::Scene s = scene::load_scene(a.scene, a.limits);
+    const renderer::RenderOptions options = to_options(a);
+    // The loader checked the scene's own settings; --shadows may change the cost.
+    scene::check_render_limits(s, options.shadows.value_or(s.render.shadows), a.limits);
+    const renderer::Render r = renderer::render(s, options);
     print_warnings(r.warnings);
     renderer::write_exr(r, s.name, a.output);
     if (!a.png.empty()) renderer::write_png(r, *renderer::display_from_string(a.display), a.png);
@@ -65,6 +69,7 @@ Run add_render_command(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
     CLI::App* cmd = app.add_subcommand("render", "Render a scene with the native renderer");
     cmd->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    add_limit_options(cmd, args->limits);
     cmd->add_option("-o,--output", args->output, "Output OpenEXR (linear float, with AOVs)")
         ->required();
     cmd->add_option("--method", args->method, "Visible-surface method")

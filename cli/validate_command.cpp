@@ -18,6 +18,8 @@ namespace shadecheck::cli {
 namespace {
 
 struct ValidateArgs {
+    scene::Limits limits;
+    std::optional<double> time_limit;
     std::vector<std::string> scenes;
     std::string out = "report", junit, shard = "1/1", renderers = "native,povray,blender";
     std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
@@ -57,6 +59,8 @@ int run_validate(const ValidateArgs& a) {
         throw Error(fmt::format("--junit {}: the folder {} does not exist", a.junit,
                                 o.junit.parent_path().string()));
     o.jobs = a.jobs;
+    o.limits = a.limits;
+    o.time_limit = a.time_limit;
     o.shard = validate::parse_shard(a.shard);
     o.use_cache = !a.no_cache;
     o.cache_dir = a.cache_dir;
@@ -122,6 +126,10 @@ Run add_validate_command(CLI::App& app) {
     cmd->add_option("--scenes-dir", args->scenes_dir, "Folder of the built-in suite")
         ->capture_default_str();
     cmd->add_flag("-q,--quiet", args->quiet, "Print only warnings and errors");
+    cmd->add_option("--time-limit", args->time_limit,
+                    "Seconds each native render may take; a scene over it is an ERROR")
+        ->check(CLI::PositiveNumber);
+    add_limit_options(cmd, args->limits);
     return [args] { return run_validate(*args); };
 }
 

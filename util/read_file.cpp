@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 
 #include "util/error.h"
@@ -95,14 +96,17 @@ std::string read_regular_file(const std::filesystem::path& path, std::string_vie
                               std::uintmax_t max_bytes, std::string_view limit_name) {
     std::uintmax_t size = 0;
     const Fd f = open_regular(path, what, max_bytes, limit_name, size);
-    // Read at most max_bytes + 1: a file that grows while it is read is still bounded.
+    // Room for one byte more than fstat said, so that the end of the file is
+    // seen without growing the buffer; a file that grows while it is read is
+    // still bounded by max_bytes + 1.
+    const std::uintmax_t cap = max_bytes < UINTMAX_MAX ? max_bytes + 1 : max_bytes;
     std::string bytes;
-    bytes.resize(std::size_t(size));
+    bytes.resize(std::size_t(std::min<std::uintmax_t>(size + 1, cap)));
     std::size_t got = 0;
     for (;;) {
         if (got == bytes.size()) {
             if (bytes.size() > max_bytes) break;
-            bytes.resize(std::min<std::uintmax_t>(max_bytes + 1, bytes.size() + 65536));
+            bytes.resize(std::size_t(std::min<std::uintmax_t>(cap, bytes.size() + 65536)));
         }
         const ssize_t n = ::read(f.fd, bytes.data() + got, bytes.size() - got);
         if (n < 0) {

@@ -225,7 +225,8 @@ struct SceneRun {
     std::vector<std::pair<std::string, ReferenceRender>> refs;
 
     /// The renderer under validation (options.native_render, else renderer::render).
-    renderer::Render native(const scene::Scene& scene, const renderer::RenderOptions& o) const {
+    renderer::Render native(const scene::Scene& scene, renderer::RenderOptions o) const {
+        o.time_limit = c.options.time_limit;
         return c.options.native_render ? c.options.native_render(scene, o)
                                        : renderer::render(scene, o);
     }
@@ -554,8 +555,11 @@ ItemRecord run_scene(Context& c, const fs::path& file) {
     rec.file = file.filename().string();
     scene::Scene s;
     try {
-        s = scene::load_scene(file);
+        s = scene::load_scene(file, c.options.limits);
         shrink(s, c.options.max_height);
+        // The loader checked the scene's own shadow mode; validate also renders
+        // with shadow maps when the scene casts shadows.
+        if (casts_shadows(s)) scene::check_render_limits(s, scene::ShadowMode::map, c.options.limits);
     } catch (const std::exception& e) {
         rec.verdict = Verdict::error;
         rec.reason = e.what();

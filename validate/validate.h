@@ -10,12 +10,14 @@
 /// records, join them and write the same reports as one run.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "renderer/render.h"
+#include "scene/loader.h"
 
 namespace shadecheck::validate {
 
@@ -46,6 +48,10 @@ struct ValidateOptions {
     std::filesystem::path cache_dir;        ///< empty: default_cache_dir()
     std::filesystem::path povray, blender;  ///< executables; empty: PATH
     double timeout_seconds = 600;           ///< per reference process
+    /// Limits on each scene (docs/scene-format.md#limits); a scene over one is an ERROR.
+    scene::Limits limits;
+    /// Seconds each native render may take (`--time-limit`); over it, an ERROR.
+    std::optional<double> time_limit;
     /// Scale every scene to this image height (keeping the aspect ratio); 0 keeps
     /// the scene's size. Tests use it to stay small.
     int max_height = 0;
