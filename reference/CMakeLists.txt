@@ -1,11 +1,9 @@
 # References: running other renderers safely and reading their images back.
 add_library(shadecheck_reference STATIC
-  escape.cpp
   fork_safe.cpp
   interrupt.cpp
-  safe_file.cpp
   process.cpp
-  sandbox.cpp
+  scratch_folder.cpp
   linear_image.cpp
   povray.cpp
   blender.cpp

@@ -14,13 +14,13 @@
 #include <sstream>
 #include <thread>
 
-#include "reference/escape.h"
 #include "reference/process.h"
 #include "reference/runner_identity.h"
-#include "reference/safe_file.h"
-#include "reference/sandbox.h"
-#include "util/atomic_write.h"
+#include "reference/scratch_folder.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
+#include "util/escape.h"
+#include "util/read_file.h"
 
 namespace shadecheck::reference {
 
@@ -33,7 +33,7 @@ constexpr const char* kMissing =
     "install Blender 3.4 or later (Debian/Ubuntu: apt-get install blender) or pass --blender PATH";
 
 std::string version_of(const fs::path& exe, const BlenderOptions& options) {
-    Sandbox sb(options.scratch_parent);
+    ScratchFolder sb("blender", options.scratch_parent);
     const ProcessResult r = run_process({{exe.string(), "--factory-startup", "--version"},
                                          sb.environment(),
                                          sb.work(),
@@ -70,7 +70,7 @@ struct DriverRun {
 };
 
 /// One Blender process running the fixed driver on every export.
-DriverRun run_driver(const BlenderInstall& install, const Sandbox& sb,
+DriverRun run_driver(const BlenderInstall& install, const ScratchFolder& sb,
                      const std::vector<Export>& exports, const BlenderOptions& options,
                      const fs::path& blend, bool render) {
     write_file(sb.in() / "driver.py", exporters::blender::driver_source());
@@ -122,7 +122,8 @@ nlohmann::json parse_result(const fs::path& file, const Export& e, const std::st
                             const std::string& log) {
     nlohmann::json j;
     try {
-        j = nlohmann::json::parse(read_regular_file(file, 1u << 20, "the driver's result.json"));
+        j = nlohmann::json::parse(
+            read_regular_file(file, "Blender driver's result.json", 1u << 20, {}, Links::refuse));
     } catch (const std::exception& ex) {
         throw Error(fmt::format("{}: expected the driver's result.json, got: {}; last output: {}",
                                 what, escape_control_bytes(ex.what()), last_lines(log, 6)));
@@ -248,7 +249,7 @@ std::vector<BlenderResult> render_blender_batch(const std::vector<Export>& expor
     if (exports.empty()) return {};
     BlenderInstall install = locate_blender(options);
     // The driver checks the version (3.4 or later) in the same process.
-    Sandbox sb(options.scratch_parent, options.keep_scratch);
+    ScratchFolder sb("blender", options.scratch_parent, options.keep_scratch);
     const bool one = exports.size() == 1;
     const fs::path blend =
         one && !options.save_blend.empty() ? sb.out() / "scene.blend" : fs::path();
@@ -277,7 +278,7 @@ BlenderResult render_blender(const Export& e, const BlenderOptions& options) {
 void save_blend(const Export& e, const BlenderOptions& options, const fs::path& target) {
     BlenderInstall install = locate_blender(options);
     // The driver checks the version (3.4 or later) in the same process.
-    Sandbox sb(options.scratch_parent, options.keep_scratch);
+    ScratchFolder sb("blender", options.scratch_parent, options.keep_scratch);
     const fs::path blend = sb.out() / "scene.blend";
     const DriverRun run = run_driver(install, sb, {e}, options, blend, false);
     if (!fs::exists(blend))

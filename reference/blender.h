@@ -1,7 +1,7 @@
 #pragma once
 /// Blender 3.4+ (Cycles) as a reference renderer: find it, check its version,
 /// run the fixed driver on an export's data in a scratch folder
-/// (reference/sandbox.h) with a timeout, and read the per-term 32-bit EXRs
+/// (reference/scratch_folder.h) with a timeout, and read the per-term 32-bit EXRs
 /// back as linear float RGB.
 ///
 /// One Blender process renders the ambient term and each light on its own

@@ -5,7 +5,7 @@
 ///   handler only records the signal and writes a byte to a self-pipe. A
 ///   runner waiting on a renderer (reference/process.h) sees the pipe, ends
 ///   the renderer's whole process tree, and calls finish_interrupt(), which
-///   removes every scratch folder (reference/sandbox.h) and ends shadecheck
+///   removes every scratch folder (reference/scratch_folder.h) and ends shadecheck
 ///   by the same signal (a shell shows 128 + the signal: 130, 143, 129).
 ///   With no renderer running the handler ends shadecheck at once by the same
 ///   signal (the watchdogs below still clean up); a second signal does too.
@@ -39,7 +39,7 @@ class ActiveRun {
     ActiveRun& operator=(const ActiveRun&) = delete;
 };
 
-/// Scratch folders to remove on an interrupt (the Sandbox registers itself).
+/// Scratch folders to remove on an interrupt (the ScratchFolder registers itself).
 void register_scratch(const std::filesystem::path& folder);
 void unregister_scratch(const std::filesystem::path& folder);
 

@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "reference/safe_file.h"
-#include "util/atomic_write.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
+#include "util/read_file.h"
 
 namespace shadecheck::reference {
 
@@ -30,8 +30,9 @@ std::size_t max_image_file_bytes(const ImageExpectation& e) {
 }
 
 LinearImage read_linear_rgb(const std::filesystem::path& file, const ImageExpectation& expect) {
-    return decode_linear_rgb(read_regular_file(file, max_image_file_bytes(expect), "an image"),
-                             file, expect);
+    return decode_linear_rgb(
+        read_regular_file(file, "image", max_image_file_bytes(expect), {}, Links::refuse), file,
+        expect);
 }
 
 LinearImage decode_linear_rgb(const std::string& bytes, const std::filesystem::path& file,

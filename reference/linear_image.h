@@ -35,7 +35,7 @@ std::size_t max_image_file_bytes(const ImageExpectation& e);
 /// Reads the first three channels of any image OpenImageIO can open, as
 /// float, without any colour conversion (a 16-bit PNG value v reads as
 /// v/65535). Only a regular file of at most max_image_file_bytes(expect) is
-/// read (reference/safe_file.h), and its size is checked before its pixels
+/// read (util/read_file.h), and its size is checked before its pixels
 /// are. Throws Error naming the file.
 LinearImage read_linear_rgb(const std::filesystem::path& file, const ImageExpectation& expect = {});
 

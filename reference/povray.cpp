@@ -14,7 +14,7 @@
 
 #include "exporters/povray/vocabulary.h"
 #include "reference/process.h"
-#include "reference/sandbox.h"
+#include "reference/scratch_folder.h"
 #include "util/atomic_write.h"
 #include "scene/error.h"
 
@@ -50,7 +50,7 @@ double trace_cpu_seconds(const std::string& log) {
 }
 
 std::string version_of(const fs::path& exe, const PovrayOptions& options) {
-    Sandbox sb(options.scratch_parent);
+    ScratchFolder sb("povray", options.scratch_parent);
     const ProcessResult r = run_process({{exe.string(), "--version"},
                                          sb.environment(),
                                          sb.work(),
@@ -139,7 +139,7 @@ PovrayInstall find_povray(const PovrayOptions& options) {
 
 namespace {
 
-LinearImage run_once(const PovrayInstall& install, const Sandbox& sb, const Export& e,
+LinearImage run_once(const PovrayInstall& install, const ScratchFolder& sb, const Export& e,
                      const PovrayOptions& options, const RunSpec& spec, PovrayRun& record) {
     const std::string stem = fmt::format("pass{}{}", spec.pass, spec.probe ? "-probe" : "");
     const fs::path image = sb.out() / (stem + (spec.probe ? ".exr" : ".png"));
@@ -215,7 +215,7 @@ constexpr int kProbeSteps = 6;
 /// smallest k = 2^(26n) that leaves no value at +inf (a half float holds at
 /// most 65504). Returns the image in those scaled units and sets `k`.
 /// Throws Error on NaN or negative values.
-LinearImage half_render(const PovrayInstall& install, const Sandbox& sb, const Export& e,
+LinearImage half_render(const PovrayInstall& install, const ScratchFolder& sb, const Export& e,
                         const PovrayOptions& options, int pass, bool probe, PovrayResult& result,
                         double& k) {
     k = 1;
@@ -243,7 +243,7 @@ LinearImage half_render(const PovrayInstall& install, const Sandbox& sb, const E
 
 /// One pass at the chosen precision; returns it in scene units and the
 /// precision bound it contributes (absolute for png16, relative for half).
-LinearImage render_pass(const PovrayInstall& install, const Sandbox& sb, const Export& e,
+LinearImage render_pass(const PovrayInstall& install, const ScratchFolder& sb, const Export& e,
                         const PovrayOptions& options, int pass, PovrayResult& result,
                         double& bound) {
     if (options.precision == Precision::half) {
@@ -321,7 +321,7 @@ exporters::FidelityEntry precision_entry(const PovrayOptions& options, const Pov
 PovrayResult render_povray(const Export& e, const PovrayOptions& options) {
     check_sdl(e.pov, e.name);
     const PovrayInstall install = find_povray(options);
-    Sandbox sb(options.scratch_parent, options.keep_scratch);
+    ScratchFolder sb("povray", options.scratch_parent, options.keep_scratch);
     {
         std::ofstream f(sb.in() / "scene.pov", std::ios::binary);
         f << e.pov;

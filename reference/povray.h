@@ -1,6 +1,6 @@
 #pragma once
 /// POV-Ray 3.7 as a reference renderer: find it, check its version, render an
-/// export in a sandbox (reference/sandbox.h) with every option on the command
+/// export in a sandbox (reference/scratch_folder.h) with every option on the command
 /// line and a timeout, and read the result back as linear float RGB.
 ///
 /// Precision. POV-Ray keeps a float image but writes either 16-bit PNG

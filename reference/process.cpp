@@ -18,11 +18,11 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "reference/escape.h"
 #include "reference/fork_safe.h"
 #include "reference/interrupt.h"
-#include "reference/safe_file.h"
 #include "scene/error.h"
+#include "util/escape.h"
+#include "util/read_file.h"
 
 namespace shadecheck::reference {
 
@@ -198,7 +198,7 @@ int open_output(const std::filesystem::path& p) {
 /// write without end; the messages and statistics come last).
 std::string capture_tail(const std::filesystem::path& p) {
     try {
-        return read_regular_tail(p, 1u << 20, "the renderer's captured output");
+        return read_regular_tail(p, "renderer's captured output", 1u << 20, Links::refuse);
     } catch (const Error& e) {
         return std::string("[") + e.what() + "]";
     }

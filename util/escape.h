@@ -13,10 +13,16 @@ std::string html_escape(std::string_view s);
 /// characters XML 1.0 forbids dropped (tab and newline kept).
 std::string xml_escape(std::string_view s);
 
-/// Text from outside (a renderer's output, a file name) made safe to print on
-/// one terminal line: control bytes and DEL as \xNN, a newline as "\n", bytes
-/// that are not valid UTF-8 as \xNN. At most `max_bytes` of input are shown,
-/// then "…".
+/// Text from outside (a renderer's stderr, a file name, a key in a scene)
+/// made safe to print on one terminal line: every C0 control byte (0x00–0x1F,
+/// so also tab, CR and LF), DEL (0x7F), C1 control (U+0080–U+009F, such as
+/// CSI) and byte that is not part of valid UTF-8 written as \xNN; other UTF-8
+/// is kept, so are backslashes. Control bytes cannot then move the cursor,
+/// clear the screen or retitle the terminal.
+std::string escape_control_bytes(std::string_view text);
+
+/// escape_control_bytes of at most the first `max_bytes` bytes, then "…" if
+/// the text was longer.
 std::string printable(std::string_view s, std::size_t max_bytes = 400);
 
 }  // namespace shadecheck

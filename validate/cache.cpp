@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -11,10 +10,11 @@
 #include <limits>
 
 #include "compare/sha256.h"
-#include "reference/escape.h"
 #include "reference/runner_identity.h"
-#include "reference/safe_file.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
+#include "util/escape.h"
+#include "util/read_file.h"
 
 namespace shadecheck::validate {
 
@@ -43,7 +43,7 @@ void require_plain_name(const std::string& name) {
         throw Error(
             fmt::format("provenance.json names the file '{}'; expected a plain file name "
                         "in the entry's folder",
-                        reference::escape_control_bytes(name)));
+                        escape_control_bytes(name)));
 }
 
 /// The image stored as `name`: read once (a regular file, bounded), checked
@@ -52,8 +52,8 @@ reference::LinearImage verified_image(const fs::path& dir, const std::string& na
                                       const Json& files, const reference::ImageExpectation& size) {
     require_plain_name(name);
     if (!files.contains(name)) throw Error(name + " is not listed in provenance.json's files");
-    const std::string bytes = reference::read_regular_file(
-        dir / name, reference::max_image_file_bytes(size), "a cached image");
+    const std::string bytes = read_regular_file(
+        dir / name, "cached image", reference::max_image_file_bytes(size), {}, Links::refuse);
     if (compare::sha256_bytes(bytes) != files.at(name).get<std::string>())
         throw Error(name + " does not match its SHA-256 in provenance.json");
     reference::LinearImage img = reference::decode_linear_rgb(bytes, dir / name, size);
@@ -67,11 +67,10 @@ ReferenceRender verified(const fs::path& dir, const CacheKeyInputs& inputs,
     const fs::path prov_file = dir / "provenance.json";
     Json prov;
     try {
-        prov = Json::parse(
-            reference::read_regular_file(prov_file, kMaxProvenanceBytes, "provenance.json"));
+        prov = Json::parse(read_regular_file(prov_file, "cache entry's provenance.json",
+                                             kMaxProvenanceBytes, {}, Links::refuse));
     } catch (const std::exception& e) {
-        throw Error(fmt::format("provenance.json unreadable: {}",
-                                reference::escape_control_bytes(e.what())));
+        throw Error(fmt::format("provenance.json unreadable: {}", escape_control_bytes(e.what())));
     }
     if (prov.value("format", "") != kFormat)
         throw Error(fmt::format("provenance format is not {}", kFormat));
@@ -102,11 +101,6 @@ ReferenceRender verified(const fs::path& dir, const CacheKeyInputs& inputs,
     r.seconds = prov.at("seconds").get<double>();
     r.render_seconds = prov.at("render_seconds").get<double>();
     return r;
-}
-
-std::string unique_suffix() {
-    static std::atomic<int> counter{0};
-    return fmt::format(".tmp-{}-{}", ::getpid(), counter++);
 }
 
 }  // namespace
@@ -152,7 +146,8 @@ CacheLookup ReferenceCache::find(const CacheKeyInputs& inputs) const {
 void ReferenceCache::store(const CacheKeyInputs& inputs, const ReferenceRender& r) const {
     if (!m_enabled) return;
     const fs::path dir = entry(inputs);
-    const fs::path tmp = fs::path(dir.string() + unique_suffix());
+    // Built under the project's one temporary-name scheme, then renamed into place.
+    const fs::path tmp = temporary_beside(dir);
     std::error_code ec;
     fs::create_directories(tmp, ec);
     if (ec)

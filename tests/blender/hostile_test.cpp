@@ -191,7 +191,7 @@ TEST_CASE(
         INFO(action);
         const FakeBlender fake("special", action);
         const auto [msg, seconds] = blender_error(fake);
-        CHECK_THAT(msg, Catch::Contains("as a regular file, found a"));
+        CHECK_THAT(msg, Catch::Contains(", not a regular file"));
         CHECK(seconds < 10);
     }
 }

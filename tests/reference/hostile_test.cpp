@@ -39,7 +39,7 @@ TEST_CASE("povray: hostile strings render the same image as clean ones") {
 #include <cmath>
 #include <fstream>
 
-#include "reference/escape.h"
+#include "util/escape.h"
 #include "reference/linear_image.h"
 #include "tests/support/command.h"
 
@@ -105,7 +105,7 @@ fs::path exr_of(const fs::path& dir, const std::string& name, int w, int h, floa
 TEST_CASE("povray output: a FIFO where the image belongs is refused at once, never read") {
     const FakePovray fake("fifo", "mkfifo \"$out\"");
     const auto [msg, seconds] = povray_error(fake);
-    CHECK_THAT(msg, Catch::Contains("expected an image as a regular file, found a FIFO"));
+    CHECK_THAT(msg, Catch::Contains("cannot read the image: it is a FIFO, not a regular file"));
     CHECK_THAT(msg, Catch::Contains("pass0-probe.exr"));
     CHECK(seconds < 10);
 }
@@ -113,14 +113,14 @@ TEST_CASE("povray output: a FIFO where the image belongs is refused at once, nev
 TEST_CASE("povray output: a link to /dev/zero as the image is refused at once, never read") {
     const FakePovray fake("zero", "ln -s /dev/zero \"$out\"");
     const auto [msg, seconds] = povray_error(fake);
-    CHECK_THAT(msg, Catch::Contains("found a symbolic link"));
+    CHECK_THAT(msg, Catch::Contains("it is a symbolic link, not a regular file"));
     CHECK(seconds < 10);
 }
 
 TEST_CASE("povray output: an image file larger than its size allows is refused before it is read") {
     const FakePovray fake("huge", "truncate -s 3G \"$out\"");
     const auto [msg, seconds] = povray_error(fake);
-    CHECK_THAT(msg, Catch::Contains("of at most"));
+    CHECK_THAT(msg, Catch::Contains("more than the limit of"));
     CHECK_THAT(msg, Catch::Contains("3221225472 bytes"));
     CHECK(seconds < 10);
 }
@@ -182,13 +182,13 @@ TEST_CASE("povray output: control bytes in POV-Ray's messages are shown escaped,
 }
 
 TEST_CASE("escape_control_bytes: C0, DEL, C1 and invalid UTF-8 become \\xNN, other UTF-8 stays") {
-    CHECK(reference::escape_control_bytes("a\tb\nc\x7f") == "a\\x09b\\x0ac\\x7f");
-    CHECK(reference::escape_control_bytes("\xc2\x9b"
+    CHECK(shadecheck::escape_control_bytes("a\tb\nc\x7f") == "a\\x09b\\x0ac\\x7f");
+    CHECK(shadecheck::escape_control_bytes("\xc2\x9b"
                                           "1m") == "\\xc2\\x9b1m");  // U+009B, CSI
-    CHECK(reference::escape_control_bytes("caf\xc3\xa9 \xe2\x88\x9a") ==
+    CHECK(shadecheck::escape_control_bytes("caf\xc3\xa9 \xe2\x88\x9a") ==
           "caf\xc3\xa9 \xe2\x88\x9a");
-    CHECK(reference::escape_control_bytes("\xff\xc3") == "\\xff\\xc3");
-    CHECK(reference::escape_control_bytes(std::string("x\0y", 3)) == "x\\x00y");
+    CHECK(shadecheck::escape_control_bytes("\xff\xc3") == "\\xff\\xc3");
+    CHECK(shadecheck::escape_control_bytes(std::string("x\0y", 3)) == "x\\x00y");
 }
 
 TEST_CASE(

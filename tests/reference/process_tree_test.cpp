@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "reference/process.h"
-#include "reference/sandbox.h"
+#include "reference/scratch_folder.h"
 #include "tests/reference/process_tree_support.h"
 
 using namespace shadecheck;
@@ -112,7 +112,7 @@ TEST_CASE(
 TEST_CASE("process tree: a grandchild that calls setsid is ended when the renderer exits") {
     const test::TreeFolder t("exit");
     const fs::path g = t.pids() / "grandchild";
-    const reference::Sandbox sb;
+    const reference::ScratchFolder sb("povray");
     const std::string script = fmt::format(
         "setsid sh -c 'echo $$ > {0}.tmp; mv {0}.tmp {0}; exec sleep 300' & "
         "while [ ! -s {0} ]; do sleep 0.01; done; exit 0",
@@ -132,7 +132,7 @@ TEST_CASE("process tree: a grandchild that calls setsid is ended when the render
 TEST_CASE("process tree: at the timeout a grandchild that calls setsid is ended too") {
     const test::TreeFolder t("timeout");
     const fs::path g = t.pids() / "grandchild";
-    const reference::Sandbox sb;
+    const reference::ScratchFolder sb("povray");
     const std::string script = fmt::format(
         "setsid sh -c 'echo $$ > {0}.tmp; mv {0}.tmp {0}; exec sleep 300' & sleep 300", g.string());
     const auto start = std::chrono::steady_clock::now();
@@ -161,7 +161,7 @@ TEST_CASE(
     if (pid == 0) {
         // A child that makes a scratch folder, says where, and waits to be killed.
         setenv("TMPDIR", t.tmp().c_str(), 1);
-        const reference::Sandbox sb;
+        const reference::ScratchFolder sb("povray");
         std::ofstream(marker) << sb.root().string() << "\n";
         for (;;) pause();
     }
@@ -183,7 +183,7 @@ TEST_CASE(
 TEST_CASE(
     "process tree: the renderer inherits only stdin, stdout and stderr, none of the watchdogs' "
     "pipes") {
-    const reference::Sandbox sb;
+    const reference::ScratchFolder sb("povray");
     const reference::ProcessResult r = reference::run_process({{"/bin/sh", "-c", "ls /proc/$$/fd"},
                                                                sb.environment(),
                                                                sb.work(),

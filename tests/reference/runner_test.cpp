@@ -8,7 +8,7 @@
 
 #include "exporters/povray/vocabulary.h"
 #include "reference/process.h"
-#include "reference/sandbox.h"
+#include "reference/scratch_folder.h"
 #include "tests/reference/povray_support.h"
 
 using namespace shadecheck;
@@ -179,7 +179,7 @@ TEST_CASE("povray runner: POV-Ray's worker-startup timeout is retried, and only 
 
 TEST_CASE(
     "povray runner: the scratch HOME holds a strict povray.conf, the child sees no other ini") {
-    const reference::Sandbox sb;
+    const reference::ScratchFolder sb("povray");
     std::ifstream f(sb.home() / ".povray" / "3.7" / "povray.conf");
     std::stringstream text;
     text << f.rdbuf();
@@ -199,7 +199,7 @@ TEST_CASE("povray fact: 3.7.0.10 ignores [File I/O Security], so the conf alone 
     // strict conf: a write outside the permitted folders still happens. If
     // this ever fails, POV-Ray enforces its conf again; docs/povray.md says why.
     const reference::PovrayInstall pov = test::require_povray();
-    const reference::Sandbox sb;
+    const reference::ScratchFolder sb("povray");
     const fs::path escaped = sb.work() / "escaped.txt";
     {
         std::ofstream f(sb.in() / "write.pov");
@@ -221,7 +221,7 @@ TEST_CASE("povray fact: 3.7.0.10 ignores [File I/O Security], so the conf alone 
 }
 
 TEST_CASE("process: the exit code, the captured output and a missing program") {
-    const reference::Sandbox sb;
+    const reference::ScratchFolder sb("povray");
     const reference::ProcessResult r =
         reference::run_process({{"/bin/sh", "-c", "echo out; echo err >&2; exit 3"},
                                 sb.environment(),

@@ -165,7 +165,8 @@ TEST_CASE("util: html_escape leaves no markup and no attribute break") {
 }
 
 TEST_CASE("util: printable escapes control bytes and invalid UTF-8, keeps valid UTF-8") {
-    CHECK(shadecheck::printable("ok\x1b[31mred\n") == "ok\\x1b[31mred\\n");
+    CHECK(shadecheck::printable("ok\x1b[31mred\n") == "ok\\x1b[31mred\\x0a");
+    CHECK(shadecheck::printable("csi \xc2\x9b") == "csi \\xc2\\x9b");
     CHECK(shadecheck::printable("caf\xc3\xa9") == "caf\xc3\xa9");
     CHECK(shadecheck::printable("bad\xff\xc3") == "bad\\xff\\xc3");
     CHECK(shadecheck::printable(std::string(10, 'a'), 4) == "aaaa…");

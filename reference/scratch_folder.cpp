@@ -1,4 +1,4 @@
-#include "reference/sandbox.h"
+#include "reference/scratch_folder.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -36,12 +36,12 @@ void write_file(const fs::path& p, const std::string& text) {
     std::ofstream f(p, std::ios::binary);
     f << text;
     f.close();
-    if (!f) throw Error(fmt::format("{}: cannot write the sandbox file", p.string()));
+    if (!f) throw Error(fmt::format("{}: cannot write the scratch folder's file", p.string()));
 }
 
 /// The folder's watchdog: a child that holds the read end of a pipe whose
 /// write end only shadecheck holds, and removes the folder when it reads EOF:
-/// when the Sandbox is destroyed (the folder is gone already) or when
+/// when the ScratchFolder is destroyed (the folder is gone already) or when
 /// shadecheck dies in any way, kill -9 included. Returns the write end and
 /// the child's pid, or −1 when it cannot start (the folder is then only
 /// removed by the destructor or an interrupt).
@@ -78,13 +78,15 @@ int start_folder_watchdog(const fs::path& folder, pid_t& pid) {
 
 }  // namespace
 
-Sandbox::Sandbox(const fs::path& parent, bool keep) : m_keep(keep) {
+ScratchFolder::ScratchFolder(const std::string& tag, const fs::path& parent, bool keep)
+    : m_keep(keep) {
     std::error_code ec;
     const fs::path base = parent.empty() ? fs::temp_directory_path(ec) : fs::absolute(parent, ec);
-    if (ec) throw Error(fmt::format("POV-Ray sandbox: no temporary folder: {}", ec.message()));
-    std::string tmpl = (base / "shadecheck-povray-XXXXXX").string();
+    if (ec)
+        throw Error(fmt::format("{} scratch folder: no temporary folder: {}", tag, ec.message()));
+    std::string tmpl = (base / ("shadecheck-" + tag + "-XXXXXX")).string();
     if (!mkdtemp(tmpl.data()))
-        throw Error(fmt::format("{}: cannot create the POV-Ray scratch folder: {}", tmpl,
+        throw Error(fmt::format("{}: cannot create the {} scratch folder: {}", tmpl, tag,
                                 std::strerror(errno)));
     m_root = tmpl;
     if (!option_safe(m_root.string())) {
@@ -113,11 +115,11 @@ Sandbox::Sandbox(const fs::path& parent, bool keep) : m_keep(keep) {
     }
 }
 
-Sandbox::~Sandbox() {
+ScratchFolder::~ScratchFolder() {
     release();
 }
 
-void Sandbox::release() {
+void ScratchFolder::release() {
     if (m_keep) return;
     std::error_code ec;
     fs::remove_all(m_root, ec);
@@ -131,7 +133,7 @@ void Sandbox::release() {
     }
 }
 
-std::string Sandbox::povray_conf() const {
+std::string ScratchFolder::povray_conf() const {
     // A user conf can only tighten the system one; its [Permitted Paths]
     // replaces the system list (unixoptions.cpp).
     return fmt::format(
@@ -142,7 +144,7 @@ std::string Sandbox::povray_conf() const {
         in().string(), out().string());
 }
 
-std::vector<std::string> Sandbox::environment() const {
+std::vector<std::string> ScratchFolder::environment() const {
     return {"PATH=/usr/local/bin:/usr/bin:/bin", "HOME=" + home().string(),
             "POVINI=" + (m_root / "povray.ini").string(), "LC_ALL=C"};
 }

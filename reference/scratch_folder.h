@@ -1,5 +1,9 @@
 #pragma once
-/// A scratch folder for one POV-Ray run (research/povray.md §8):
+/// A scratch folder for one renderer run, ROOT = TMP/shadecheck-TAG-XXXXXX
+/// (TAG "povray" or "blender"). It is a place to work, not a security
+/// boundary: what confines POV-Ray is the strict povray.conf written into its
+/// scratch HOME (docs/povray.md); Blender runs with --factory-startup and a
+/// scratch HOME.
 ///
 ///   ROOT/home/.povray/3.7/povray.conf   strict: restricted file I/O, no shell-outs,
 ///                                       reads only from in/, writes only to out/
@@ -17,15 +21,16 @@
 
 namespace shadecheck::reference {
 
-class Sandbox {
+class ScratchFolder {
   public:
     /// Creates a fresh folder under `parent` (the system temporary folder
     /// when empty). Throws Error if it cannot, or if its path holds
     /// characters POV-Ray's option parser would split on.
-    explicit Sandbox(const std::filesystem::path& parent = {}, bool keep = false);
-    ~Sandbox();
-    Sandbox(const Sandbox&) = delete;
-    Sandbox& operator=(const Sandbox&) = delete;
+    explicit ScratchFolder(const std::string& tag, const std::filesystem::path& parent = {},
+                           bool keep = false);
+    ~ScratchFolder();
+    ScratchFolder(const ScratchFolder&) = delete;
+    ScratchFolder& operator=(const ScratchFolder&) = delete;
 
     const std::filesystem::path& root() const { return m_root; }
     std::filesystem::path in() const { return m_root / "in"; }
