@@ -41,19 +41,25 @@ std::vector<std::string> usage_hints(CLI::App& app, int argc, char** argv);
 inline void add_limit_options(CLI::App* cmd, scene::Limits& limits) {
     cmd->add_option(scene::max_file_bytes_flag, limits.max_file_bytes,
                     "Largest scene, OBJ or MTL file read, in bytes (default 64 MiB)")
-        ->check(CLI::PositiveNumber)->group("Limits");
+        ->check(CLI::PositiveNumber)
+        ->group("Limits");
     cmd->add_option(scene::max_triangles_flag, limits.max_triangles,
                     "Most triangles of a scene, summed over its objects (default 20,000,000)")
-        ->check(CLI::PositiveNumber)->group("Limits");
+        ->check(CLI::PositiveNumber)
+        ->group("Limits");
     cmd->add_option(scene::max_json_values_flag, limits.max_json_values,
                     "Most JSON values in a scene file (default 2,000,000)")
-        ->check(CLI::PositiveNumber)->group("Limits");
-    cmd->add_option(scene::max_memory_flag, limits.max_memory_bytes,
-                    "Most memory a render of the scene may be estimated to need, in bytes (default 2 GiB)")
-        ->check(CLI::PositiveNumber)->group("Limits");
+        ->check(CLI::PositiveNumber)
+        ->group("Limits");
+    cmd->add_option(
+           scene::max_memory_flag, limits.max_memory_bytes,
+           "Most memory a render of the scene may be estimated to need, in bytes (default 2 GiB)")
+        ->check(CLI::PositiveNumber)
+        ->group("Limits");
     cmd->add_option(scene::max_light_pixels_flag, limits.max_light_pixels,
                     "Most lights x pixels of one render (default 1e9)")
-        ->check(CLI::PositiveNumber)->group("Limits");
+        ->check(CLI::PositiveNumber)
+        ->group("Limits");
 }
 
 /// Prints one line to stderr for each warning, prefixed "warning: ".

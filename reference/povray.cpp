@@ -15,8 +15,8 @@
 #include "exporters/povray/vocabulary.h"
 #include "reference/process.h"
 #include "reference/scratch_folder.h"
-#include "util/atomic_write.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
 
 namespace shadecheck::reference {
 

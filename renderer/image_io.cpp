@@ -3,8 +3,8 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
-#include "util/atomic_write.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
 
 namespace shadecheck::renderer {
 
@@ -59,7 +59,8 @@ RgbImage read_rgb(const std::filesystem::path& file) {
     if (!in) throw Error(fmt::format("{}: cannot read: {}", file.string(), OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.nchannels < 3)
-        throw Error(fmt::format("{}: expected at least 3 channels, got {}", file.string(), spec.nchannels));
+        throw Error(
+            fmt::format("{}: expected at least 3 channels, got {}", file.string(), spec.nchannels));
     RgbImage img{spec.width, spec.height, {}};
     img.rgb.resize(std::size_t(spec.width) * std::size_t(spec.height) * 3);
     if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, img.rgb.data()))

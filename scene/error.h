@@ -16,12 +16,12 @@ struct SourceLocation {
 /// A scene file that does not follow SCENE_FORMAT.md, or reaches a limit
 /// (kind limit). what() is "file:line:column: json.path: detail".
 class ParseError : public Error {
-public:
+  public:
     ParseError(SourceLocation where, const std::string& detail, ErrorKind kind = ErrorKind::input);
     const SourceLocation& where() const { return m_where; }
     const std::string& detail() const { return m_detail; }
 
-private:
+  private:
     SourceLocation m_where;
     std::string m_detail;
 };

@@ -27,8 +27,9 @@ struct Atlas {
     std::string dir;
     Json rec;
 
-    renderer::Render draw(const scene::Scene& sc, scene::Method m, std::optional<scene::ShadowMode> sh = {},
-                          std::optional<double> bias = {}, int resolution = 0) {
+    renderer::Render draw(const scene::Scene& sc, scene::Method m,
+                          std::optional<scene::ShadowMode> sh = {}, std::optional<double> bias = {},
+                          int resolution = 0) {
         renderer::RenderOptions o;
         o.method = m;
         o.shadows = sh;
@@ -51,7 +52,8 @@ struct Atlas {
         const compare::CompareResult r = compare::compare_images(to_image(a), to_image(b), o);
         const fs::path p = c.options.out / dir / file;
         compare::write_png(p, compare::abs_error_image(r, compare::default_scale(r)));
-        rec["images"].push_back({{"label", label + fmt::format(" (|B−A|, full scale {:.3g})", compare::default_scale(r))},
+        rec["images"].push_back({{"label", label + fmt::format(" (|B−A|, full scale {:.3g})",
+                                                               compare::default_scale(r))},
                                  {"file", dir + "/" + file}});
     }
     void verdict(bool ok, const std::string& measured) {
@@ -61,7 +63,8 @@ struct Atlas {
 };
 
 std::size_t nonfinite(const renderer::Render& r) {
-    return std::size_t(std::count_if(r.rgb.begin(), r.rgb.end(), [](float v) { return !std::isfinite(v); }));
+    return std::size_t(
+        std::count_if(r.rgb.begin(), r.rgb.end(), [](float v) { return !std::isfinite(v); }));
 }
 
 double luminance(const renderer::Render& r, std::size_t p) {
@@ -88,7 +91,9 @@ double max_interior_diff(const renderer::Render& a, const renderer::Render& b) {
         for (int i = 0; i < a.width; ++i)
             if (interior(a, i, j, 1) && interior(b, i, j, 1))
                 for (int k = 0; k < 3; ++k) {
-                    const std::size_t p = 3 * (std::size_t(j) * std::size_t(a.width) + std::size_t(i)) + std::size_t(k);
+                    const std::size_t p =
+                        3 * (std::size_t(j) * std::size_t(a.width) + std::size_t(i)) +
+                        std::size_t(k);
                     m = std::max(m, double(std::abs(a.rgb[p] - b.rgb[p])));
                 }
     return m;
@@ -98,17 +103,20 @@ double max_interior_diff(const renderer::Render& a, const renderer::Render& b) {
 /// on pixels where the smooth reference `lit` is above `floor` (away from the
 /// terminator, where max(N·L, 0) kinks of its own) and faces the viewer
 /// (N·V > 0.6: away from the limb, where a sphere's shading curves fast).
-std::pair<double, double> steps_and_kinks(const renderer::Render& r, const renderer::Render& lit, double floor,
-                                          const Vec3& V) {
+std::pair<double, double> steps_and_kinks(const renderer::Render& r, const renderer::Render& lit,
+                                          double floor, const Vec3& V) {
     double step = 0, kink = 0;
     for (int j = 0; j < r.height; ++j)
         for (int i = 1; i + 1 < r.width; ++i) {
-            if (!interior(r, i - 1, j, 3) || !interior(r, i, j, 3) || !interior(r, i + 1, j, 3)) continue;
+            if (!interior(r, i - 1, j, 3) || !interior(r, i, j, 3) || !interior(r, i + 1, j, 3))
+                continue;
             const std::size_t p = std::size_t(j) * std::size_t(r.width) + std::size_t(i);
             if (luminance(lit, p - 1) < floor || luminance(lit, p + 1) < floor) continue;
             bool facing = true;
             for (std::size_t q : {p - 1, p, p + 1})
-                facing &= lit.normal[3 * q] * V.x() + lit.normal[3 * q + 1] * V.y() + lit.normal[3 * q + 2] * V.z() > 0.6;
+                facing &= lit.normal[3 * q] * V.x() + lit.normal[3 * q + 1] * V.y() +
+                              lit.normal[3 * q + 2] * V.z() >
+                          0.6;
             if (!facing) continue;
             const double l0 = luminance(r, p - 1), l1 = luminance(r, p), l2 = luminance(r, p + 1);
             step = std::max(step, std::abs(l2 - l1));
@@ -121,7 +129,8 @@ void gouraud_missed_highlight(Atlas& a) {
     scene::Scene phong = a.s, gouraud = a.s;
     phong.objects[0].shading = scene::Shading::phong;
     gouraud.objects[0].shading = scene::Shading::gouraud;
-    const auto P = a.draw(phong, scene::Method::raytrace), G = a.draw(gouraud, scene::Method::raytrace);
+    const auto P = a.draw(phong, scene::Method::raytrace),
+               G = a.draw(gouraud, scene::Method::raytrace);
     double peak_p = 0, peak_g = 0;
     for (std::size_t p = 0; p < P.object_id.size(); ++p)
         peak_p = std::max(peak_p, luminance(P, p)), peak_g = std::max(peak_g, luminance(G, p));
@@ -129,8 +138,8 @@ void gouraud_missed_highlight(Atlas& a) {
     a.image("B: Gouraud shading (per-vertex colours)", G, "gouraud.png");
     a.error_map("Gouraud against Phong", P, G, "error.png");
     const bool ok = peak_g < 0.75 * peak_p && nonfinite(P) + nonfinite(G) == 0;
-    a.verdict(ok, fmt::format("peak luminance: Phong {:.3f}, Gouraud {:.3f} ({:.0f}% of Phong)", peak_p, peak_g,
-                              100 * peak_g / std::max(1e-12, peak_p)));
+    a.verdict(ok, fmt::format("peak luminance: Phong {:.3f}, Gouraud {:.3f} ({:.0f}% of Phong)",
+                              peak_p, peak_g, 100 * peak_g / std::max(1e-12, peak_p)));
 }
 
 void mach_bands(Atlas& a) {
@@ -152,14 +161,17 @@ void mach_bands(Atlas& a) {
     const auto [gs, gk] = steps_and_kinks(r["gouraud"], smooth, floor, V);
     const auto [ps, pk] = steps_and_kinks(r["phong"], smooth, floor, V);
     const auto [as, ak] = steps_and_kinks(smooth, smooth, floor, V);
-    for (const char* n : {"flat", "gouraud", "phong", "analytic"}) a.image(n, r[n], std::string(n) + ".png");
+    for (const char* n : {"flat", "gouraud", "phong", "analytic"})
+        a.image(n, r[n], std::string(n) + ".png");
     a.error_map("flat against the analytic sphere", smooth, r["flat"], "flat-error.png");
     a.error_map("Gouraud against the analytic sphere", smooth, r["gouraud"], "gouraud-error.png");
     const bool ok = fs_ > 4 * as && gk > 3 * ak && gs < fs_;
-    a.verdict(ok, fmt::format("largest step between neighbours: flat {:.4f}, Gouraud {:.4f}, Phong {:.4f}, "
-                              "analytic {:.4f}; largest kink (second difference): flat {:.4f}, Gouraud {:.4f}, "
-                              "Phong {:.4f}, analytic {:.4f}",
-                              fs_, gs, ps, as, fk, gk, pk, ak));
+    a.verdict(ok,
+              fmt::format(
+                  "largest step between neighbours: flat {:.4f}, Gouraud {:.4f}, Phong {:.4f}, "
+                  "analytic {:.4f}; largest kink (second difference): flat {:.4f}, Gouraud {:.4f}, "
+                  "Phong {:.4f}, analytic {:.4f}",
+                  fs_, gs, ps, as, fk, gk, pk, ak));
 }
 
 void shadow_acne(Atlas& a) {
@@ -190,18 +202,23 @@ void shadow_acne(Atlas& a) {
 void inverse_square(Atlas& a) {
     scene::Scene clamped = a.s;
     clamped.lights[0].attenuation = {scene::AttenuationModel::quadratic, 1, 0, 1};
-    const auto inv = a.draw(a.s, scene::Method::raytrace), q = a.draw(clamped, scene::Method::raytrace);
+    const auto inv = a.draw(a.s, scene::Method::raytrace),
+               q = a.draw(clamped, scene::Method::raytrace);
     const double max_inv = *std::max_element(inv.rgb.begin(), inv.rgb.end());
     const double max_q = *std::max_element(q.rgb.begin(), q.rgb.end());
     const double bound = a.s.materials[0].kd * a.s.lights[0].intensity.maxCoeff();
     a.image("1/d², clamp display (saturated)", inv, "inverse-square-clamp.png");
-    a.image("1/d², log display: the falloff is visible", inv, "inverse-square-log.png", renderer::Display::log);
+    a.image("1/d², log display: the falloff is visible", inv, "inverse-square-log.png",
+            renderer::Display::log);
     a.image("min(1/(1+d²),1), clamp display", q, "clamped.png");
     a.error_map("clamped model against 1/d²", inv, q, "error.png");
-    const bool ok = max_inv > 1000 && max_q <= bound * (1 + 1e-6) && nonfinite(inv) + nonfinite(q) == 0;
-    a.verdict(ok, fmt::format("max 1/d² value {:.4g} (light 0.01 above the plane); clamped model max {:.4g} "
-                              "<= kd·Ip = {:.3g}; non-finite values {}",
-                              max_inv, max_q, bound, nonfinite(inv) + nonfinite(q)));
+    const bool ok =
+        max_inv > 1000 && max_q <= bound * (1 + 1e-6) && nonfinite(inv) + nonfinite(q) == 0;
+    a.verdict(
+        ok,
+        fmt::format("max 1/d² value {:.4g} (light 0.01 above the plane); clamped model max {:.4g} "
+                    "<= kd·Ip = {:.3g}; non-finite values {}",
+                    max_inv, max_q, bound, nonfinite(inv) + nonfinite(q)));
 }
 
 void grazing_terminator(Atlas& a) {
@@ -217,8 +234,10 @@ void grazing_terminator(Atlas& a) {
         double worst_cos = 0;
         for (std::size_t p = 0; p < shown.object_id.size(); ++p) {
             if (shown.object_id[p] <= 0) continue;
-            const double ndotl = shown.normal[3 * p] * L.x() + shown.normal[3 * p + 1] * L.y() + shown.normal[3 * p + 2] * L.z();
-            if (ndotl > 0.02 && luminance(shown, p) < luminance(off, p) - 1e-3) ++n, worst_cos = std::max(worst_cos, ndotl);
+            const double ndotl = shown.normal[3 * p] * L.x() + shown.normal[3 * p + 1] * L.y() +
+                                 shown.normal[3 * p + 2] * L.z();
+            if (ndotl > 0.02 && luminance(shown, p) < luminance(off, p) - 1e-3)
+                ++n, worst_cos = std::max(worst_cos, ndotl);
         }
         return std::pair<std::size_t, double>{n, worst_cos};
     };
@@ -228,15 +247,18 @@ void grazing_terminator(Atlas& a) {
     a.image("A: analytic sphere, shadow rays", ana, "analytic.png");
     a.image("B: 12×6 tessellated sphere, smooth normals, shadow rays", tess, "tessellated.png");
     a.error_map("tessellated against analytic", ana, tess, "error.png");
-    a.verdict(nt > 0 && na == 0 && ct < 0.6,
-              fmt::format("pixels lit by their shading normal but shadowed by the facets: tessellated {} "
-                          "(largest N·L among them {:.3f}), analytic {}", nt, ct, na));
+    a.verdict(
+        nt > 0 && na == 0 && ct < 0.6,
+        fmt::format("pixels lit by their shading normal but shadowed by the facets: tessellated {} "
+                    "(largest N·L among them {:.3f}), analytic {}",
+                    nt, ct, na));
 }
 
 void exponent_extremes(Atlas& a) {
     scene::Scene no_spec = a.s;
     for (auto& m : no_spec.materials) m.ks = 0;
-    const auto r = a.draw(a.s, scene::Method::raytrace), d = a.draw(no_spec, scene::Method::raytrace);
+    const auto r = a.draw(a.s, scene::Method::raytrace),
+               d = a.draw(no_spec, scene::Method::raytrace);
     // spec term per pixel, split by sphere (object 1: m = 0.5, object 2: m = 1000)
     double jump = 0, peak = 0;
     std::size_t half = 0;
@@ -249,13 +271,17 @@ void exponent_extremes(Atlas& a) {
                 jump = std::max(jump, std::abs(spec[p + 1] - spec[p]));
             if (r.object_id[p] == 2) peak = std::max(peak, spec[p]);
         }
-    for (std::size_t p = 0; p < spec.size(); ++p) half += r.object_id[p] == 2 && spec[p] > 0.5 * peak;
+    for (std::size_t p = 0; p < spec.size(); ++p)
+        half += r.object_id[p] == 2 && spec[p] > 0.5 * peak;
     a.image("m = 0.5 (left) and m = 1000 (right)", r, "render.png");
     a.image("without the specular term", d, "diffuse.png");
     a.error_map("specular term alone", d, r, "specular.png");
     const bool ok = jump > 0.05 && peak > 0.05 && half <= 40 && nonfinite(r) == 0;
-    a.verdict(ok, fmt::format("m = 0.5: the specular term jumps by {:.3f} between neighbours at the terminator; "
-                              "m = 1000: sampled peak {:.3f}, {} pixel(s) above half of it", jump, peak, half));
+    a.verdict(
+        ok, fmt::format(
+                "m = 0.5: the specular term jumps by {:.3f} between neighbours at the terminator; "
+                "m = 1000: sampled peak {:.3f}, {} pixel(s) above half of it",
+                jump, peak, half));
 }
 
 void degenerate_mesh(Atlas& a) {
@@ -277,9 +303,11 @@ void degenerate_mesh(Atlas& a) {
     }
     a.image("raytrace, Gouraud", shown, "raytrace.png");
     a.rec["warnings"] = shown.warnings;
-    a.verdict(bad == 0 && warnings > 0 && worst < 1e-4,
-              fmt::format("non-finite values {}; repair warnings {}; raster vs raytrace interior max |d| {:.3g}",
-                          bad, warnings, worst));
+    a.verdict(
+        bad == 0 && warnings > 0 && worst < 1e-4,
+        fmt::format(
+            "non-finite values {}; repair warnings {}; raster vs raytrace interior max |d| {:.3g}",
+            bad, warnings, worst));
 }
 
 void near_plane(Atlas& a) {
@@ -291,15 +319,18 @@ void near_plane(Atlas& a) {
     a.image("raytrace (hits nearer than the near plane ignored)", rt, "raytrace.png");
     a.error_map("raster against raytrace", rt, ra, "error.png");
     const double share = 100.0 * double(covered) / double(rt.object_id.size());
-    a.verdict(worst < 1e-4 && nonfinite(ra) + nonfinite(rt) == 0 && share > 90,
-              fmt::format("interior max |raster − raytrace| {:.3g}; {:.1f}% of pixels covered; non-finite {}",
-                          worst, share, nonfinite(ra) + nonfinite(rt)));
+    a.verdict(
+        worst < 1e-4 && nonfinite(ra) + nonfinite(rt) == 0 && share > 90,
+        fmt::format(
+            "interior max |raster − raytrace| {:.3g}; {:.1f}% of pixels covered; non-finite {}",
+            worst, share, nonfinite(ra) + nonfinite(rt)));
 }
 
 void depth_cue(Atlas& a) {
     scene::Scene plain = a.s;
     plain.depth_cue.reset();
-    const auto r = a.draw(a.s, scene::Method::raytrace), raster = a.draw(a.s, scene::Method::raster),
+    const auto r = a.draw(a.s, scene::Method::raytrace),
+               raster = a.draw(a.s, scene::Method::raster),
                i0 = a.draw(plain, scene::Method::raytrace);
     const auto& dc = *a.s.depth_cue;
     std::size_t object = 0, between = 0, outside = 0;
@@ -317,8 +348,10 @@ void depth_cue(Atlas& a) {
     a.error_map("raster against raytrace (the step moves by a sample)", r, raster, "error.png");
     const double pct = 100.0 * double(between) / double(std::max<std::size_t>(1, object));
     a.verdict(pct < 2 && outside == 0 && nonfinite(r) + nonfinite(raster) == 0,
-              fmt::format("{:.2f}% of object pixels have s strictly between s_far and s_near (the band is "
-                          "narrower than a pixel); s outside [s_far, s_near]: {}", pct, outside));
+              fmt::format(
+                  "{:.2f}% of object pixels have s strictly between s_far and s_near (the band is "
+                  "narrower than a pixel); s outside [s_far, s_near]: {}",
+                  pct, outside));
 }
 
 struct Regime {
@@ -333,55 +366,73 @@ const std::vector<Regime>& regimes() {
     static const std::vector<Regime> r = {
         {"gouraud-missed-highlight", "Gouraud's missed highlight",
          "Gouraud's peak is below 75% of Phong's: the highlight falls between vertices.",
-         "Gouraud evaluates the equation at vertices and interpolates colours; a highlight narrower than a "
+         "Gouraud evaluates the equation at vertices and interpolates colours; a highlight "
+         "narrower than a "
          "triangle (m = 200 on a 10×5 sphere) lies between vertices and is lost or smeared.",
          gouraud_missed_highlight},
         {"mach-bands", "Mach bands of flat and Gouraud shading",
-         "Flat shading steps between facets (> 4× the analytic sphere's largest step); Gouraud is continuous "
+         "Flat shading steps between facets (> 4× the analytic sphere's largest step); Gouraud is "
+         "continuous "
          "but kinks (> 3× the analytic sphere's largest second difference).",
-         "Flat shading is constant per facet, so intensity jumps at every edge; Gouraud is continuous but "
+         "Flat shading is constant per facet, so intensity jumps at every edge; Gouraud is "
+         "continuous but "
          "its slope changes at edges, which the eye amplifies into Mach bands.",
          mach_bands},
         {"shadow-acne", "Shadow-map acne against bias",
-         "With bias 0, more than 5% of lit pixels are wrongly shadowed; with a 1-texel slope-scaled bias, "
+         "With bias 0, more than 5% of lit pixels are wrongly shadowed; with a 1-texel "
+         "slope-scaled bias, "
          "under 1%.",
-         "A shadow map stores depth at texel centres; a surface compared with its own quantised depth "
+         "A shadow map stores depth at texel centres; a surface compared with its own quantised "
+         "depth "
          "shadows itself in stripes unless the comparison is biased.",
          shadow_acne},
         {"inverse-square-near-light", "1/d² near the light",
-         "1/d² exceeds 1000 under a light 0.01 above the plane; min(1/(1+d²), 1) stays ≤ kd·Ip; no NaN or Inf; "
+         "1/d² exceeds 1000 under a light 0.01 above the plane; min(1/(1+d²), 1) stays ≤ kd·Ip; no "
+         "NaN or Inf; "
          "only the log display shows the falloff.",
-         "Inverse-square falloff is unbounded as d → 0; the seed's clamped quadratic model is bounded by 1, "
+         "Inverse-square falloff is unbounded as d → 0; the seed's clamped quadratic model is "
+         "bounded by 1, "
          "which is why it exists.",
          inverse_square},
         {"grazing-terminator", "A grazing light at the terminator",
-         "On the tessellated sphere some pixels that the smooth normal says are lit are shadowed by the "
+         "On the tessellated sphere some pixels that the smooth normal says are lit are shadowed "
+         "by the "
          "facets, all near the terminator (N·L < 0.6); on the analytic sphere none.",
-         "Interpolated normals describe a smooth surface, but shadow rays hit the flat facets: near the "
+         "Interpolated normals describe a smooth surface, but shadow rays hit the flat facets: "
+         "near the "
          "terminator a facet shadows its neighbour (the shadow-terminator problem).",
          grazing_terminator},
         {"exponent-extremes", "m at 0.5 and at 1000",
-         "m = 0.5: the specular term jumps by > 0.05 at the terminator; m = 1000: the highlight covers at most "
+         "m = 0.5: the specular term jumps by > 0.05 at the terminator; m = 1000: the highlight "
+         "covers at most "
          "40 pixels above half its sampled peak.",
-         "(R·V)^0.5 is still large where N·L reaches 0, and the equation's cut (spec = 0 where N·L ≤ 0) "
-         "makes a hard edge; (R·V)^1000 is a highlight narrower than a few pixels, sampled by one ray each.",
+         "(R·V)^0.5 is still large where N·L reaches 0, and the equation's cut (spec = 0 where N·L "
+         "≤ 0) "
+         "makes a hard edge; (R·V)^1000 is a highlight narrower than a few pixels, sampled by one "
+         "ray each.",
          exponent_extremes},
         {"degenerate-mesh", "Degenerate triangles and zero normals",
-         "Every method and shading mode renders without NaN or Inf, the repair is reported, and raster and "
+         "Every method and shading mode renders without NaN or Inf, the repair is reported, and "
+         "raster and "
          "raytrace still agree on interior pixels.",
-         "Zero-area triangles have no normal and zero vertex normals cannot be normalised; both must be "
+         "Zero-area triangles have no normal and zero vertex normals cannot be normalised; both "
+         "must be "
          "repaired or left out, never turned into NaN.",
          degenerate_mesh},
         {"near-plane-cut", "The near plane cutting geometry",
-         "With the eye inside a tessellated sphere, raster (clipping at the near plane) and raytrace agree "
+         "With the eye inside a tessellated sphere, raster (clipping at the near plane) and "
+         "raytrace agree "
          "on interior pixels; no NaN.",
-         "Triangles that cross the eye plane project to infinity; they must be clipped at the near plane, "
+         "Triangles that cross the eye plane project to infinity; they must be clipped at the near "
+         "plane, "
          "never divided by w ≤ 0.",
          near_plane},
         {"depth-cue-near-far", "Depth cue with near close to far",
-         "s jumps from s_near to s_far in under a pixel (< 2% of pixels in between) and never leaves "
+         "s jumps from s_near to s_far in under a pixel (< 2% of pixels in between) and never "
+         "leaves "
          "[s_far, s_near]; no NaN.",
-         "s is linear in depth between near and far; with far − near = 1e-4 the ramp is a step, and the "
+         "s is linear in depth between near and far; with far − near = 1e-4 the ramp is a step, "
+         "and the "
          "division by (far − near) must not produce values outside the range.",
          depth_cue},
     };
@@ -392,7 +443,8 @@ const std::vector<Regime>& regimes() {
 
 std::vector<Item> atlas_items(const fs::path& atlas_dir) {
     std::vector<Item> items;
-    for (const Regime& r : regimes()) items.push_back({"atlas", r.file, atlas_dir / (std::string(r.file) + ".json")});
+    for (const Regime& r : regimes())
+        items.push_back({"atlas", r.file, atlas_dir / (std::string(r.file) + ".json")});
     return items;
 }
 
@@ -401,7 +453,10 @@ Json run_atlas(Context& c, const Item& item) {
     for (const Regime& r : regimes())
         if (item.name == r.file) regime = &r;
     Json rec = {{"name", item.name}};
-    if (!regime) return {{"name", item.name}, {"verdict", to_string(Verdict::error)}, {"reason", "unknown atlas regime"}};
+    if (!regime)
+        return {{"name", item.name},
+                {"verdict", to_string(Verdict::error)},
+                {"reason", "unknown atlas regime"}};
     c.progress("atlas " + item.name);
     const scene::Scene s = scene::load_scene(item.file);
     Atlas a{c, s, "atlas/" + item.name, rec};

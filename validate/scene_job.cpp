@@ -559,7 +559,8 @@ ItemRecord run_scene(Context& c, const fs::path& file) {
         shrink(s, c.options.max_height);
         // The loader checked the scene's own shadow mode; validate also renders
         // with shadow maps when the scene casts shadows.
-        if (casts_shadows(s)) scene::check_render_limits(s, scene::ShadowMode::map, c.options.limits);
+        if (casts_shadows(s))
+            scene::check_render_limits(s, scene::ShadowMode::map, c.options.limits);
     } catch (const std::exception& e) {
         rec.verdict = Verdict::error;
         rec.reason = e.what();

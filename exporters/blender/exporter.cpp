@@ -10,8 +10,8 @@
 #include "exporters/blender/sphere_tessellation.h"
 #include "exporters/povray/mesh_shading.h"
 #include "renderer/illumination.h"
-#include "util/atomic_write.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
 
 namespace shadecheck::exporters::blender {
 

@@ -2,11 +2,10 @@
 
 #include <fmt/format.h>
 
-
 #include "exporters/povray/context.h"
 #include "exporters/povray/sdl.h"
-#include "util/atomic_write.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
 
 namespace shadecheck::exporters::povray {
 

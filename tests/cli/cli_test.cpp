@@ -183,8 +183,10 @@ TEST_CASE("cli: a misspelt command or option gets the nearest real one, with a u
     };
     for (const Case& c :
          {Case{"rendr x.json", "'rendr' is not a command; did you mean 'render'?"},
-          Case{"render x.json --ouput a.exr", "'--ouput' is not an option; did you mean '--output'?"},
-          Case{"validate --renderrs native", "'--renderrs' is not an option; did you mean '--renderers'?"},
+          Case{"render x.json --ouput a.exr",
+               "'--ouput' is not an option; did you mean '--output'?"},
+          Case{"validate --renderrs native",
+               "'--renderrs' is not an option; did you mean '--renderers'?"},
           Case{"compare a.exr b.exr --fail-percnt 2",
                "'--fail-percnt' is not an option; did you mean '--fail-percent'?"}}) {
         const Result r = run(c.args);

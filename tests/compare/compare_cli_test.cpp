@@ -2,8 +2,8 @@
 // strict input contract.
 #include <sys/stat.h>
 
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -41,7 +41,9 @@ std::string exr(const std::string& name, float offset = 0.0f, int w = 24, int h 
     return fmt::format("'{}'", (scratch() / name).string());
 }
 
-std::string path(const std::string& name) { return fmt::format("'{}'", (scratch() / name).string()); }
+std::string path(const std::string& name) {
+    return fmt::format("'{}'", (scratch() / name).string());
+}
 
 }  // namespace
 
@@ -69,19 +71,23 @@ TEST_CASE("compare cli: exit 2 on failure, with the failing check named") {
 TEST_CASE("compare cli: exit 3 on a size mismatch, never padding") {
     const Result r = run(exr("a.exr") + " " + exr("small.exr", 0.0f, 24, 8));
     CHECK(r.exit_code == 3);
-    CHECK_THAT(r.err, Catch::Contains("size mismatch") && Catch::Contains("24x16") && Catch::Contains("24x8"));
+    CHECK_THAT(r.err, Catch::Contains("size mismatch") && Catch::Contains("24x16") &&
+                          Catch::Contains("24x8"));
 }
 
 TEST_CASE("compare cli: exit 3 on a channel mismatch (RGB against RGBA)") {
-    write_image(scratch() / "rgba.exr", 24, 16, {"R", "G", "B", "A"}, std::vector<float>(24 * 16 * 4, 0.5f));
+    write_image(scratch() / "rgba.exr", 24, 16, {"R", "G", "B", "A"},
+                std::vector<float>(24 * 16 * 4, 0.5f));
     const Result r = run(exr("a.exr") + " " + path("rgba.exr"));
     CHECK(r.exit_code == 3);
     CHECK_THAT(r.err, Catch::Contains("channel mismatch") && Catch::Contains("--channels"));
-    CHECK(run(exr("a.exr") + " " + path("rgba.exr") + " --channels R,G,B --fail 1 --warn 1").exit_code == 0);
+    CHECK(run(exr("a.exr") + " " + path("rgba.exr") + " --channels R,G,B --fail 1 --warn 1")
+              .exit_code == 0);
 }
 
 TEST_CASE("compare cli: exit 3 when a mask image has another size") {
-    write_image(scratch() / "mask.png", 8, 8, {"Y"}, std::vector<float>(64, 1.0f), OIIO::TypeDesc::UINT8);
+    write_image(scratch() / "mask.png", 8, 8, {"Y"}, std::vector<float>(64, 1.0f),
+                OIIO::TypeDesc::UINT8);
     const Result r = run(exr("a.exr") + " " + exr("a2.exr") + " --mask " + path("mask.png"));
     CHECK(r.exit_code == 3);
     CHECK_THAT(r.err, Catch::Contains("--mask"));
@@ -92,20 +98,25 @@ TEST_CASE("compare cli: exit 4 when a file is missing or not an image, with a JU
     const Result missing = run(exr("a.exr") + " " + path("missing.exr"));
     CHECK(missing.exit_code == 4);
     CHECK_THAT(missing.err, Catch::Contains("missing.exr") && Catch::Contains("cannot read"));
-    const Result bad = run(exr("a.exr") + " " + path("not-an-image.exr") + " --junit " + path("err.xml"));
+    const Result bad =
+        run(exr("a.exr") + " " + path("not-an-image.exr") + " --junit " + path("err.xml"));
     CHECK(bad.exit_code == 4);
-    CHECK_THAT(slurp(scratch() / "err.xml"), Catch::Contains("errors=\"1\"") && Catch::Contains("<error"));
+    CHECK_THAT(slurp(scratch() / "err.xml"),
+               Catch::Contains("errors=\"1\"") && Catch::Contains("<error"));
 }
 
-TEST_CASE("compare cli: an sRGB PNG is decoded to linear light, with a warning that transfers differ") {
+TEST_CASE(
+    "compare cli: an sRGB PNG is decoded to linear light, with a warning that transfers differ") {
     const std::vector<float> code(24 * 16 * 3, 128.0f / 255.0f);
-    write_image(scratch() / "srgb.png", 24, 16, {"R", "G", "B"}, code, OIIO::TypeDesc::UINT8, "sRGB");
+    write_image(scratch() / "srgb.png", 24, 16, {"R", "G", "B"}, code, OIIO::TypeDesc::UINT8,
+                "sRGB");
     const std::vector<float> linear(code.size(), cmp::srgb_to_linear(128.0f / 255.0f));
     write_image(scratch() / "linear.exr", 24, 16, {"R", "G", "B"}, linear);
     const Result r = run(path("srgb.png") + " " + path("linear.exr") + " --fail 1e-6");
     INFO(r.out << r.err);
     CHECK(r.exit_code == 0);
-    CHECK_THAT(r.out, Catch::Contains("transfer functions differ") && Catch::Contains("decoded sRGB"));
+    CHECK_THAT(r.out,
+               Catch::Contains("transfer functions differ") && Catch::Contains("decoded sRGB"));
 }
 
 TEST_CASE("compare cli: NaN in B fails and is reported, --allow-nonfinite lets it pass") {
@@ -120,16 +131,20 @@ TEST_CASE("compare cli: NaN in B fails and is reported, --allow-nonfinite lets i
 }
 
 TEST_CASE("compare cli: --json holds the verdict and the inputs' SHA-256") {
-    const Result r = run(exr("a.exr") + " " + exr("b-fail.exr", 0.01f) + " --json " + path("r.json"));
+    const Result r =
+        run(exr("a.exr") + " " + exr("b-fail.exr", 0.01f) + " --json " + path("r.json"));
     CHECK(r.exit_code == 2);
     const nlohmann::json j = nlohmann::json::parse(slurp(scratch() / "r.json"));
     CHECK(j["verdict"] == "FAILURE");
     CHECK(j["exit_code"] == 2);
     CHECK(j["inputs"]["a"]["sha256"] == cmp::sha256_file(scratch() / "a.exr"));
-    CHECK(j["masks"][0]["max_abs"]["error"].get<double>() == Catch::Detail::Approx(0.01).epsilon(1e-3));
+    CHECK(j["masks"][0]["max_abs"]["error"].get<double>() ==
+          Catch::Detail::Approx(0.01).epsilon(1e-3));
 }
 
-TEST_CASE("compare cli: an objectId channel gives per-mask gates, and a silhouette error fails only there") {
+TEST_CASE(
+    "compare cli: an objectId channel gives per-mask gates, and a silhouette error fails only "
+    "there") {
     const SquareScene s = square_scene(32, 32, 0.6f, 0.1f);
     std::vector<float> a, b;
     const auto masks = cmp::masks_from_object_id(s.id, 32, 32);
@@ -154,10 +169,11 @@ TEST_CASE("compare cli: an objectId channel gives per-mask gates, and a silhouet
 }
 
 TEST_CASE("compare cli: --html and --maps write their files, and --help lists the gates") {
-    const Result r = run(exr("a.exr") + " " + exr("b-warn.exr", 0.01f) + " --html " + path("report") +
-                         " --maps " + path("maps") + " --fail 1 --warn 1");
+    const Result r = run(exr("a.exr") + " " + exr("b-warn.exr", 0.01f) + " --html " +
+                         path("report") + " --maps " + path("maps") + " --fail 1 --warn 1");
     CHECK(r.exit_code == 0);
-    for (const char* f : {"report/index.html", "report/a.png", "report/flip.png", "maps/abs.png", "maps/signed.png"})
+    for (const char* f : {"report/index.html", "report/a.png", "report/flip.png", "maps/abs.png",
+                          "maps/signed.png"})
         CHECK(fs::exists(scratch() / f));
     const Result help = run("--help");
     CHECK(help.exit_code == 0);
@@ -183,10 +199,12 @@ TEST_CASE("compare cli: a FIFO or a device as an input is refused at once, never
     const Result z = run(exr("z-a.exr") + " /dev/zero");
     INFO(z.out << z.err);
     CHECK(z.exit_code == 4);
-    CHECK_THAT(z.err, Catch::Contains("/dev/zero: cannot read the image: it is a character device"));
+    CHECK_THAT(z.err,
+               Catch::Contains("/dev/zero: cannot read the image: it is a character device"));
 }
 
-TEST_CASE("compare cli: an output that is a device, a FIFO or a link is refused and left as it was") {
+TEST_CASE(
+    "compare cli: an output that is a device, a FIFO or a link is refused and left as it was") {
     const fs::path fifo = scratch() / "out.fifo";
     fs::remove(fifo);
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
@@ -195,7 +213,8 @@ TEST_CASE("compare cli: an output that is a device, a FIFO or a link is refused 
     fs::create_symlink(scratch() / "elsewhere.json", link);
     for (const fs::path& target : {fifo, link, fs::path("/dev/null")}) {
         const fs::file_type before = fs::symlink_status(target).type();
-        const Result r = run(exr("o-a.exr") + " " + exr("o-b.exr") + " --json '" + target.string() + "'");
+        const Result r =
+            run(exr("o-a.exr") + " " + exr("o-b.exr") + " --json '" + target.string() + "'");
         INFO(target << r.out << r.err);
         CHECK(r.exit_code == 4);
         CHECK_THAT(r.err, Catch::Contains(target.string() + ": cannot write: it is a"));

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "util/error.h"
 #include "compare/image.h"
 #include "compare/masks.h"
+#include "util/error.h"
 
 namespace compare_test {
 
@@ -42,19 +42,21 @@ inline cmp::Image noise(int w, int h, unsigned seed, float lo = 0.0f, float hi =
 }
 
 inline cmp::Image constant(int w, int h, float v) {
-    return cmp::make_image(w, h, {"R", "G", "B"}, std::vector<float>(std::size_t(w) * std::size_t(h) * 3, v));
+    return cmp::make_image(w, h, {"R", "G", "B"},
+                           std::vector<float>(std::size_t(w) * std::size_t(h) * 3, v));
 }
 
 /// Writes float or 8-bit pixels with OIIO (channel names as given).
 inline void write_image(const std::filesystem::path& file, int w, int h,
                         const std::vector<std::string>& channels, const std::vector<float>& px,
-                        OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT, const std::string& colorspace = "") {
+                        OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT,
+                        const std::string& colorspace = "") {
     auto out = OIIO::ImageOutput::create(file.string());
     OIIO::ImageSpec spec(w, h, int(channels.size()), type);
     spec.channelnames = channels;
     if (!colorspace.empty()) spec.attribute("oiio:ColorSpace", colorspace);
-    if (!out || !out->open(file.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, px.data()) ||
-        !out->close())
+    if (!out || !out->open(file.string(), spec) ||
+        !out->write_image(OIIO::TypeDesc::FLOAT, px.data()) || !out->close())
         throw std::runtime_error("cannot write test image " + file.string());
 }
 

@@ -10,7 +10,8 @@ using Catch::Detail::Approx;
 
 namespace {
 
-const cmp::Check* find_check(const cmp::CompareResult& r, const std::string& mask, const std::string& test) {
+const cmp::Check* find_check(const cmp::CompareResult& r, const std::string& mask,
+                             const std::string& test) {
     for (const auto& c : r.evaluation.checks)
         if (c.mask == mask && c.test == test) return &c;
     return nullptr;
@@ -42,7 +43,9 @@ TEST_CASE("masks: object ids split pixels into disjoint interior, silhouette and
     for (std::size_t p = 0; p < 256; ++p) REQUIRE(m[0].in[p] + m[1].in[p] + m[2].in[p] == 1);
 }
 
-TEST_CASE("masks: an error confined to silhouettes fails the silhouette gate and passes the interior gate") {
+TEST_CASE(
+    "masks: an error confined to silhouettes fails the silhouette gate and passes the interior "
+    "gate") {
     auto [a, b] = silhouette_error_pair(0.05f);
     cmp::GateSet gates;
     cmp::apply_gate_spec(gates, "interior:fail=1e-4,warn=1e-4");
@@ -71,7 +74,8 @@ TEST_CASE("masks: --ignore-edges leaves pixels near silhouettes out of 'all'") {
 TEST_CASE("masks: --ignore-edges without object ids is an input error") {
     cmp::CompareOptions o;
     o.ignore_edges = 2;
-    CHECK_THROWS_AS(cmp::compare_images(constant(8, 8, 0), constant(8, 8, 0), o), shadecheck::Error);
+    CHECK_THROWS_AS(cmp::compare_images(constant(8, 8, 0), constant(8, 8, 0), o),
+                    shadecheck::Error);
 }
 
 TEST_CASE("masks: a user mask restricts every metric to its pixels") {
@@ -88,7 +92,8 @@ TEST_CASE("masks: a user mask restricts every metric to its pixels") {
 TEST_CASE("masks: a gate on a mask that does not exist fails, naming why") {
     cmp::GateSet gates;
     cmp::apply_gate_spec(gates, "interior:fail=1");
-    const cmp::CompareResult r = cmp::compare_images(constant(8, 8, 0), constant(8, 8, 0), {}, gates);
+    const cmp::CompareResult r =
+        cmp::compare_images(constant(8, 8, 0), constant(8, 8, 0), {}, gates);
     REQUIRE(find_check(r, "interior", "mask"));
     CHECK(r.evaluation.verdict == cmp::Verdict::fail);
     CHECK_THAT(find_check(r, "interior", "mask")->message, Catch::Contains("no object ids"));

@@ -17,7 +17,8 @@ std::vector<std::uint8_t> everything(const cmp::Image& img) {
 
 // Two pixels, worked by hand: d = (0.05, 0, -0.1), (0.001, -0.2, 0).
 const cmp::Image kA = cmp::make_image(2, 1, {"R", "G", "B"}, {0.2f, 0.4f, 0.6f, 0.0f, 1.0f, 0.5f});
-const cmp::Image kB = cmp::make_image(2, 1, {"R", "G", "B"}, {0.25f, 0.4f, 0.5f, 0.001f, 0.8f, 0.5f});
+const cmp::Image kB =
+    cmp::make_image(2, 1, {"R", "G", "B"}, {0.25f, 0.4f, 0.5f, 0.001f, 0.8f, 0.5f});
 
 }  // namespace
 
@@ -52,7 +53,8 @@ TEST_CASE("metrics: relative error is |B-A| / max(|A|, floor), floor 0.01 by def
           Approx((0.25 + 0.1 / 0.6 + 0.01 + 0.2) / 6).epsilon(1e-5));
 }
 
-TEST_CASE("metrics: a pixel counts once over a threshold, and a relative limit must also be exceeded") {
+TEST_CASE(
+    "metrics: a pixel counts once over a threshold, and a relative limit must also be exceeded") {
     cmp::MetricOptions o;
     o.over = {{0.06, 0.0}, {0.15, 0.0}, {0.04, 0.2}, {0.3, 0.0}};
     const cmp::PixelMetrics m = cmp::pixel_metrics(kA, kB, everything(kA), o);
@@ -114,7 +116,8 @@ TEST_CASE("metrics: NaN and Inf are counted per image and kept out of the statis
 
 TEST_CASE("metrics: only pixels inside the mask count") {
     const cmp::Image a = constant(2, 1, 0.0f);
-    const cmp::Image b = cmp::make_image(2, 1, {"R", "G", "B"}, {0.5f, 0.5f, 0.5f, 0.1f, 0.1f, 0.1f});
+    const cmp::Image b =
+        cmp::make_image(2, 1, {"R", "G", "B"}, {0.5f, 0.5f, 0.5f, 0.1f, 0.1f, 0.1f});
     const cmp::PixelMetrics m = cmp::pixel_metrics(a, b, {0, 1}, {});
     CHECK(m.mask_pixels == 1);
     CHECK(m.max_abs.error == Approx(0.1));

@@ -39,9 +39,9 @@ TEST_CASE("povray: hostile strings render the same image as clean ones") {
 #include <cmath>
 #include <fstream>
 
-#include "util/escape.h"
 #include "reference/linear_image.h"
 #include "tests/support/command.h"
+#include "util/escape.h"
 
 namespace {
 
@@ -184,7 +184,7 @@ TEST_CASE("povray output: control bytes in POV-Ray's messages are shown escaped,
 TEST_CASE("escape_control_bytes: C0, DEL, C1 and invalid UTF-8 become \\xNN, other UTF-8 stays") {
     CHECK(shadecheck::escape_control_bytes("a\tb\nc\x7f") == "a\\x09b\\x0ac\\x7f");
     CHECK(shadecheck::escape_control_bytes("\xc2\x9b"
-                                          "1m") == "\\xc2\\x9b1m");  // U+009B, CSI
+                                           "1m") == "\\xc2\\x9b1m");  // U+009B, CSI
     CHECK(shadecheck::escape_control_bytes("caf\xc3\xa9 \xe2\x88\x9a") ==
           "caf\xc3\xa9 \xe2\x88\x9a");
     CHECK(shadecheck::escape_control_bytes("\xff\xc3") == "\\xff\\xc3");

@@ -42,7 +42,8 @@ struct RegimeCheck : Catch::ITestInvoker {
 const bool registered = [] {
     static std::deque<std::string> names;
     static std::deque<Catch::AutoReg> regs;
-    for (const validate::Item& item : validate::atlas_items(fs::path(SHADECHECK_SCENES) / "atlas")) {
+    for (const validate::Item& item :
+         validate::atlas_items(fs::path(SHADECHECK_SCENES) / "atlas")) {
         names.push_back("atlas: " + item.name + " fails as theory says");
         regs.emplace_back(new RegimeCheck(item), CATCH_INTERNAL_LINEINFO, "",
                           Catch::NameAndTags{names.back(), "[atlas]"});

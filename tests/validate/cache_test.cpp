@@ -234,9 +234,10 @@ TEST_CASE(
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             INFO(l.state);
             CHECK(l.state.rfind("corrupted", 0) == 0);
-            CHECK_THAT(l.state, Catch::Contains(how == "fifo"   ? "it is a FIFO, not a regular file"
-                                                : how == "zero" ? "it is a symbolic link, not a regular file"
-                                                                : "more than the limit of"));
+            CHECK_THAT(l.state,
+                       Catch::Contains(how == "fifo"   ? "it is a FIFO, not a regular file"
+                                       : how == "zero" ? "it is a symbolic link, not a regular file"
+                                                       : "more than the limit of"));
             CHECK(seconds < 5);
             CHECK(!fs::exists(fs::symlink_status(cache.entry(inputs()))));
         }
