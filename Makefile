@@ -11,7 +11,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev openimageio-tools libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
   libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium \
-  clang-14 libfuzzer-14-dev eslint python3-cssutils
+  clang-14 libfuzzer-14-dev clang-format-14 eslint python3-cssutils
 
 .PHONY: all deps configure build test validate bench clean dev-test format fuzz
 
@@ -67,7 +67,8 @@ dev-test: deps
 	  cd build-dev && ctest --output-on-failure -j $(JOBS)
 
 format:
-	find scene renderer cli tests bench -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+	find util scene renderer exporters reference compare validate cli tests bench fuzz examples \
+	  \( -name '*.cpp' -o -name '*.h' \) 2>/dev/null | xargs clang-format-14 -i
 
 clean:
 	rm -rf $(BUILD_DIR) build-dev report

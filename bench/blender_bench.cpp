@@ -70,7 +70,9 @@ struct Timed {
     double render = 0, whole = 0;
 };
 
-scene::Scene load(const fs::path& file, int height) { return bench::load_at_height(file, height); }
+scene::Scene load(const fs::path& file, int height) {
+    return bench::load_at_height(file, height);
+}
 
 Timed time_native(const fs::path& file, const Args& a, scene::Method method,
                   renderer::Render& last) {

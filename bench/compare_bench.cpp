@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -21,14 +21,16 @@ namespace fs = std::filesystem;
 namespace {
 
 double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
 }
 
 /// CPU seconds of this process (all threads, user + system).
 double cpu() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 /// A render-like pair: shaded discs with an objectId AOV; B is 0.3 px right and 2% brighter.
@@ -38,11 +40,13 @@ void write_pair(const fs::path& a, const fs::path& b, int n) {
         for (int y = 0; y < n; ++y)
             for (int x = 0; x < n; ++x) {
                 float* p = &px[(std::size_t(y) * std::size_t(n) + std::size_t(x)) * 4];
-                const double xs = x - dx, u = xs / n - 0.5, v = double(y) / n - 0.5, r = std::hypot(u, v);
+                const double xs = x - dx, u = xs / n - 0.5, v = double(y) / n - 0.5,
+                             r = std::hypot(u, v);
                 const bool in = r < 0.35;
                 const double shade = in ? 0.2 + 0.8 * std::sqrt(1 - (r / 0.35) * (r / 0.35)) : 0.05;
                 for (int c = 0; c < 3; ++c)
-                    p[c] = gain * float(shade * (0.6 + 0.4 * std::sin(0.02 * xs + c)) * (1 + 0.1 * std::cos(0.05 * y)));
+                    p[c] = gain * float(shade * (0.6 + 0.4 * std::sin(0.02 * xs + c)) *
+                                        (1 + 0.1 * std::cos(0.05 * y)));
                 p[3] = in ? 1.0f : 0.0f;
             }
         auto out = OIIO::ImageOutput::create(file.string());
@@ -58,7 +62,8 @@ void write_pair(const fs::path& a, const fs::path& b, int n) {
 
 int main() {
     const int n = 2048;
-    const fs::path dir = fs::temp_directory_path() / fmt::format("shadecheck-compare-bench-{}", ::getpid());
+    const fs::path dir =
+        fs::temp_directory_path() / fmt::format("shadecheck-compare-bench-{}", ::getpid());
     fs::create_directories(dir);
     write_pair(dir / "a.exr", dir / "b.exr", n);
     double best_load = 1e30, best_compare = 1e30, best_cpu = 1e30;
@@ -76,15 +81,21 @@ int main() {
         best_compare = std::min(best_compare, t2 - t1);
     }
     fs::remove_all(dir);
-    fmt::print("compare_bench: {}x{} EXR pair, {} hardware threads\n", n, n, std::thread::hardware_concurrency());
+    fmt::print("compare_bench: {}x{} EXR pair, {} hardware threads\n", n, n,
+               std::thread::hardware_concurrency());
     fmt::print("  load both (OIIO, decode, SHA-256): {:.3f} s\n", best_load);
-    fmt::print("  compare, every metric over {} masks (stats, SSIM, FLIP, gain, shift): {:.3f} s  (target < 1 s)\n",
-               r.masks.size(), best_compare);
+    fmt::print(
+        "  compare, every metric over {} masks (stats, SSIM, FLIP, gain, shift): {:.3f} s  (target "
+        "< 1 s)\n",
+        r.masks.size(), best_compare);
     double load[3] = {-1, -1, -1};
     ::getloadavg(load, 3);
-    fmt::print("  compare CPU time (all threads): {:.3f} s; load average at exit {:.2f} {:.2f} {:.2f} (1, 5, 15 min)\n",
-               best_cpu, load[0], load[1], load[2]);
-    fmt::print("  check: gain {:.4f} (expect 1.02), shift dx {:+.3f} px (expect +0.3), FLIP mean {:.4f}\n",
-               r.gain.gain, r.shift.dx, r.masks.front().flip_mean.value_or(-1));
+    fmt::print(
+        "  compare CPU time (all threads): {:.3f} s; load average at exit {:.2f} {:.2f} {:.2f} (1, "
+        "5, 15 min)\n",
+        best_cpu, load[0], load[1], load[2]);
+    fmt::print(
+        "  check: gain {:.4f} (expect 1.02), shift dx {:+.3f} px (expect +0.3), FLIP mean {:.4f}\n",
+        r.gain.gain, r.shift.dx, r.masks.front().flip_mean.value_or(-1));
     return 0;
 }

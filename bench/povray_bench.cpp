@@ -91,7 +91,9 @@ Args parse_args(int argc, char** argv) {
     return a;
 }
 
-scene::Scene load(const fs::path& file, const Args& a) { return bench::load_at_height(file, a.height); }
+scene::Scene load(const fs::path& file, const Args& a) {
+    return bench::load_at_height(file, a.height);
+}
 
 struct Timed {
     double render = 0, render_cpu = 0, whole = 0;

@@ -53,8 +53,9 @@ Timing time_render(const scene::Scene& s, scene::Shading shading) {
         const renderer::World world(s, shading);
         const auto t0 = std::chrono::steady_clock::now();
         renderer::raster::rasterize(world);
-        best.visibility = std::min(
-            best.visibility, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        best.visibility =
+            std::min(best.visibility,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     return best;
 }
@@ -65,18 +66,22 @@ void row(const char* label, const scene::Scene& s, scene::Shading shading) {
     const Timing t = time_render(s, shading);
     fmt::print("{:<24} {:>9.0f} {:>9} {:>8} {:>10.2f} {:>12.2f} {:>10.2f} {:>10.2f}\n", label, tris,
                fmt::format("{}x{}", s.image.width, s.image.height), scene::to_string(shading),
-               1e3 * t.total, 1e3 * t.visibility, tris / t.visibility / 1e6, pixels / t.total / 1e6);
+               1e3 * t.total, 1e3 * t.visibility, tris / t.visibility / 1e6,
+               pixels / t.total / 1e6);
 }
 
 }  // namespace
 
 int main() {
-    fmt::print("{:<24} {:>9} {:>9} {:>8} {:>10} {:>12} {:>10} {:>10}\n", "case", "triangles", "pixels",
-               "shading", "total ms", "raster ms", "Mtri/s", "Mpix/s");
+    fmt::print("{:<24} {:>9} {:>9} {:>8} {:>10} {:>12} {:>10} {:>10}\n", "case", "triangles",
+               "pixels", "shading", "total ms", "raster ms", "Mtri/s", "Mpix/s");
     const scene::Scene base = teapot_scene(40, 512);
     for (auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong})
         row("teapot s=40", base, shading);
-    for (int sub : {10, 20, 40, 80, 160}) row(fmt::format("triangles s={}", sub).c_str(), teapot_scene(sub, 512), scene::Shading::phong);
-    for (int size : {256, 512, 1024, 2048}) row(fmt::format("pixels {}", size).c_str(), teapot_scene(40, size), scene::Shading::phong);
+    for (int sub : {10, 20, 40, 80, 160})
+        row(fmt::format("triangles s={}", sub).c_str(), teapot_scene(sub, 512),
+            scene::Shading::phong);
+    for (int size : {256, 512, 1024, 2048})
+        row(fmt::format("pixels {}", size).c_str(), teapot_scene(40, size), scene::Shading::phong);
     return 0;
 }

@@ -2,8 +2,8 @@
 /// Display transforms for pictures (report and PNG only; data stays linear).
 #include <cstdint>
 #include <optional>
-#include <string>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace shadecheck::renderer {

@@ -24,12 +24,13 @@ bool normals_are_face_normals(const scene::TriangleMesh& mesh) {
 
 bool lights_and_viewer_at_infinity(const World& world) {
     if (!world.camera().orthographic()) return false;
-    return std::all_of(world.scene().lights.begin(), world.scene().lights.end(),
-                       [](const scene::Light& l) { return l.type == scene::LightType::directional; });
+    return std::all_of(
+        world.scene().lights.begin(), world.scene().lights.end(),
+        [](const scene::Light& l) { return l.type == scene::LightType::directional; });
 }
 
 struct WorstError {
-    double error = 0;       ///< relative to max(1, peak)
+    double error = 0;  ///< relative to max(1, peak)
     std::uint32_t tri = 0;
 };
 

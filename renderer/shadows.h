@@ -10,7 +10,7 @@
 namespace shadecheck::renderer {
 
 class ShadowOracle {
-public:
+  public:
     virtual ~ShadowOracle() = default;
     /// S ∈ [0, 1] for light `light` (scene order) at world point P lying on
     /// `primitive`. Ng is the unit geometric normal on the side the viewer

@@ -21,19 +21,28 @@ bool is_analytic(const Shape& shape) {
 
 const char* to_string(Shading s) {
     switch (s) {
-        case Shading::flat: return "flat";
-        case Shading::gouraud: return "gouraud";
-        case Shading::phong: return "phong";
-        case Shading::automatic: return "auto";
+        case Shading::flat:
+            return "flat";
+        case Shading::gouraud:
+            return "gouraud";
+        case Shading::phong:
+            return "phong";
+        case Shading::automatic:
+            return "auto";
     }
     return "?";
 }
-const char* to_string(Method m) { return m == Method::raster ? "raster" : "raytrace"; }
+const char* to_string(Method m) {
+    return m == Method::raster ? "raster" : "raytrace";
+}
 const char* to_string(ShadowMode m) {
     switch (m) {
-        case ShadowMode::ray: return "ray";
-        case ShadowMode::map: return "map";
-        case ShadowMode::none: return "none";
+        case ShadowMode::ray:
+            return "ray";
+        case ShadowMode::map:
+            return "map";
+        case ShadowMode::none:
+            return "none";
     }
     return "?";
 }

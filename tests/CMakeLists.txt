@@ -190,6 +190,10 @@ add_test(NAME tests.names_have_no_semicolon
 add_test(NAME tests.layers_are_respected
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 
+# Every .h/.cpp formatted as .clang-format says (`make format` applies it).
+add_test(NAME tests.code_is_formatted
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_format.py ${PROJECT_SOURCE_DIR})
+
 # The fuzzers of fuzz/ (a clang-14 build of their own), each over its
 # regression inputs and then for 45 s from the seed corpus: no crash, leak,
 # undefined behaviour, timeout (10 s) or 2 GB of memory.

@@ -26,7 +26,7 @@ std::optional<scene::ShadowMode> reference_shadows(const scene::Scene& s) {
 }
 
 class Povray final : public Reference {
-public:
+  public:
     explicit Povray(ReferenceConfig c) : m_config(std::move(c)) {}
     std::string name() const override { return "povray"; }
     std::string label() const override { return "POV-Ray"; }
@@ -41,7 +41,8 @@ public:
         auto e = std::make_shared<exporters::povray::Export>(exporters::povray::export_scene(s, o));
         Prepared p;
         p.content = e->pov + "\n--ini--\n" + e->ini;
-        for (const auto& line : exporters::povray::render_settings(*e, "N")) p.content += "\n" + line;
+        for (const auto& line : exporters::povray::render_settings(*e, "N"))
+            p.content += "\n" + line;
         p.fidelity = e->fidelity;
         p.handle = e;
         return p;
@@ -58,7 +59,7 @@ public:
         return out;
     }
 
-private:
+  private:
     reference::PovrayOptions options() const {
         reference::PovrayOptions o;
         o.povray = m_config.executable;
@@ -71,7 +72,7 @@ private:
 
 #if SHADECHECK_HAVE_BLENDER
 class Blender final : public Reference {
-public:
+  public:
     explicit Blender(ReferenceConfig c) : m_config(std::move(c)) {}
     std::string name() const override { return "blender"; }
     std::string label() const override { return "Blender"; }
@@ -83,7 +84,8 @@ public:
     Prepared prepare(const scene::Scene& s) const override {
         exporters::blender::ExportOptions o;
         o.shadows = reference_shadows(s);
-        auto e = std::make_shared<exporters::blender::Export>(exporters::blender::export_scene(s, o));
+        auto e =
+            std::make_shared<exporters::blender::Export>(exporters::blender::export_scene(s, o));
         Prepared p;
         p.content = e->data_json;
         p.fidelity = e->fidelity;
@@ -103,7 +105,7 @@ public:
         return out;
     }
 
-private:
+  private:
     reference::BlenderOptions options() const {
         reference::BlenderOptions o;
         o.blender = m_config.executable;
@@ -116,7 +118,7 @@ private:
 #else
 /// This build has no Blender exporter: every scene gets a loud skip, never a pass.
 class Blender final : public Reference {
-public:
+  public:
     explicit Blender(ReferenceConfig) {}
     std::string name() const override { return "blender"; }
     std::string label() const override { return "Blender"; }
@@ -144,6 +146,8 @@ std::unique_ptr<Reference> make_blender(const ReferenceConfig& config) {
     return std::make_unique<Blender>(config);
 }
 
-bool blender_support_built() { return SHADECHECK_HAVE_BLENDER != 0; }
+bool blender_support_built() {
+    return SHADECHECK_HAVE_BLENDER != 0;
+}
 
 }  // namespace shadecheck::validate

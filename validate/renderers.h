@@ -20,8 +20,8 @@ struct Term {
 
 /// What a reference renderer returns for a scene (or what its cache holds).
 struct ReferenceRender {
-    reference::LinearImage image;  ///< linear RGB, scene units
-    std::vector<Term> terms;       ///< per-term images where the renderer gives them
+    reference::LinearImage image;       ///< linear RGB, scene units
+    std::vector<Term> terms;            ///< per-term images where the renderer gives them
     exporters::FidelityTable fidelity;  ///< the export's table plus the output-precision row
     std::string version;
     double seconds = 0;         ///< every process, wall
@@ -38,7 +38,7 @@ struct Prepared {
 };
 
 class Reference {
-public:
+  public:
     virtual ~Reference() = default;
     virtual std::string name() const = 0;   ///< "povray", "blender"
     virtual std::string label() const = 0;  ///< "POV-Ray", "Blender"

@@ -54,7 +54,8 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 
 /// First and last pixel whose center (i + ½) lies in [lo, hi] (fixed point).
 void pixel_span(std::int64_t lo, std::int64_t hi, int limit, int& first, int& last) {
-    first = int(std::max<std::int64_t>(0, floor_div(lo - kSubpixel / 2 + kSubpixel - 1, kSubpixel)));
+    first =
+        int(std::max<std::int64_t>(0, floor_div(lo - kSubpixel / 2 + kSubpixel - 1, kSubpixel)));
     last = int(std::min<std::int64_t>(limit - 1, floor_div(hi - kSubpixel / 2, kSubpixel)));
 }
 
@@ -67,7 +68,8 @@ bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, i
         t.x[k] = round_half_away(r[k].x() * kSubpixel);
         t.y[k] = round_half_away(r[k].y() * kSubpixel);
     }
-    const std::int64_t area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
+    const std::int64_t area =
+        (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
     if (area == 0) return false;
     if (area < 0) {
         std::swap(t.x[1], t.x[2]);
@@ -78,12 +80,16 @@ bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, i
     for (int a = 0; a < 3; ++a) {
         const double q0 = attr[0][a], q1 = attr[1][a], q2 = attr[2][a];
         t.plane[a][0] = q0;
-        t.plane[a][1] = ((q1 - q0) * (r[2].y() - r[0].y()) - (q2 - q0) * (r[1].y() - r[0].y())) / den;
-        t.plane[a][2] = ((q2 - q0) * (r[1].x() - r[0].x()) - (q1 - q0) * (r[2].x() - r[0].x())) / den;
+        t.plane[a][1] =
+            ((q1 - q0) * (r[2].y() - r[0].y()) - (q2 - q0) * (r[1].y() - r[0].y())) / den;
+        t.plane[a][2] =
+            ((q2 - q0) * (r[1].x() - r[0].x()) - (q1 - q0) * (r[2].x() - r[0].x())) / den;
     }
     t.primitive = primitive;
-    pixel_span(std::min({t.x[0], t.x[1], t.x[2]}), std::max({t.x[0], t.x[1], t.x[2]}), width, t.x0, t.x1);
-    pixel_span(std::min({t.y[0], t.y[1], t.y[2]}), std::max({t.y[0], t.y[1], t.y[2]}), height, t.y0, t.y1);
+    pixel_span(std::min({t.x[0], t.x[1], t.x[2]}), std::max({t.x[0], t.x[1], t.x[2]}), width, t.x0,
+               t.x1);
+    pixel_span(std::min({t.y[0], t.y[1], t.y[2]}), std::max({t.y[0], t.y[1], t.y[2]}), height, t.y0,
+               t.y1);
     return t.x0 <= t.x1 && t.y0 <= t.y1;
 }
 
@@ -150,7 +156,10 @@ std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& ca
             cv[i] = {pc, camera.raster_from_camera(pc), camera.orthographic() ? 1.0 : 1.0 / pc.z()};
         });
         for (std::uint32_t b = 0; b < mesh.mesh.triangle_count(); b += kChunk)
-            tasks.push_back({&mesh, b, std::min<std::uint32_t>(b + kChunk, std::uint32_t(mesh.mesh.triangle_count())), &cv});
+            tasks.push_back(
+                {&mesh, b,
+                 std::min<std::uint32_t>(b + kChunk, std::uint32_t(mesh.mesh.triangle_count())),
+                 &cv});
     }
     std::vector<std::vector<ScreenTriangle>> per_task(tasks.size());
     parallel_chunks(std::size_t(0), tasks.size(), std::size_t(1), [&](std::size_t k) {
@@ -158,7 +167,8 @@ std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& ca
         per_task[k].reserve(task.end - task.begin);
         for (std::uint32_t t = task.begin; t < task.end; ++t) {
             const auto& tri = task.mesh->mesh.triangles[t];
-            const CameraVertex* cv[3] = {&(*task.cv)[tri[0]], &(*task.cv)[tri[1]], &(*task.cv)[tri[2]]};
+            const CameraVertex* cv[3] = {&(*task.cv)[tri[0]], &(*task.cv)[tri[1]],
+                                         &(*task.cv)[tri[2]]};
             set_up_triangle(camera, volume, cv, task.mesh->first_primitive + t, per_task[k]);
         }
     });
@@ -231,7 +241,8 @@ std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, 
 /// sphere that reaches behind the eye costs only the pixels it can cover.
 /// Empty (x0 > x1) when the box lies wholly before the near plane; the whole
 /// image for non-finite bounds.
-void sphere_bounds(const CameraModel& camera, const SphereGeometry& g, int& x0, int& x1, int& y0, int& y1) {
+void sphere_bounds(const CameraModel& camera, const SphereGeometry& g, int& x0, int& x1, int& y0,
+                   int& y1) {
     const Eigen::AlignedBox3d box = g.bounds();
     Vec3 pc[8];
     for (int c = 0; c < 8; ++c)
@@ -320,7 +331,8 @@ VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, 
     std::vector<std::uint32_t> binned(offsets.back());
     std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
     for (std::uint32_t k = 0; k < tris.size(); ++k)
-        for (int b = tris[k].y0 / kBandRows; b <= tris[k].y1 / kBandRows; ++b) binned[fill[std::size_t(b)]++] = k;
+        for (int b = tris[k].y0 / kBandRows; b <= tris[k].y1 / kBandRows; ++b)
+            binned[fill[std::size_t(b)]++] = k;
 
     std::vector<std::array<int, 4>> sphere_px(world.spheres().size());
     for (std::size_t s = 0; s < sphere_px.size(); ++s) {
@@ -331,15 +343,19 @@ VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, 
     std::atomic<std::size_t> fragments{0};
     // Streamed: one band buffer per thread, reused band after band (a band's
     // body runs start to end on one thread: nothing in it waits on TBB).
-    std::vector<VisibilityBuffer> scratch(done ? std::size_t(tbb::this_task_arena::max_concurrency()) : 0);
+    std::vector<VisibilityBuffer> scratch(
+        done ? std::size_t(tbb::this_task_arena::max_concurrency()) : 0);
     parallel_chunks(0, bands, 1, [&](int b) {
         const int row0 = b * kBandRows, row1 = std::min(H, row0 + kBandRows);
         VisibilityBuffer own;
         const int slot = tbb::this_task_arena::current_thread_index();
-        VisibilityBuffer& band = slot >= 0 && std::size_t(slot) < scratch.size() ? scratch[std::size_t(slot)] : own;
+        VisibilityBuffer& band =
+            slot >= 0 && std::size_t(slot) < scratch.size() ? scratch[std::size_t(slot)] : own;
         if (done) {
-            if (depth_only) band.clear(W, row0, row1 - row0, true);
-            else band.clear_depth(W, row0, row1 - row0);
+            if (depth_only)
+                band.clear(W, row0, row1 - row0, true);
+            else
+                band.clear_depth(W, row0, row1 - row0);
         }
         VisibilityBuffer& target = done ? band : vb;
         std::size_t local = 0;

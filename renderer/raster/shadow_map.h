@@ -58,7 +58,7 @@ struct ShadowMapSettings {
 void validate(const ShadowMapSettings& settings);
 
 class ShadowMaps : public ShadowOracle {
-public:
+  public:
     /// Renders a map for every light whose `shadows` flag is on (none for the
     /// others), in parallel within a memory budget for the rasterizer's
     /// per-pixel buffers. Throws Error for settings out of range.
@@ -85,7 +85,7 @@ public:
     const Vec3& bounds_center() const { return m_center; }
     double bounds_radius() const { return m_radius; }
 
-private:
+  private:
     /// One depth image: the camera it was rendered with and its view-axis
     /// depths, row-major, row 0 at the top, +∞ where nothing was hit.
     struct Face {

@@ -28,11 +28,14 @@ double RayShadows::visibility(std::size_t light_index, const Vec3& P, const Vec3
     const Vec3 origin = P + side * kShadowOffset * scale * Ng;
     const std::uint32_t skip = primitive < m_world.triangle_count() ? primitive : kNoPrimitive;
     if (light.type == scene::LightType::directional)
-        return m_bvh.any_hit({origin, lv.L}, 0.0, std::numeric_limits<double>::infinity(), skip) ? 0.0 : 1.0;
+        return m_bvh.any_hit({origin, lv.L}, 0.0, std::numeric_limits<double>::infinity(), skip)
+                   ? 0.0
+                   : 1.0;
     const Vec3 to_light = light.position - origin;
     const double d = to_light.norm();
     if (!(d > 0)) return 1.0;
-    // Stop short of the light by the same relative offset: a light on a surface is not occluded by it.
+    // Stop short of the light by the same relative offset: a light on a surface is not occluded by
+    // it.
     const double t_max = d - kShadowOffset * scale;
     return m_bvh.any_hit({origin, to_light / d}, 0.0, t_max, skip) ? 0.0 : 1.0;
 }

@@ -17,12 +17,12 @@ namespace shadecheck::renderer::raytrace {
 inline constexpr double kShadowOffset = 1e-9;
 
 class RayShadows : public ShadowOracle {
-public:
+  public:
     RayShadows(const World& world, const Bvh& bvh);
     double visibility(std::size_t light, const Vec3& P, const Vec3& Ng,
                       std::uint32_t primitive) const override;
 
-private:
+  private:
     const World& m_world;
     const Bvh& m_bvh;
     double m_scene_radius;

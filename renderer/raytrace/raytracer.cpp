@@ -53,7 +53,8 @@ void trace_streamed(const World& world, const Bvh& bvh, const raster::BlockDone&
         const int y0 = band * kTile, y1 = std::min(y0 + kTile, H);
         raster::VisibilityBuffer vb;
         vb.clear(W, y0, y1 - y0);
-        for (int x0 = 0; x0 < W; x0 += kTile) trace_tile(camera, bvh, x0, std::min(x0 + kTile, W), y0, y1, vb);
+        for (int x0 = 0; x0 < W; x0 += kTile)
+            trace_tile(camera, bvh, x0, std::min(x0 + kTile, W), y0, y1, vb);
         done(vb, 0, W, y0, y1);
     });
 }

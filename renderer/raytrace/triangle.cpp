@@ -68,9 +68,12 @@ std::optional<TriangleHit> intersect_permuted(const Vec3& o, double sx, double s
 std::optional<TriangleHit> TriangleRay::intersect(const Vec3& p0, const Vec3& p1, const Vec3& p2,
                                                   double t_min, double t_max) const {
     switch (m_kz) {
-        case 0: return intersect_permuted<0>(m_origin, m_sx, m_sy, m_sz, p0, p1, p2, t_min, t_max);
-        case 1: return intersect_permuted<1>(m_origin, m_sx, m_sy, m_sz, p0, p1, p2, t_min, t_max);
-        default: return intersect_permuted<2>(m_origin, m_sx, m_sy, m_sz, p0, p1, p2, t_min, t_max);
+        case 0:
+            return intersect_permuted<0>(m_origin, m_sx, m_sy, m_sz, p0, p1, p2, t_min, t_max);
+        case 1:
+            return intersect_permuted<1>(m_origin, m_sx, m_sy, m_sz, p0, p1, p2, t_min, t_max);
+        default:
+            return intersect_permuted<2>(m_origin, m_sx, m_sy, m_sz, p0, p1, p2, t_min, t_max);
     }
 }
 

@@ -27,8 +27,8 @@ TEST_CASE("cli: export blender writes the data, the fixed driver and the fidelit
     const fs::path data = dir / "x" / "phong-m11.json";
     CHECK(nlohmann::json::parse(slurp(data)).at("format") == "shadecheck-blender/1");
     CHECK(slurp(dir / "x" / "driver.py") == exporters::blender::driver_source());
-    const auto table = exporters::fidelity_from_json(
-        slurp(dir / "x" / "phong-m11.fidelity.json"), "phong-m11.fidelity.json");
+    const auto table = exporters::fidelity_from_json(slurp(dir / "x" / "phong-m11.fidelity.json"),
+                                                     "phong-m11.fidelity.json");
     CHECK(table.renderer == "blender");
 }
 
@@ -40,7 +40,8 @@ TEST_CASE(
     const std::string scene = std::string(SHADECHECK_SCENES) + "/shadow-sphere-on-plane.json";
     const fs::path exr = dir / "ref.exr", blend = dir / "ref.blend";
     REQUIRE(run("reference blender " + scene + " -o " + exr.string() + " --blend " +
-                blend.string() + " --threads 2 -q", dir) == 0);
+                    blend.string() + " --threads 2 -q",
+                dir) == 0);
     const reference::LinearImage img = reference::read_linear_rgb(exr);
     const scene::Scene s = scene::load_scene(scene);
     CHECK(img.width == s.image.width);

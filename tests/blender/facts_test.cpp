@@ -109,7 +109,8 @@ scene::Scene busy_scene(const std::string& name, const std::string& highlight) {
       "lights": [{"type": "point", "position": [1, 2, 1], "intensity": [2, 2, 2],
                   "attenuation": {"model": "inverse_square"}},
                  {"type": "directional", "direction": [-1, -1, 0], "intensity": [0.4, 0.4, 0.4]}],
-      "materials": {"m": {"ka": 0.5, "kd": 0.6, "ks": 0.4, "m": 11, "highlight": ")" + highlight + R"("}},
+      "materials": {"m": {"ka": 0.5, "kd": 0.6, "ks": 0.4, "m": 11, "highlight": ")" +
+                            highlight + R"("}},
       "objects": [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "size": 6, "material": "m"},
                   {"shape": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "m"}]})");
 }

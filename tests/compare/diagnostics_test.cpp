@@ -38,7 +38,8 @@ TEST_CASE("gain: no gain finding when a gain does not explain the difference") {
 }
 
 TEST_CASE("shift: a 1-pixel shift to the right is estimated as 1.0 +- 0.05 px") {
-    const cmp::CompareResult r = cmp::compare_images(textured(128, 96), textured(128, 96, 1.0, 0.0));
+    const cmp::CompareResult r =
+        cmp::compare_images(textured(128, 96), textured(128, 96, 1.0, 0.0));
     REQUIRE(r.shift.valid);
     CHECK(r.shift.dx == Approx(1.0).margin(0.05));
     CHECK(r.shift.dy == Approx(0.0).margin(0.05));
@@ -46,14 +47,16 @@ TEST_CASE("shift: a 1-pixel shift to the right is estimated as 1.0 +- 0.05 px") 
 }
 
 TEST_CASE("shift: a 1-pixel shift upwards is estimated as dy = -1.0 +- 0.05 px") {
-    const cmp::CompareResult r = cmp::compare_images(textured(96, 128), textured(96, 128, 0.0, -1.0));
+    const cmp::CompareResult r =
+        cmp::compare_images(textured(96, 128), textured(96, 128, 0.0, -1.0));
     CHECK(r.shift.dx == Approx(0.0).margin(0.05));
     CHECK(r.shift.dy == Approx(-1.0).margin(0.05));
     CHECK(has_finding(r, "px up"));
 }
 
 TEST_CASE("shift: a half-pixel shift of a band-limited image is estimated within 0.1 px") {
-    const cmp::CompareResult r = cmp::compare_images(textured(128, 128), textured(128, 128, 0.5, 0.0));
+    const cmp::CompareResult r =
+        cmp::compare_images(textured(128, 128), textured(128, 128, 0.5, 0.0));
     CHECK(r.shift.dx == Approx(0.5).margin(0.1));
     CHECK(r.shift.dy == Approx(0.0).margin(0.05));
 }
@@ -65,11 +68,14 @@ TEST_CASE("shift: identical images show no shift and no finding") {
     CHECK(r.findings.empty());
 }
 
-TEST_CASE("shift and SSIM read the same display luminance with FLIP off (its strips write it otherwise)") {
+TEST_CASE(
+    "shift and SSIM read the same display luminance with FLIP off (its strips write it "
+    "otherwise)") {
     const cmp::Image a = textured(128, 96), b = textured(128, 96, 0.5, 0.25);
     cmp::CompareOptions no_flip;
     no_flip.flip = false;
-    const cmp::CompareResult with = cmp::compare_images(a, b), without = cmp::compare_images(a, b, no_flip);
+    const cmp::CompareResult with = cmp::compare_images(a, b),
+                             without = cmp::compare_images(a, b, no_flip);
     CHECK_FALSE(without.masks.front().flip_mean.has_value());
     // The same planes: equal up to the order of the parallel sums of the SSIM mean.
     CHECK(without.shift.dx == Approx(with.shift.dx).epsilon(1e-12));
@@ -103,7 +109,8 @@ TEST_CASE("uniform: an image whose every value is equal is warned about, with th
 
 TEST_CASE("uniform: with NaN the warning is std::minmax_element's answer, as before") {
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (const std::size_t at : {std::size_t(0), std::size_t(1), std::size_t(1000), std::size_t(3599)}) {
+    for (const std::size_t at :
+         {std::size_t(0), std::size_t(1), std::size_t(1000), std::size_t(3599)}) {
         INFO("NaN at value " << at);
         cmp::Image a = constant(40, 30, 0.5f);
         a.pixels[at] = nan;

@@ -14,7 +14,8 @@ namespace {
 /// |got − exact| in units of the float spacing at the float nearest `exact`.
 double ulps(float got, double exact) {
     const float nearest = float(exact);
-    const double spacing = double(std::nextafter(nearest, std::numeric_limits<float>::infinity())) - nearest;
+    const double spacing =
+        double(std::nextafter(nearest, std::numeric_limits<float>::infinity())) - nearest;
     return std::abs(double(got) - exact) / spacing;
 }
 

@@ -35,15 +35,18 @@ std::string dump_dom(const std::string& chromium, const fs::path& page, const fs
 
 /// Reports the page's own health record; true when all n images loaded and no error was seen.
 bool healthy(const std::string& dom, const std::string& label) {
-    const std::string loaded = attribute(dom, "data-images-loaded"), errors = attribute(dom, "data-errors");
+    const std::string loaded = attribute(dom, "data-images-loaded"),
+                      errors = attribute(dom, "data-errors");
     std::smatch m;
     std::string error_text;
-    if (std::regex_search(dom, m, std::regex("<pre id=\"errors\">([^<]*)</pre>"))) error_text = m[1];
+    if (std::regex_search(dom, m, std::regex("<pre id=\"errors\">([^<]*)</pre>")))
+        error_text = m[1];
     std::cout << label << ": images loaded " << loaded << ", errors " << errors
               << (error_text.empty() ? "" : "\n" + error_text) << "\n";
     const auto slash = loaded.find('/');
-    return slash != std::string::npos && slash > 0 && loaded.substr(0, slash) == loaded.substr(slash + 1) &&
-           loaded.substr(0, slash) != "0" && errors == "0" && error_text.empty();
+    return slash != std::string::npos && slash > 0 &&
+           loaded.substr(0, slash) == loaded.substr(slash + 1) && loaded.substr(0, slash) != "0" &&
+           errors == "0" && error_text.empty();
 }
 
 }  // namespace
@@ -60,24 +63,29 @@ int main() {
                      "SHADECHECK_ALLOW_SKIP=1 to skip this test\n";
         return 1;
     }
-    const fs::path dir = fs::temp_directory_path() / ("shadecheck-html-browser-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("shadecheck-html-browser-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     const cmp::Image a = textured(96, 64), b = textured(96, 64, 1.0, 0.0);
     const cmp::CompareResult r = cmp::compare_images(a, b);
     cmp::write_html(dir / "report", r, a, b, cmp::default_scale(r));
     fs::create_directories(dir / "profile-good");
-    const bool good = healthy(dump_dom(chromium, dir / "report" / "index.html", dir / "profile-good"), "report");
+    const bool good =
+        healthy(dump_dom(chromium, dir / "report" / "index.html", dir / "profile-good"), "report");
 
     // Negative control: a missing image and a throwing script must both be seen.
     std::ifstream in(dir / "report" / "index.html");
     std::stringstream ss;
     ss << in.rdbuf();
-    std::string broken = std::regex_replace(ss.str(), std::regex("src=\"b.png\""), "src=\"missing.png\"");
-    broken = std::regex_replace(broken, std::regex("</body>"), "<script>undefined_function();</script></body>");
+    std::string broken =
+        std::regex_replace(ss.str(), std::regex("src=\"b.png\""), "src=\"missing.png\"");
+    broken = std::regex_replace(broken, std::regex("</body>"),
+                                "<script>undefined_function();</script></body>");
     std::ofstream(dir / "report" / "broken.html") << broken;
     fs::create_directories(dir / "profile-broken");
-    const bool broken_ok = healthy(dump_dom(chromium, dir / "report" / "broken.html", dir / "profile-broken"),
-                                   "broken control");
+    const bool broken_ok =
+        healthy(dump_dom(chromium, dir / "report" / "broken.html", dir / "profile-broken"),
+                "broken control");
     if (!good) std::cerr << "FAILED: the report did not load cleanly in " << chromium << "\n";
     if (broken_ok) std::cerr << "FAILED: the broken control page was not detected\n";
     if (good && !broken_ok) fs::remove_all(dir);

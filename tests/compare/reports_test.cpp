@@ -13,8 +13,10 @@ using namespace compare_test;
 using Catch::Detail::Approx;
 
 TEST_CASE("sha256: the FIPS 180-2 test vectors") {
-    CHECK(cmp::sha256_bytes("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-    CHECK(cmp::sha256_bytes("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    CHECK(cmp::sha256_bytes("abc") ==
+          "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    CHECK(cmp::sha256_bytes("") ==
+          "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 TEST_CASE("json: every metric, the thresholds, the verdict and the exit code") {
@@ -69,16 +71,19 @@ TEST_CASE("error maps: a scale bar under the image, magma from black to pale yel
 }
 
 TEST_CASE("html: the folder holds the page, both previews, the maps and the JSON") {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "shadecheck-html-unit";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / "shadecheck-html-unit";
     std::filesystem::remove_all(dir);
     const cmp::Image a = textured(32, 24), b = textured(32, 24, 1.0, 0.0);
     const cmp::CompareResult r = cmp::compare_images(a, b);
     cmp::write_html(dir, r, a, b, cmp::default_scale(r));
-    for (const char* f : {"index.html", "a.png", "b.png", "abs.png", "signed.png", "flip.png", "result.json"})
+    for (const char* f :
+         {"index.html", "a.png", "b.png", "abs.png", "signed.png", "flip.png", "result.json"})
         CHECK(std::filesystem::exists(dir / f));
     std::ifstream in(dir / "index.html");
     std::stringstream ss;
     ss << in.rdbuf();
-    CHECK_THAT(ss.str(), Catch::Contains("data-images-loaded") && Catch::Contains("id=\"errors\"") &&
-                             Catch::Contains("src=\"a.png\"") && Catch::Contains("px right of A"));
+    CHECK_THAT(ss.str(), Catch::Contains("data-images-loaded") &&
+                             Catch::Contains("id=\"errors\"") && Catch::Contains("src=\"a.png\"") &&
+                             Catch::Contains("px right of A"));
 }

@@ -10,8 +10,8 @@
 #include "test_scenes.h"
 
 using namespace shadecheck;
-using scene::AttenuationModel;
 using Catch::Matchers::WithinRel;
+using scene::AttenuationModel;
 
 namespace {
 
@@ -39,17 +39,20 @@ void check_color(const Color& got, const Color& want) {
 
 }  // namespace
 
-TEST_CASE("attenuation: none is 1, inverse_square is 1/d², quadratic is min(1/(c1+c2·d+c3·d²), 1)") {
+TEST_CASE(
+    "attenuation: none is 1, inverse_square is 1/d², quadratic is min(1/(c1+c2·d+c3·d²), 1)") {
     const auto l = [](AttenuationModel m, double c1 = 0, double c2 = 0, double c3 = 0) {
         return test::point_light(Vec3::Zero(), Color::Ones(), m, c1, c2, c3);
     };
     CHECK(renderer::attenuation_factor(l(AttenuationModel::none), 7.0) == 1.0);
-    CHECK_THAT(renderer::attenuation_factor(l(AttenuationModel::inverse_square), 3.0), WithinRel(1.0 / 9.0, 1e-15));
+    CHECK_THAT(renderer::attenuation_factor(l(AttenuationModel::inverse_square), 3.0),
+               WithinRel(1.0 / 9.0, 1e-15));
     CHECK_THAT(renderer::attenuation_factor(l(AttenuationModel::quadratic, 1, 0.5, 0.25), 2.0),
                WithinRel(1.0 / 3.0, 1e-15));
     // c1 < 1 near the light: the min(·, 1) clamp holds the factor at 1.
     CHECK(renderer::attenuation_factor(l(AttenuationModel::quadratic, 0.1, 0, 0.1), 0.5) == 1.0);
-    CHECK(renderer::attenuation_factor(test::directional_light(-Vec3::UnitY(), Color::Ones()), 1e9) == 1.0);
+    CHECK(renderer::attenuation_factor(test::directional_light(-Vec3::UnitY(), Color::Ones()),
+                                       1e9) == 1.0);
 }
 
 TEST_CASE("specular: no highlight where N·L ≤ 0, even when R·V or N·H would be positive") {
@@ -75,15 +78,18 @@ TEST_CASE("lambert: a facing plane lit head-on at distance d is Ip·kd·Od·f_at
         check_color(center(s), Ip * kd * Od);
     }
     SECTION("inverse square: 1/d²") {
-        s.lights.push_back(test::point_light(Vec3(0, 0, d), Color::Constant(Ip), AttenuationModel::inverse_square));
+        s.lights.push_back(test::point_light(Vec3(0, 0, d), Color::Constant(Ip),
+                                             AttenuationModel::inverse_square));
         check_color(center(s), Ip * kd * Od / (d * d));
     }
     SECTION("quadratic: 1/(c1 + c2·d + c3·d²)") {
-        s.lights.push_back(test::point_light(Vec3(0, 0, d), Color::Constant(Ip), AttenuationModel::quadratic, 1.0, 0.3, 0.2));
+        s.lights.push_back(test::point_light(Vec3(0, 0, d), Color::Constant(Ip),
+                                             AttenuationModel::quadratic, 1.0, 0.3, 0.2));
         check_color(center(s), Ip * kd * Od / (1.0 + 0.3 * d + 0.2 * d * d));
     }
     SECTION("quadratic with c1 < 1 close to the light is clamped at 1") {
-        s.lights.push_back(test::point_light(Vec3(0, 0, 0.5), Color::Constant(Ip), AttenuationModel::quadratic, 0.1, 0.0, 0.2));
+        s.lights.push_back(test::point_light(Vec3(0, 0, 0.5), Color::Constant(Ip),
+                                             AttenuationModel::quadratic, 0.1, 0.0, 0.2));
         check_color(center(s), Ip * kd * Od);
     }
 }
@@ -94,7 +100,8 @@ TEST_CASE("lambert: a directional light at angle θ gives Ip·kd·cosθ, at graz
         const double th = theta_deg * std::numbers::pi / 180;
         scene::Scene s = facing_plane(0, 0.8, 0, 1);
         // The light travels towards the plane: direction = −L.
-        s.lights.push_back(test::directional_light(-Vec3(std::sin(th), 0, std::cos(th)), Color(1, 2, 3)));
+        s.lights.push_back(
+            test::directional_light(-Vec3(std::sin(th), 0, std::cos(th)), Color(1, 2, 3)));
         check_color(center(s), Color(1, 2, 3) * 0.8 * std::cos(th));
     }
 }
@@ -111,8 +118,10 @@ TEST_CASE("phong: with V = N and the light at θ, R·V = cosθ and the highlight
         for (double theta_deg : {10.0, 35.0, 70.0}) {
             INFO("m " << m << " theta " << theta_deg);
             const double th = theta_deg * std::numbers::pi / 180;
-            scene::Scene s = facing_plane(0, 0.3, 0.7, m, scene::Highlight::phong, Color::Ones(), Color(1, 0.5, 0.25));
-            s.lights.push_back(test::directional_light(-Vec3(std::sin(th), 0, std::cos(th)), Color::Constant(2)));
+            scene::Scene s = facing_plane(0, 0.3, 0.7, m, scene::Highlight::phong, Color::Ones(),
+                                          Color(1, 0.5, 0.25));
+            s.lights.push_back(
+                test::directional_light(-Vec3(std::sin(th), 0, std::cos(th)), Color::Constant(2)));
             const double c = std::cos(th);
             check_color(center(s), 2 * (0.3 * c + 0.7 * Color(1, 0.5, 0.25) * std::pow(c, m)));
         }
@@ -124,25 +133,31 @@ TEST_CASE("blinn: with V = N and the light at θ, N·H = cos(θ/2)") {
         const double th = 40 * std::numbers::pi / 180;
         INFO("m " << m);
         scene::Scene s = facing_plane(0, 0.3, 0.7, m, scene::Highlight::blinn);
-        s.lights.push_back(test::directional_light(-Vec3(std::sin(th), 0, std::cos(th)), Color::Ones()));
-        check_color(center(s), Color::Constant(0.3 * std::cos(th) + 0.7 * std::pow(std::cos(th / 2), m)));
+        s.lights.push_back(
+            test::directional_light(-Vec3(std::sin(th), 0, std::cos(th)), Color::Ones()));
+        check_color(center(s),
+                    Color::Constant(0.3 * std::cos(th) + 0.7 * std::pow(std::cos(th / 2), m)));
     }
 }
 
-TEST_CASE("sphere: the center pixel sees N = V = L and I = Ia·ka·Od + Ip·(kd·Od + ks·Os)/(D − r)²") {
+TEST_CASE(
+    "sphere: the center pixel sees N = V = L and I = Ia·ka·Od + Ip·(kd·Od + ks·Os)/(D − r)²") {
     scene::Scene s = test::empty_scene(kSize, kSize);
     const int mat = test::add_material(s, 0.2, 0.6, 0.4, 11, Color(1, 0.2, 0.1));
     test::add_sphere(s, Vec3::Zero(), 1.25, mat);
     s.ambient = Color::Constant(0.5);
-    s.lights.push_back(test::point_light(Vec3(0, 0, 5), Color::Constant(30), AttenuationModel::inverse_square));
+    s.lights.push_back(
+        test::point_light(Vec3(0, 0, 5), Color::Constant(30), AttenuationModel::inverse_square));
     const double d = 5 - 1.25;
-    check_color(center(s), 0.5 * 0.2 * Color(1, 0.2, 0.1) + 30 * (0.6 * Color(1, 0.2, 0.1) + 0.4) / (d * d));
+    check_color(center(s),
+                0.5 * 0.2 * Color(1, 0.2, 0.1) + 30 * (0.6 * Color(1, 0.2, 0.1) + 0.4) / (d * d));
 }
 
 TEST_CASE("several lights add: two coloured lights give the sum of their terms") {
     scene::Scene s = facing_plane(0, 0.5, 0, 1);
     s.lights.push_back(test::directional_light(-Vec3::UnitZ(), Color(1, 0, 0)));
-    s.lights.push_back(test::point_light(Vec3(0, 0, 2), Color(0, 4, 0), AttenuationModel::inverse_square));
+    s.lights.push_back(
+        test::point_light(Vec3(0, 0, 2), Color(0, 4, 0), AttenuationModel::inverse_square));
     check_color(center(s), Color(0.5, 0.5, 0));
 }
 
@@ -151,8 +166,11 @@ TEST_CASE("depth cue: s is s_near before near, s_far after far, linear between")
     s.ambient = Color::Constant(0.8);
     const double z = 5;  // the plane's view depth at the center pixel
     const Color dc(0.1, 0.2, 0.3);
-    struct Case { double near, far, s_expected; };
-    for (const Case& k : {Case{2, 10, 1.0 + (z - 2) / 8 * (0.2 - 1.0)}, Case{6, 10, 1.0}, Case{1, 4, 0.2}}) {
+    struct Case {
+        double near, far, s_expected;
+    };
+    for (const Case& k :
+         {Case{2, 10, 1.0 + (z - 2) / 8 * (0.2 - 1.0)}, Case{6, 10, 1.0}, Case{1, 4, 0.2}}) {
         INFO("near " << k.near << " far " << k.far);
         s.depth_cue = scene::DepthCue{k.near, k.far, 1.0, 0.2, dc};
         CHECK_THAT(renderer::depth_cue_factor(*s.depth_cue, z), WithinRel(k.s_expected, 1e-15));

@@ -17,7 +17,8 @@ scene::Scene mixed_scene() {
     s.camera.look_at = Vec3(0, 0.8, 0);
     s.ambient = Color::Constant(0.15);
     const int porcelain = test::add_material(s, 0.2, 0.6, 0.5, 30, Color(0.9, 0.9, 1));
-    const int red = test::add_material(s, 0.2, 0.6, 0.4, 8, Color(0.9, 0.2, 0.1), Color::Ones(), scene::Highlight::blinn);
+    const int red = test::add_material(s, 0.2, 0.6, 0.4, 8, Color(0.9, 0.2, 0.1), Color::Ones(),
+                                       scene::Highlight::blinn);
     const int floor = test::add_material(s, 0.3, 0.7, 0, 1, Color(0.7, 0.7, 0.6));
     test::add_plane(s, Vec3::Zero(), Vec3::UnitY(), 12, floor);
     scene::Object& pot = test::add_mesh(s, scene::teapot_mesh(6), porcelain, scene::Teapot{6});
@@ -25,7 +26,8 @@ scene::Scene mixed_scene() {
     const scene::TessellatedSphere ts{Vec3(1.8, 0.8, 0), 0.8, 20, 10};
     test::add_mesh(s, scene::uv_sphere_mesh(ts), red, ts);
     test::add_sphere(s, Vec3(0.4, 0.5, 1.5), 0.5, red);
-    auto key = test::point_light(Vec3(4, 6, 5), Color::Constant(40), scene::AttenuationModel::inverse_square);
+    auto key = test::point_light(Vec3(4, 6, 5), Color::Constant(40),
+                                 scene::AttenuationModel::inverse_square);
     auto fill = test::directional_light(Vec3(1, -1, -0.3), Color(0.2, 0.2, 0.3));
     key.shadows = true, fill.shadows = true;
     s.lights = {key, fill};
@@ -49,8 +51,10 @@ bool interior(const renderer::Render& r, int i, int j) {
 TEST_CASE("methods: raster and raytrace agree to 1e-5 on interior pixels in every shading mode") {
     const scene::Scene s = mixed_scene();
     for (auto shadows : {scene::ShadowMode::none, scene::ShadowMode::ray})
-        for (auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong}) {
-            INFO("shading " << scene::to_string(shading) << ", shadows " << scene::to_string(shadows));
+        for (auto shading :
+             {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong}) {
+            INFO("shading " << scene::to_string(shading) << ", shadows "
+                            << scene::to_string(shadows));
             renderer::RenderOptions o;
             o.shading = shading, o.shadows = shadows, o.method = scene::Method::raster;
             const renderer::Render raster = renderer::render(s, o);
@@ -61,7 +65,8 @@ TEST_CASE("methods: raster and raytrace agree to 1e-5 on interior pixels in ever
             for (int j = 0; j < s.image.height; ++j)
                 for (int i = 0; i < s.image.width; ++i) {
                     if (!interior(raster, i, j) || !interior(traced, i, j)) continue;
-                    const Color a = renderer::pixel(raster, i, j), b = renderer::pixel(traced, i, j);
+                    const Color a = renderer::pixel(raster, i, j),
+                                b = renderer::pixel(traced, i, j);
                     const double e = ((a - b).abs() / a.abs().max(1.0)).maxCoeff();
                     worst = std::max(worst, e);
                     differ += e > 1e-5;

@@ -26,7 +26,8 @@ renderer::Render small_render() {
 }
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("shadecheck-output-test-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("shadecheck-output-test-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     return dir / name;
 }

@@ -21,7 +21,9 @@ using renderer::SurfaceHit;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 bool same_bits(const PixelSample& a, const PixelSample& b) {
     for (int c = 0; c < 3; ++c)
@@ -45,7 +47,8 @@ scene::Scene busy_scene(bool orthographic, bool depth_cue, bool shadows) {
         s.camera.type = scene::CameraType::orthographic;
         s.camera.height = 4;
     }
-    const int phong = test::add_material(s, 0.2, 0.6, 0.5, 30, Color(0.9, 0.5, 0.2), Color(1, 0.9, 0.8));
+    const int phong =
+        test::add_material(s, 0.2, 0.6, 0.5, 30, Color(0.9, 0.5, 0.2), Color(1, 0.9, 0.8));
     const int blinn = test::add_material(s, 0.1, 0.5, 0.7, 7.5, Color(0.3, 0.6, 0.9), Color::Ones(),
                                          scene::Highlight::blinn);
     const int matte = test::add_material(s, 0.3, 0.7, 0.0, 1);
@@ -71,7 +74,8 @@ scene::Scene busy_scene(bool orthographic, bool depth_cue, bool shadows) {
 
 /// Hits on every triangle of the meshes the batch serves: the vertices, the
 /// edges' midpoints, the centroid and random points.
-std::vector<SurfaceHit> hits_on(const renderer::World& world, const renderer::SurfaceShader& shader) {
+std::vector<SurfaceHit> hits_on(const renderer::World& world,
+                                const renderer::SurfaceShader& shader) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0, 1);
     std::vector<SurfaceHit> hits;
@@ -79,7 +83,8 @@ std::vector<SurfaceHit> hits_on(const renderer::World& world, const renderer::Su
         for (std::uint32_t t = 0; t < m.mesh.triangle_count(); ++t) {
             const std::uint32_t prim = m.first_primitive + t;
             if (shader.batch_mesh(prim) < 0) continue;
-            const double fixed[][2] = {{0, 0}, {1, 0}, {0, 1}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}, {1.0 / 3, 1.0 / 3}};
+            const double fixed[][2] = {
+                {0, 0}, {1, 0}, {0, 1}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}, {1.0 / 3, 1.0 / 3}};
             for (const auto& b : fixed) hits.push_back({prim, b[0], b[1], 0});
             for (int k = 0; k < 3; ++k) {
                 const double b1 = u(rng), b2 = u(rng) * (1 - b1);
@@ -142,9 +147,10 @@ TEST_CASE("the batch shader gives shade()'s samples bit for bit", "[shade_batch]
                         ++checked;
                         if (!same_bits(one, out[q])) {
                             if (++mismatched <= 3)
-                                WARN("hit on primitive " << batch[q]->primitive << " (" << batch[q]->b1
-                                     << ", " << batch[q]->b2 << "): one " << one.rgb.transpose()
-                                     << " batch " << out[q].rgb.transpose());
+                                WARN("hit on primitive " << batch[q]->primitive << " ("
+                                                         << batch[q]->b1 << ", " << batch[q]->b2
+                                                         << "): one " << one.rgb.transpose()
+                                                         << " batch " << out[q].rgb.transpose());
                         }
                         lit_by_all += (one.rgb > 0.2).all();
                     }

@@ -27,7 +27,8 @@ inline int add_material(scene::Scene& s, double ka, double kd, double ks, double
     return int(s.materials.size()) - 1;
 }
 
-inline scene::Object& add_plane(scene::Scene& s, Vec3 point, Vec3 normal, double size, int material) {
+inline scene::Object& add_plane(scene::Scene& s, Vec3 point, Vec3 normal, double size,
+                                int material) {
     scene::Plane p{point, normal.normalized(), size};
     scene::Object o;
     o.shape = p;

@@ -40,8 +40,10 @@ inline std::string dump_dom(const std::string& chromium, const std::filesystem::
         "timeout 120 '" + chromium +
         "' --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
         "--disable-background-networking --disable-component-update --disable-sync "
-        "--virtual-time-budget=" + std::to_string(budget_ms) + " --user-data-dir='" + profile.string() +
-        "' --dump-dom 'file://" + page.string() + "' 2>'" + (profile / "stderr.txt").string() + "'");
+        "--virtual-time-budget=" +
+        std::to_string(budget_ms) + " --user-data-dir='" + profile.string() +
+        "' --dump-dom 'file://" + page.string() + "' 2>'" + (profile / "stderr.txt").string() +
+        "'");
 }
 
 /// The value of the first NAME="..." in the DOM, or "".

@@ -27,8 +27,8 @@ inline std::string slurp(const std::filesystem::path& p) {
 
 /// A folder of this test process, made once: TMPDIR/shadecheck-TAG-PID.
 inline std::filesystem::path scratch_dir(const std::string& tag) {
-    const std::filesystem::path d =
-        std::filesystem::temp_directory_path() / ("shadecheck-" + tag + "-" + std::to_string(::getpid()));
+    const std::filesystem::path d = std::filesystem::temp_directory_path() /
+                                    ("shadecheck-" + tag + "-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
 }

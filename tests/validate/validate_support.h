@@ -33,12 +33,15 @@ inline std::string slurp(const fs::path& p) {
     return ss.str();
 }
 
-inline validate::Json read_json(const fs::path& p) { return validate::Json::parse(slurp(p)); }
+inline validate::Json read_json(const fs::path& p) {
+    return validate::Json::parse(slurp(p));
+}
 
 /// A folder holding copies of some built-in scenes: a small "built-in suite".
 inline fs::path small_suite(const fs::path& dir, const std::vector<std::string>& names) {
     fs::create_directories(dir);
-    for (const auto& n : names) fs::copy_file(fs::path(SHADECHECK_SCENES) / (n + ".json"), dir / (n + ".json"));
+    for (const auto& n : names)
+        fs::copy_file(fs::path(SHADECHECK_SCENES) / (n + ".json"), dir / (n + ".json"));
     return dir;
 }
 

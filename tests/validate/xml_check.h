@@ -30,8 +30,8 @@ struct Reader {
     }
     std::string name() {
         const std::size_t start = i;
-        while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_' || s[i] == '-' ||
-                                s[i] == ':' || s[i] == '.'))
+        while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_' ||
+                                s[i] == '-' || s[i] == ':' || s[i] == '.'))
             ++i;
         if (i == start) fail("expected a name");
         return s.substr(start, i - start);
@@ -40,16 +40,25 @@ struct Reader {
         std::string out;
         for (std::size_t k = 0; k < raw.size(); ++k) {
             if (raw[k] == '<') throw std::runtime_error("XML: '<' in text or attribute");
-            if (raw[k] != '&') { out += raw[k]; continue; }
+            if (raw[k] != '&') {
+                out += raw[k];
+                continue;
+            }
             const auto semi = raw.find(';', k);
             if (semi == std::string::npos) throw std::runtime_error("XML: unterminated entity");
             const std::string e = raw.substr(k + 1, semi - k - 1);
-            if (e == "amp") out += '&';
-            else if (e == "lt") out += '<';
-            else if (e == "gt") out += '>';
-            else if (e == "quot") out += '"';
-            else if (e == "apos") out += '\'';
-            else throw std::runtime_error("XML: unknown entity &" + e + ";");
+            if (e == "amp")
+                out += '&';
+            else if (e == "lt")
+                out += '<';
+            else if (e == "gt")
+                out += '>';
+            else if (e == "quot")
+                out += '"';
+            else if (e == "apos")
+                out += '\'';
+            else
+                throw std::runtime_error("XML: unknown entity &" + e + ";");
             k = semi;
         }
         return out;
@@ -62,8 +71,14 @@ struct Reader {
         for (;;) {
             skip_space();
             if (i >= s.size()) fail("unterminated tag");
-            if (s.compare(i, 2, "/>") == 0) { i += 2; return n; }
-            if (s[i] == '>') { ++i; break; }
+            if (s.compare(i, 2, "/>") == 0) {
+                i += 2;
+                return n;
+            }
+            if (s[i] == '>') {
+                ++i;
+                break;
+            }
             const std::string key = name();
             skip_space();
             if (i >= s.size() || s[i] != '=') fail("expected '=' after attribute " + key);
@@ -73,7 +88,8 @@ struct Reader {
             const char q = s[i++];
             const auto end = s.find(q, i);
             if (end == std::string::npos) fail("unterminated attribute " + key);
-            if (!n.attributes.emplace(key, decode(s.substr(i, end - i))).second) fail("duplicate attribute " + key);
+            if (!n.attributes.emplace(key, decode(s.substr(i, end - i))).second)
+                fail("duplicate attribute " + key);
             i = end + 1;
         }
         for (;;) {
