@@ -6,11 +6,13 @@ add_executable(shadecheck
   export_command.cpp
   reference_command.cpp
   compare_command.cpp
+  compare_fidelity.cpp
   merge_command.cpp
 )
 target_link_libraries(shadecheck PRIVATE shadecheck::validate shadecheck::reference shadecheck::exporters
   shadecheck::renderer shadecheck::scene shadecheck::compare CLI11::CLI11
-  fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+  fmt::fmt OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json shadecheck::warnings
+  shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_VERSION="${PROJECT_VERSION}"
   SHADECHECK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

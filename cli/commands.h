@@ -18,6 +18,13 @@ Run add_validate_command(CLI::App& app);
 Run add_export_command(CLI::App&);
 Run add_reference_command(CLI::App&);
 Run add_compare_command(CLI::App& app);
+
+/// `shadecheck compare` takes idiff's single-dash spellings (-fail,
+/// -failpercent, -hardfail, -warn, -warnpercent, -hardwarn, -allowfailures,
+/// -abs, -scale, -od; -o, -q, -v are its own short options): the arguments
+/// with those rewritten to compare's long options, for the parser. Other
+/// commands' arguments are returned as they are.
+std::vector<std::string> idiff_spellings(int argc, char** argv);
 Run add_merge_command(CLI::App& app);
 
 /// --shading: the shading of meshes, one of the scene format's modes.

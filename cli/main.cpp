@@ -11,6 +11,11 @@
 
 int main(int argc, char** argv) {
     shadecheck::reference::install_signal_handlers();
+    std::vector<std::string> args = shadecheck::cli::idiff_spellings(argc, argv);
+    std::vector<char*> arg_pointers;
+    for (std::string& s : args) arg_pointers.push_back(s.data());
+    arg_pointers.push_back(nullptr);
+    argv = arg_pointers.data();
     CLI::App app{"shadecheck: is this illumination and shading right?"};
     app.set_version_flag("--version", std::string("shadecheck ") + SHADECHECK_VERSION);
     app.require_subcommand(1);

@@ -33,6 +33,7 @@ add_library(shadecheck_compare STATIC
   gates.cpp
   compare.cpp
   error_maps.cpp
+  diff_image.cpp
   png_writer.cpp
   report_text.cpp
   report_json.cpp

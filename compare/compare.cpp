@@ -167,6 +167,7 @@ struct MapStats {
     double sum = 0, top = -std::numeric_limits<double>::infinity();
     std::size_t n = 0;
     std::vector<std::size_t> histogram;
+    std::vector<double> bin_sum;  ///< the sum of the values in each bin (weighted percentiles)
 };
 
 /// The stats of a map over every mask in one parallel pass; with `p95`, the
@@ -175,7 +176,8 @@ struct MapStats {
 constexpr int kBins = 10000;
 std::vector<MapStats> map_stats(const ChannelGrid& map, const std::vector<Mask>& masks, bool p95) {
     std::vector<MapStats> zero(masks.size());
-    for (auto& z : zero) z.histogram.assign(p95 ? kBins + 1 : 0, 0);
+    for (auto& z : zero)
+        z.histogram.assign(p95 ? kBins + 1 : 0, 0), z.bin_sum.assign(p95 ? kBins + 1 : 0, 0.0);
     tbb::enumerable_thread_specific<std::vector<MapStats>> parts(zero);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, map.v.size(), std::size_t(1) << 16),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -187,8 +189,11 @@ std::vector<MapStats> map_stats(const ChannelGrid& map, const std::vector<Mask>&
                                   const float v = map.v[i];
                                   if (!in[i] || !std::isfinite(v)) continue;
                                   s.sum += v, s.top = std::max(s.top, double(v)), ++s.n;
-                                  if (p95)
-                                      ++s.histogram[std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins)];
+                                  if (p95) {
+                                      const auto bin =
+                                          std::size_t(std::clamp(v, 0.0f, 1.0f) * kBins);
+                                      ++s.histogram[bin], s.bin_sum[bin] += v;
+                                  }
                               }
                           }
                       });
@@ -198,7 +203,8 @@ std::vector<MapStats> map_stats(const ChannelGrid& map, const std::vector<Mask>&
             out[m].sum += part[m].sum, out[m].top = std::max(out[m].top, part[m].top),
                                        out[m].n += part[m].n;
             for (std::size_t b = 0; b < out[m].histogram.size(); ++b)
-                out[m].histogram[b] += part[m].histogram[b];
+                out[m].histogram[b] += part[m].histogram[b],
+                    out[m].bin_sum[b] += part[m].bin_sum[b];
         }
     return out;
 }
@@ -214,6 +220,28 @@ void set_stats(const MapStats& s, std::optional<double>& mean, std::optional<dou
             seen += s.histogram[bin++];
         *p95 = std::min(s.top, (double(bin) + 1.0) / kBins);
     }
+}
+
+/// NVIDIA's weighted percentile (FLIP tool, pooling.h getPercentile(p, true)):
+/// the values in ascending order, each weighing its own value; the first value
+/// at which the running sum exceeds p·Σ. Found to the bin (1e-4) and capped at
+/// the largest value; 0 when every value is 0.
+double weighted_percentile(const MapStats& s, double p) {
+    double total = 0;
+    for (const double b : s.bin_sum) total += b;
+    if (total <= 0) return 0;
+    double seen = 0;
+    std::size_t bin = 0;
+    while (bin + 1 < s.bin_sum.size() && seen + s.bin_sum[bin] <= p * total)
+        seen += s.bin_sum[bin++];
+    return std::min(s.top, (double(bin) + 1.0) / kBins);
+}
+
+void set_weighted(const MapStats& s, MaskResult& m) {
+    if (s.n == 0 || s.bin_sum.empty()) return;
+    m.flip_weighted_q1 = weighted_percentile(s, 0.25);
+    m.flip_weighted_median = weighted_percentile(s, 0.5);
+    m.flip_weighted_q3 = weighted_percentile(s, 0.75);
 }
 
 std::string direction(double d, const char* positive, const char* negative) {
@@ -342,9 +370,11 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
         o.flip ? map_stats(r.flip, r.mask_images, true) : std::vector<MapStats>{};
     for (std::size_t i = 0; i < r.mask_images.size(); ++i) {
         const Mask& mask = r.mask_images[i];
-        MaskResult m{mask.name, mask.description, std::move(metrics[i]), {}, {}, {}, {}};
+        MaskResult m{mask.name, mask.description, std::move(metrics[i]), {}, {}, {}, {}, {}, {},
+                     {}};
         if (o.ssim) set_stats(ssim_stats[i], m.ssim);
         if (o.flip) set_stats(flip_stats[i], m.flip_mean, &m.flip_max, &m.flip_p95);
+        if (o.flip) set_weighted(flip_stats[i], m);
         r.masks.push_back(std::move(m));
     }
     add_findings(a, b, r);

@@ -39,6 +39,9 @@ struct MaskResult {
     PixelMetrics metrics;
     std::optional<double> ssim;
     std::optional<double> flip_mean, flip_max, flip_p95;
+    /// NVIDIA's FLIP tool's weighted median and quartiles: each pixel weighs
+    /// its own FLIP value (to 1e-4; docs/compare.md).
+    std::optional<double> flip_weighted_median, flip_weighted_q1, flip_weighted_q3;
 };
 
 struct CompareResult {

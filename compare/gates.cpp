@@ -37,13 +37,15 @@ double* field(Gate& g, const std::string& key) {
     if (key == "warn-relative") return &g.warn_relative;
     if (key == "fail-flip") return &g.fail_flip;
     if (key == "warn-flip") return &g.warn_flip;
+    if (key == "allow-failures") return &g.allow_failures;
     return nullptr;
 }
 
 const std::vector<std::string>& gate_keys() {
-    static const std::vector<std::string> keys = {
-        "fail",      "warn",          "fail-percent",  "warn-percent", "hard-fail",
-        "hard-warn", "fail-relative", "warn-relative", "fail-flip",    "warn-flip"};
+    static const std::vector<std::string> keys = {"fail",          "warn",          "fail-percent",
+                                                  "warn-percent",  "hard-fail",     "hard-warn",
+                                                  "fail-relative", "warn-relative", "fail-flip",
+                                                  "warn-flip",     "allow-failures"};
     return keys;
 }
 
@@ -53,6 +55,10 @@ bool off_is_infinite(const std::string& key) {
 
 bool is_relative(const std::string& key) {
     return key == "fail-relative" || key == "warn-relative";
+}
+
+bool is_count(const std::string& key) {
+    return key == "allow-failures";
 }
 
 bool is_percent(const std::string& key) {
@@ -75,26 +81,38 @@ struct Level {
     const char* name;
     std::size_t index;
     double threshold, percent, hard, relative, flip;
+    double allow = 0;  ///< --allow-failures (fail level only)
 };
+
+/// idiff's -allowfailures: true when the count over the fail threshold is
+/// within the allowance, which then overrides the fail and hard-fail tests.
+bool allowed(const Level& l, const PixelMetrics& m) {
+    const OverCount* o = find_over(m, l.index);
+    return l.allow > 0 && o && double(o->pixels) <= l.allow;
+}
 
 void check_level(Evaluation& ev, const MaskResult& m, const Level& l) {
     const std::string mask = m.name, lvl = l.name;
+    const bool allow = allowed(l, m.metrics);
+    const std::string allowance =
+        allow ? fmt::format(" (passes: within --allow-failures {:g})", l.allow) : "";
     if (const OverCount* o = find_over(m.metrics, l.index)) {
-        const bool bad = o->percent > l.percent;
+        const bool bad = o->percent > l.percent && !allow;
         ev.checks.push_back(
             {mask, lvl, bad ? l.verdict : Verdict::pass, o->percent, l.percent,
              fmt::format("{}: {} of {} pixels ({:.4g}%) have |B-A| > {:g}{} "
-                         "(--{}-percent {:g})",
+                         "(--{}-percent {:g}){}",
                          mask, o->pixels, m.metrics.pixels, o->percent, l.threshold,
                          l.relative > 0 ? fmt::format(" and relative > {:g}", l.relative) : "", lvl,
-                         l.percent)});
+                         l.percent, allowance)});
     }
     if (l.hard < Gate::off) {
         const double v = m.metrics.max_abs.error;
-        ev.checks.push_back({mask, "hard-" + lvl, v > l.hard ? l.verdict : Verdict::pass, v, l.hard,
-                             fmt::format("{}: max |B-A| {:.6g} at ({}, {}) {} vs --hard-{} {:g}",
+        ev.checks.push_back({mask, "hard-" + lvl, v > l.hard && !allow ? l.verdict : Verdict::pass,
+                             v, l.hard,
+                             fmt::format("{}: max |B-A| {:.6g} at ({}, {}) {} vs --hard-{} {:g}{}",
                                          mask, v, m.metrics.max_abs.x, m.metrics.max_abs.y,
-                                         m.metrics.max_abs.channel, lvl, l.hard)});
+                                         m.metrics.max_abs.channel, lvl, l.hard, allowance)});
     }
     if (l.flip < Gate::off && m.flip_mean) {
         const double v = *m.flip_mean;
@@ -135,7 +153,7 @@ bool usable(Evaluation& ev, const std::string& name, Gate gate, const MaskResult
 
 double parse_gate_value(const std::string& key, const std::string& text) {
     const std::string word = lower(text);
-    if (word == "off" && is_relative(key)) return 0.0;
+    if (word == "off" && (is_relative(key) || is_count(key))) return 0.0;
     if ((word == "off" || word == "inf") && off_is_infinite(key)) return Gate::off;
     char* end = nullptr;
     const double v = text.empty() ? 0.0 : std::strtod(text.c_str(), &end);
@@ -143,6 +161,7 @@ double parse_gate_value(const std::string& key, const std::string& text) {
         off_is_infinite(key) ? "a number >= 0, or inf/off to switch the test off"
         : is_relative(key)   ? "a finite number >= 0, or off (0: no relative test)"
         : is_percent(key)    ? "a percentage from 0 to 100"
+        : is_count(key)      ? "a whole number of pixels >= 0, or off (0)"
                              : "a finite number >= 0";
     if (text.empty() || end != text.c_str() + text.size())
         throw std::invalid_argument(fmt::format("{}: expected {}, got '{}'", key, expected, text));
@@ -156,6 +175,8 @@ double parse_gate_value(const std::string& key, const std::string& text) {
             "{}: expected {}, got '{}': an infinite {} makes a gate that can never fail", key,
             expected, text, is_percent(key) ? "percentage" : "threshold"));
     if (v < 0)
+        throw std::invalid_argument(fmt::format("{}: expected {}, got '{}'", key, expected, text));
+    if (is_count(key) && v != std::floor(v))
         throw std::invalid_argument(fmt::format("{}: expected {}, got '{}'", key, expected, text));
     if (is_percent(key) && v > 100)
         throw std::invalid_argument(
@@ -182,7 +203,7 @@ void apply_gate_spec(GateSet& gates, const std::string& spec) {
             throw std::invalid_argument(fmt::format(
                 "--mask-gate '{}': '{}' is not KEY=VALUE with KEY one of fail, warn, fail-percent, "
                 "warn-percent, hard-fail, hard-warn, fail-relative, warn-relative, fail-flip, "
-                "warn-flip",
+                "warn-flip, allow-failures",
                 spec, item));
         try {
             *f = parse_gate_value(item.substr(0, eq), item.substr(eq + 1));
@@ -210,7 +231,7 @@ Evaluation evaluate(const CompareResult& result, const GateSet& gates) {
         if (!usable(ev, name, gate, *m)) continue;
         check_level(ev, *m,
                     {Verdict::fail, "fail", 0, gate.fail, gate.fail_percent, gate.hard_fail,
-                     gate.fail_relative, gate.fail_flip});
+                     gate.fail_relative, gate.fail_flip, gate.allow_failures});
         check_level(ev, *m,
                     {Verdict::warn, "warn", 1, gate.warn, gate.warn_percent, gate.hard_warn,
                      gate.warn_relative, gate.warn_flip});

@@ -28,6 +28,10 @@ struct Gate {
     double hard_fail = off, hard_warn = off;
     double fail_relative = 0.0, warn_relative = 0.0;
     double fail_flip = off, warn_flip = off;
+    /// idiff's -allowfailures N: when at most N pixels exceed `fail`, the
+    /// fail and hard-fail tests pass, however far those pixels are off
+    /// (0: not used). The warn tests are still made.
+    double allow_failures = 0.0;
 };
 
 /// Gates by mask name. "all" (the whole compared region) is set by the
@@ -43,6 +47,7 @@ struct GateSet {
 /// - NaN is refused for every key (no value is ever over a NaN threshold);
 /// - `inf` and `off` switch a test off only where off is +inf: hard-fail,
 ///   hard-warn, fail-flip, warn-flip;
+/// - allow-failures is a whole number of pixels (finite; `off` is 0);
 /// - for fail-relative and warn-relative, `off` is 0 (the relative test is not
 ///   made) and `inf` is refused;
 /// - for fail, warn, fail-percent and warn-percent, only finite values;
@@ -53,7 +58,7 @@ double parse_gate_value(const std::string& key, const std::string& text);
 
 /// Applies "MASK:KEY=VALUE[,KEY=VALUE...]", e.g. "interior:fail=1e-5,fail-percent=0".
 /// Keys: fail warn fail-percent warn-percent hard-fail hard-warn fail-relative
-/// warn-relative fail-flip warn-flip; values as parse_gate_value(). A mask's
+/// warn-relative fail-flip warn-flip allow-failures; values as parse_gate_value(). A mask's
 /// gate starts as a copy of the "all" gate, so apply the global flags first.
 /// Throws std::invalid_argument with a message naming the bad part.
 void apply_gate_spec(GateSet& gates, const std::string& spec);

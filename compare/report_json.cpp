@@ -68,6 +68,9 @@ json mask(const MaskResult& m) {
             {"flip",
              {{"mean", optional_number(m.flip_mean)},
               {"p95", optional_number(m.flip_p95)},
+              {"weighted_median", optional_number(m.flip_weighted_median)},
+              {"weighted_q1", optional_number(m.flip_weighted_q1)},
+              {"weighted_q3", optional_number(m.flip_weighted_q3)},
               {"max", optional_number(m.flip_max)}}}};
 }
 
@@ -81,7 +84,8 @@ json gate(const Gate& g) {
             {"fail_relative", number(g.fail_relative)},
             {"warn_relative", number(g.warn_relative)},
             {"fail_flip", number(g.fail_flip)},
-            {"warn_flip", number(g.warn_flip)}};
+            {"warn_flip", number(g.warn_flip)},
+            {"allow_failures", g.allow_failures}};
 }
 
 json options(const CompareResult& r) {

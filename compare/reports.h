@@ -14,6 +14,12 @@ namespace shadecheck::compare {
 /// warned checks, and the verdict ("PASS", "WARNING", "FAILURE") last.
 std::string text_summary(const CompareResult& result);
 
+/// The default output, about as short as idiff's: the inputs and size; the
+/// mean, RMS and PSNR of mask all; the worst value with both images' values;
+/// the pixels over the fail and warn thresholds of each gated mask; findings,
+/// warnings, every check that did not pass; the verdict last.
+std::string text_brief(const CompareResult& result);
+
 /// Every metric, threshold, check and the verdict; schema "shadecheck-compare/1".
 /// Infinite numbers (PSNR of identical images, unset limits) are the string "inf".
 std::string to_json(const CompareResult& result);

@@ -77,12 +77,27 @@ add_executable(compare_tests
   compare/reports_test.cpp
   compare/compare_cli_test.cpp
   compare/silent_pass_test.cpp
+  compare/compare_modes_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE shadecheck::compare OpenImageIO::OpenImageIO
   nlohmann_json::nlohmann_json fmt::fmt shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
 add_dependencies(compare_tests shadecheck)
 target_compile_definitions(compare_tests PRIVATE SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
 catch_discover_tests(compare_tests)
+
+# `shadecheck compare` against other programs: Debian's idiff (the exit codes
+# and difference images of idiff's spellings) and POV-Ray (--fidelity agrees
+# with validate). Exit 77 = skipped, only with SHADECHECK_ALLOW_SKIP=1.
+add_executable(compare_tool_tests
+  compare/idiff_agreement_test.cpp
+  compare/fidelity_cli_test.cpp
+)
+target_link_libraries(compare_tool_tests PRIVATE shadecheck::compare OpenImageIO::OpenImageIO
+  nlohmann_json::nlohmann_json fmt::fmt shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+add_dependencies(compare_tool_tests shadecheck)
+target_compile_definitions(compare_tool_tests PRIVATE SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(compare_tool_tests PROPERTIES SKIP_RETURN_CODE 77)
 
 # The HTML report in headless Chromium (exit 77 = skipped, only with SHADECHECK_ALLOW_SKIP=1).
 add_executable(compare_html_browser_test compare/html_browser_test.cpp)
