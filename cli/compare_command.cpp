@@ -168,7 +168,7 @@ std::map<std::string, Entry> folder_entries(const fs::path& dir,
     for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
          ++it) {
         const fs::file_status st = it->symlink_status();
-        const std::string rel = fs::relative(it->path(), dir).generic_string();
+        const std::string rel = it->path().lexically_relative(dir).generic_string();
         if (fs::is_directory(st)) continue;
         if (!fs::is_regular_file(st)) {
             out[rel] = Entry::other;

@@ -63,8 +63,8 @@ TEST_CASE(
     INFO(r.out << r.err);
     CHECK(r.exit_code == 2);
     const auto j = nlohmann::json::parse(slurp(scratch() / "g.json"));
-    CHECK(j["gates"]["all"]["fail"] == "0.001");
-    CHECK(j["gates"]["all"]["fail_percent"] == "1");
+    CHECK(j["gates"]["masks"]["all"]["fail"] == 1e-3);
+    CHECK(j["gates"]["masks"]["all"]["fail_percent"] == 1.0);
     // Every spelling reaches its option: these pass only if each one was read.
     CHECK(run(ab + " -fail 1e-3 -failpercent 5 -warn 1e-3 -warnpercent 5").exit_code == 0);
     CHECK(run(ab + " -fail 1e-3 -failpercent 5 -warn 1 -hardfail 0.005").exit_code == 2);
@@ -123,8 +123,8 @@ TEST_CASE("compare modes: the default output is short, -v is the full one, -q th
     const Result brief = run(ab + " -fail 1e-3");
     INFO(brief.out);
     CHECK(lines(brief.out) <= 8);
-    CHECK_THAT(brief.out, Catch::StartsWith("Comparing ") && Catch::Contains("max error 0.01") &&
-                              Catch::Contains("@ (") &&
+    CHECK_THAT(brief.out, Catch::StartsWith("Comparing ") &&
+                              Catch::Contains("max error 0.00999999") && Catch::Contains("@ (") &&
                               Catch::Contains("10 pixels (2.6%) over 0.001 (fail)") &&
                               Catch::EndsWith("FAILURE\n"));
     const Result full = run(ab + " -fail 1e-3 -v");

@@ -1,9 +1,11 @@
 // `shadecheck compare --fidelity`: native against POV-Ray of one built-in
 // scene, gated by the table `reference` wrote, reaches validate's verdict
 // on the same scene, where compare's default gate (1e-6 everywhere) fails.
+#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "tool_support.h"
@@ -28,7 +30,7 @@ shadecheck::test::CommandResult shadecheck_run(const std::string& args) {
 /// The gating comparison of native raytrace against POV-Ray in results.json.
 nlohmann::json validate_comparison(const fs::path& results) {
     const auto j = nlohmann::json::parse(shadecheck::test::slurp(results));
-    for (const auto& item : j.at("items"))
+    for (const auto& item : j.at("scenes"))
         for (const auto& c : item.value("comparisons", nlohmann::json::array()))
             if (c.at("a") == "native.raytrace" && c.at("b") == "povray") return c;
     FAIL("no native.raytrace--povray comparison in " << results);
@@ -62,7 +64,7 @@ TEST_CASE("compare --fidelity: native against POV-Ray agrees with validate") {
     INFO(plain.out << plain.err);
     CHECK(plain.exit_code == 2);
 
-    for (const std::string scene_flag : {std::string(), " --scene " + q(scene)}) {
+    for (const std::string& scene_flag : {std::string(), " --scene " + q(scene)}) {
         const auto fid = shadecheck_run("compare " + pair + " --fidelity " + q(table) + scene_flag +
                                         " --json " + q(scratch() / "fid.json"));
         INFO(scene_flag << "\n" << fid.out << fid.err);
@@ -72,14 +74,31 @@ TEST_CASE("compare --fidelity: native against POV-Ray agrees with validate") {
         for (const auto& c : j.at("checks")) region |= c.at("mask") == "fidelity";
         CHECK(region);
     }
-    // A table made stricter than the renderer's error fails the same pair.
+    // The table's bounds are what gate: B off by 1e-4 everywhere fails this
+    // table and passes one with a scene-wide absolute bound of 1e-3 added.
+    auto in = OIIO::ImageInput::open(pov.string());
+    REQUIRE(in);
+    const OIIO::ImageSpec spec = in->spec();
+    std::vector<float> px(std::size_t(spec.image_pixels()) * std::size_t(spec.nchannels));
+    REQUIRE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+    for (float& v : px) v += 1e-4f;
+    const fs::path off = scratch() / "pov-off.exr";
+    auto writer = OIIO::ImageOutput::create(off.string());
+    REQUIRE((writer && writer->open(off.string(), spec) &&
+             writer->write_image(OIIO::TypeDesc::FLOAT, px.data()) && writer->close()));
+    const std::string off_pair = q(native) + " " + q(off);
+    CHECK(shadecheck_run("compare " + off_pair + " --fidelity " + q(table)).exit_code == 2);
     auto t = nlohmann::json::parse(shadecheck::test::slurp(table));
-    t["entries"] = nlohmann::json::array();
-    std::ofstream(scratch() / "strict.fidelity.json") << t.dump();
-    const auto strict =
-        shadecheck_run("compare " + pair + " --fidelity " + q(scratch() / "strict.fidelity.json"));
-    INFO(strict.out << strict.err);
-    CHECK(strict.exit_code == 2);
+    t["entries"].push_back({{"feature", "test.slack"},
+                            {"subject", ""},
+                            {"status", "approximate"},
+                            {"why", "a bound added by the test"},
+                            {"bound", {{"value", 1e-3}, {"kind", "absolute"}}}});
+    std::ofstream(scratch() / "loose.fidelity.json") << t.dump();
+    const auto loose = shadecheck_run("compare " + off_pair + " --fidelity " +
+                                      q(scratch() / "loose.fidelity.json"));
+    INFO(loose.out << loose.err);
+    CHECK(loose.exit_code == 0);
     // --fidelity replaces the global gates: both together are a usage error.
     CHECK(shadecheck_run("compare " + pair + " --fidelity " + q(table) + " --fail 1").exit_code >=
           100);
