@@ -521,6 +521,9 @@ Run add_compare_command(CLI::App& app) {
     cmd->add_option("--ppd", a->options.ppd, "FLIP pixels per degree (default 67.02)");
     cmd->add_option("--flip-exposure", a->options.flip_exposure,
                     "EV of the fixed tone map of HDR inputs for FLIP and SSIM (default 0)");
+    cmd->add_flag("--hdr-flip", a->options.hdr_flip,
+                  "HDR inputs: HDR-FLIP, the max of FLIP over NVIDIA's automatic exposure range "
+                  "from A's luminance, instead of one fixed exposure (SSIM keeps it)");
     cmd->add_flag("--no-flip", a->no_flip, "Skip FLIP");
     cmd->add_flag("--no-ssim", a->no_ssim, "Skip SSIM");
     cmd->add_flag("--no-shift", a->no_shift, "Skip the shift estimate");

@@ -316,6 +316,69 @@ void add_findings(const Image& a, const Image& b, CompareResult& r) {
 
 }  // namespace
 
+HdrFlipRange hdr_flip_range(const Image& reference) {
+    // The exposed value the tone map takes to t = 0.85: the larger root of
+    // (a − t·d)x² + (b − t·e)x − t·f = 0 for the curve (ax² + bx)/(dx² + ex + f)
+    // with 0.6 folded in (NVIDIA's ToneMappingCoefficients for ACES).
+    const double t = 0.85, a = 0.36 * 2.51 - t * 0.36 * 2.43, b = 0.6 * 0.03 - t * 0.6 * 0.59,
+                 c = -t * 0.14;
+    const double x85 = (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);
+    const DisplayTransform channels(reference, true, 0.0f);
+    std::vector<float> y(reference.pixel_count());
+    const std::size_t nc = reference.channels.size();
+    for (std::size_t p = 0; p < y.size(); ++p) {
+        const float* v = &reference.pixels[p * nc];
+        const float lum = luminance(v[channels.ch[0]], v[channels.ch[1]], v[channels.ch[2]]);
+        y[p] = std::isfinite(lum) ? lum : 0.0f;
+    }
+    const float top = y.empty() ? 0.0f : *std::max_element(y.begin(), y.end());
+    if (!(top > 0))
+        throw Error(ErrorKind::input,
+                    fmt::format("{}: HDR-FLIP needs a reference with some positive luminance; "
+                                "its maximum is {:g}",
+                                reference.info.path.empty() ? "A" : reference.info.path, top));
+    HdrFlipRange range;
+    std::nth_element(y.begin(), y.begin() + std::ptrdiff_t(y.size() / 2), y.end());
+    float median = y[y.size() / 2];
+    if (!(median > 0)) {
+        std::vector<float> positive;
+        for (const float v : y)
+            if (v > 0) positive.push_back(v);
+        std::nth_element(positive.begin(), positive.begin() + std::ptrdiff_t(positive.size() / 2),
+                         positive.end());
+        median = positive[positive.size() / 2];
+        range.note = fmt::format(
+            "the median luminance is 0, so the median of the {} nonzero pixels, {:g}, is used",
+            positive.size(), median);
+    }
+    range.start = std::log2(x85 / double(top));
+    range.stop = std::log2(x85 / double(median));
+    range.count = int(std::max(2.0, std::ceil(range.stop - range.start)));
+    return range;
+}
+
+namespace {
+
+/// HDR-FLIP's map: the per-pixel max of LDR-FLIP at each exposure of `range`.
+ChannelGrid hdr_flip_map(const Image& a, const Image& b, const HdrFlipRange& range, double ppd) {
+    ChannelGrid out;
+    for (int i = 0; i < range.count; ++i) {
+        const double ev = range.start + i * (range.stop - range.start) / (range.count - 1);
+        const DisplayTransform da(a, false, float(ev)), db(b, false, float(ev));
+        ChannelGrid f = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo); },
+                                 [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo); },
+                                 a.width, a.height, ppd);
+        if (i == 0) {
+            out = std::move(f);
+            continue;
+        }
+        for (std::size_t p = 0; p < out.v.size(); ++p) out.v[p] = std::max(out.v[p], f.v[p]);
+    }
+    return out;
+}
+
+}  // namespace
+
 CompareResult compare_images(const Image& a, const Image& b, const CompareOptions& o,
                              const GateSet& gates) {
     const auto start = std::chrono::steady_clock::now();
@@ -338,15 +401,26 @@ CompareResult compare_images(const Image& a, const Image& b, const CompareOption
     // The display luminance of A and B: written by the strips FLIP asks for
     // (each row once), or by strips of its own when FLIP is off.
     ChannelGrid la(a.width, a.height), lb(a.width, a.height);
-    if (o.flip)
-        r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo, &la); },
-                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo, &lb); },
-                          a.width, a.height, o.ppd);
-    else
+    const bool hdr = o.flip && o.hdr_flip && !ldr;
+    if (hdr) {
+        r.hdr_flip = hdr_flip_range(a);
+        r.flip_input = fmt::format(
+            "HDR-FLIP: the per-pixel max of LDR-FLIP at {} exposures from EV {:.4g} to {:.4g} "
+            "(NVIDIA's range from A's max and median luminance{}), each through ACES filmic "
+            "(Narkowicz fit, FLIP's 0.6 pre-exposure), clamped to [0,1]; SSIM at EV {:g}",
+            r.hdr_flip->count, r.hdr_flip->start, r.hdr_flip->stop,
+            r.hdr_flip->note.empty() ? "" : "; " + r.hdr_flip->note, o.flip_exposure);
+        r.flip = hdr_flip_map(a, b, *r.hdr_flip, o.ppd);
+    }
+    if (hdr || !o.flip)
         for_each_strip(a.height, 128, [&](int y0, int y1) {
             da.rows(y0, y1, 0, &la);
             db.rows(y0, y1, 0, &lb);
         });
+    else
+        r.flip = flip_map([&](int y0, int y1, int halo) { return da.rows(y0, y1, halo, &la); },
+                          [&](int y0, int y1, int halo) { return db.rows(y0, y1, halo, &lb); },
+                          a.width, a.height, o.ppd);
     ChannelGrid ssim;
     if (o.ssim) ssim = ssim_map(la, lb, 1.0);
     if (o.shift) r.shift = phase_correlation_shift(la, lb);

@@ -21,6 +21,10 @@ struct CompareOptions {
     double psnr_peak = 1.0;
     double ppd = FlipConstants::default_ppd;
     double flip_exposure = 0.0;  ///< EV of the fixed tone map for HDR inputs (colour.h)
+    /// HDR-FLIP for HDR inputs: the per-pixel max of LDR-FLIP over NVIDIA's
+    /// automatic exposure range (hdr_flip_range) instead of one fixed
+    /// exposure. SSIM and the shift keep the fixed exposure.
+    bool hdr_flip = false;
     bool ssim = true, flip = true, shift = true;
     /// Thresholds whose percentage of pixels over is reported in every mask,
     /// besides each gate's own thresholds.
@@ -44,12 +48,27 @@ struct MaskResult {
     std::optional<double> flip_weighted_median, flip_weighted_q1, flip_weighted_q3;
 };
 
+/// NVIDIA's HDR-FLIP exposures (FLIP.h computeExposures): from the reference's
+/// luminance Y = 0.2126 R + 0.7152 G + 0.0722 B, start = log2(x85 / max Y),
+/// stop = log2(x85 / median Y), where the tone map takes x85 to 0.85; count =
+/// max(2, ceil(stop − start)), evenly spaced. When the median is 0 (NVIDIA's
+/// tool then has an infinite stop), the median of the nonzero luminances is
+/// used, and `note` says so.
+struct HdrFlipRange {
+    double start = 0, stop = 0;
+    int count = 0;
+    std::string note;
+};
+/// Throws Error{input} when A has no positive luminance at all.
+HdrFlipRange hdr_flip_range(const Image& reference);
+
 struct CompareResult {
     ImageInfo a, b;
     int width = 0, height = 0;
     std::vector<std::string> channels;
     CompareOptions options;
-    std::string flip_input;         ///< how the display images for FLIP and SSIM were made
+    std::string flip_input;                ///< how the display images for FLIP and SSIM were made
+    std::optional<HdrFlipRange> hdr_flip;  ///< the exposures of HDR-FLIP, when it was used
     std::string mask_source;        ///< where the object ids came from, or why there are none
     std::vector<MaskResult> masks;  ///< "all" first
     Gain gain;

@@ -106,6 +106,11 @@ json options(const CompareResult& r) {
              {{"enabled", o.flip},
               {"ppd", o.ppd},
               {"exposure_ev", o.flip_exposure},
+              {"hdr_flip", r.hdr_flip ? json{{"start_ev", r.hdr_flip->start},
+                                             {"stop_ev", r.hdr_flip->stop},
+                                             {"exposures", r.hdr_flip->count},
+                                             {"note", r.hdr_flip->note}}
+                                      : json(nullptr)},
               {"input", r.flip_input}}}};
 }
 

@@ -51,7 +51,9 @@ TEST_CASE("compare cli: identical images exit 0 and print PASS last") {
     const Result r = run(exr("a.exr") + " " + exr("a2.exr"));
     INFO(r.out << r.err);
     CHECK(r.exit_code == 0);
-    CHECK_THAT(r.out, Catch::EndsWith("PASS\n") && Catch::Contains("PSNR inf dB (peak 1)"));
+    CHECK_THAT(r.out, Catch::EndsWith("PASS\n") && Catch::Contains("PSNR inf dB"));
+    const Result v = run(exr("a.exr") + " " + exr("a2.exr") + " -v");
+    CHECK_THAT(v.out, Catch::EndsWith("PASS\n") && Catch::Contains("PSNR inf dB (peak 1)"));
 }
 
 TEST_CASE("compare cli: exit 1 when only a warning threshold is exceeded") {

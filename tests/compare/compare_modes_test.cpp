@@ -5,9 +5,12 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "compare/colour.h"
+#include "compare/compare.h"
 #include "compare_test_images.h"
 #include "tests/support/command.h"
 
@@ -135,7 +138,7 @@ TEST_CASE("compare modes: the default output is short, -v is the full one, -q th
 }
 
 TEST_CASE(
-    "compare modes: folder mode pairs by path; missing, extra, failing and odd entries fail") {
+    "compare modes: folder mode pairs by path, and missing, extra, failing and odd entries fail") {
     const fs::path a = scratch() / "golden", b = scratch() / "new", out = scratch() / "report";
     fs::remove_all(a), fs::remove_all(b), fs::remove_all(out);
     fs::create_directories(a / "sub"), fs::create_directories(b / "sub");
@@ -199,4 +202,95 @@ TEST_CASE(
     INFO(r.out);
     CHECK(r.exit_code == 4);
     CHECK(run(q(a) + " " + q(b) + " --json " + q(scratch() / "x.json")).exit_code == 4);
+}
+
+namespace {
+
+/// NVIDIA's definition (FLIP tool, pooling.h getPercentile(p, true)), on the
+/// values themselves: sorted ascending, the first whose running sum exceeds p·Σ.
+double nvidia_weighted_percentile(std::vector<float> v, double p) {
+    std::sort(v.begin(), v.end());
+    double total = 0, running = 0;
+    for (const float x : v) total += x;
+    for (const float x : v)
+        if ((running += x) > p * total) return x;
+    return 0;
+}
+
+}  // namespace
+
+TEST_CASE("compare modes: FLIP's weighted median and quartiles are NVIDIA's") {
+    const cmp::Image a = textured(64, 48);
+    cmp::Image b = a;
+    const cmp::Image n = noise(64, 48, 7, -0.08f, 0.08f);
+    for (std::size_t i = 0; i < b.pixels.size(); ++i)
+        b.pixels[i] += (i % 5 == 0 ? 4.0f : 0.3f) * n.pixels[i];
+    const cmp::CompareResult r = cmp::compare_images(a, b);
+    const cmp::MaskResult* all = cmp::find_mask(r, "all");
+    REQUIRE(all);
+    REQUIRE(all->flip_weighted_median);
+    const std::vector<float> map(r.flip.v.begin(), r.flip.v.end());
+    const double q1 = nvidia_weighted_percentile(map, 0.25),
+                 med = nvidia_weighted_percentile(map, 0.5),
+                 q3 = nvidia_weighted_percentile(map, 0.75);
+    INFO(q1 << " " << med << " " << q3);
+    CHECK(q1 < med);
+    CHECK(med < q3);
+    CHECK(std::abs(*all->flip_weighted_q1 - q1) <= 1e-4);
+    CHECK(std::abs(*all->flip_weighted_median - med) <= 1e-4);
+    CHECK(std::abs(*all->flip_weighted_q3 - q3) <= 1e-4);
+    // Weighted by value, the median lies above the plain median.
+    std::vector<float> sorted = map;
+    std::sort(sorted.begin(), sorted.end());
+    CHECK(*all->flip_weighted_median > sorted[sorted.size() / 2]);
+    const cmp::CompareResult same = cmp::compare_images(a, a);
+    CHECK(*cmp::find_mask(same, "all")->flip_weighted_median == 0.0);
+}
+
+TEST_CASE("compare modes: HDR-FLIP takes NVIDIA's exposure range and the max over it") {
+    // Luminance 4 at one pixel, 0.25 at half the pixels and above: the range
+    // is log2(x85 / 4) to log2(x85 / 0.25), x85 the value ACES takes to 0.85.
+    std::vector<float> px;
+    for (int p = 0; p < 32 * 24; ++p) {
+        const float v = p == 5 ? 4.0f : p % 2 ? 0.25f : 0.5f;
+        for (int c = 0; c < 3; ++c) px.push_back(v + 0.01f * float((p * 7 + c) % 13));
+    }
+    const cmp::Image a = cmp::make_image(32, 24, {"R", "G", "B"}, px);
+    cmp::Image b = a;
+    for (std::size_t i = 0; i < b.pixels.size(); i += 5) b.pixels[i] *= 1.3f;
+    const double t = 0.85, qa = 0.36 * (2.51 - t * 2.43), qb = 0.6 * (0.03 - t * 0.59),
+                 qc = -t * 0.14;
+    const double x85 = (-qb + std::sqrt(qb * qb - 4 * qa * qc)) / (2 * qa);
+    CHECK(cmp::aces_curve(float(x85)) == Approx(0.85).epsilon(1e-5));
+    std::vector<float> lum;
+    for (std::size_t p = 0; p < a.pixel_count(); ++p)
+        lum.push_back(cmp::luminance(a.pixels[3 * p], a.pixels[3 * p + 1], a.pixels[3 * p + 2]));
+    std::vector<float> sorted = lum;
+    std::sort(sorted.begin(), sorted.end());
+    const cmp::HdrFlipRange range = cmp::hdr_flip_range(a);
+    CHECK(range.start == Approx(std::log2(x85 / sorted.back())).epsilon(1e-5));
+    CHECK(range.stop == Approx(std::log2(x85 / sorted[sorted.size() / 2])).epsilon(1e-5));
+    CHECK(range.count == int(std::max(2.0, std::ceil(range.stop - range.start))));
+    cmp::CompareOptions o;
+    o.hdr_flip = true;
+    const cmp::CompareResult hdr = cmp::compare_images(a, b, o);
+    REQUIRE(hdr.hdr_flip);
+    // The map is the max of the fixed-exposure maps at those exposures.
+    std::vector<float> expected(hdr.flip.v.size(), 0.0f);
+    for (int i = 0; i < range.count; ++i) {
+        cmp::CompareOptions fixed;
+        fixed.flip_exposure = range.start + i * (range.stop - range.start) / (range.count - 1);
+        const cmp::CompareResult r = cmp::compare_images(a, b, fixed);
+        for (std::size_t p = 0; p < expected.size(); ++p)
+            expected[p] = std::max(expected[p], r.flip.v[p]);
+    }
+    for (std::size_t p = 0; p < expected.size(); ++p) REQUIRE(hdr.flip.v[p] == expected[p]);
+    CHECK_THAT(hdr.flip_input, Catch::Contains("HDR-FLIP"));
+    // A reference black at more than half its pixels: the nonzero median, said so.
+    cmp::Image dark = a;
+    for (std::size_t i = 0; i < dark.pixels.size() * 3 / 5; ++i) dark.pixels[i] = 0.0f;
+    const cmp::HdrFlipRange d = cmp::hdr_flip_range(dark);
+    CHECK(std::isfinite(d.stop));
+    CHECK_THAT(d.note, Catch::Contains("median luminance is 0"));
+    CHECK_THROWS_AS(cmp::hdr_flip_range(constant(8, 8, 0.0f)), shadecheck::Error);
 }
