@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -41,7 +42,7 @@ struct CompareArgs {
     cmp::Gate gate;
     cmp::CompareOptions options;
     bool allow_nonfinite = false, no_flip = false, no_ssim = false, no_shift = false, quiet = false;
-    bool verbose = false, diff_nonzero = false;
+    bool verbose = false, diff_nonzero = false, all_subimages = false;
     cmp::DiffImageOptions diff_options;
     double scale = 0.0;
     std::uint64_t max_pixels = cmp::LoadOptions::kDefaultMaxPixels;
@@ -101,7 +102,24 @@ struct PairRun {
     cmp::CompareResult result;
 };
 
+/// idiff's -a compares every subimage and MIP level; shadecheck reads the
+/// first, so -a is honoured only where that is all there is.
+void check_single_subimage(const std::string& file) {
+    check_regular_file(file, "image", std::numeric_limits<std::uintmax_t>::max());
+    auto in = OIIO::ImageInput::open(file);
+    if (!in) return;  // load_image reports why
+    int subimages = 1, levels = 1;
+    while (in->seek_subimage(subimages, 0)) ++subimages;
+    while (in->seek_subimage(0, levels)) ++levels;
+    if (subimages > 1 || levels > 1)
+        throw Error(ErrorKind::input,
+                    fmt::format("{}: -a: the file has {} subimages and {} MIP levels; shadecheck "
+                                "compare reads only the first subimage's first level",
+                                file, subimages, levels));
+}
+
 PairRun compare_pair(const CompareArgs& a, const std::string& file_a, const std::string& file_b) {
+    if (a.all_subimages) check_single_subimage(file_a), check_single_subimage(file_b);
     const cmp::LoadOptions load{a.channels, a.max_pixels};
     PairRun run{cmp::load_image(file_a, load), cmp::load_image(file_b, load), {}};
     const cmp::Image &ia = run.a, &ib = run.b;
@@ -474,6 +492,9 @@ void add_output_options(CLI::App* cmd, CompareArgs& a) {
     cmd->add_option("--out", a.out,
                     "Folder mode (A and B folders): write DIR/results.json, DIR/junit.xml, "
                     "DIR/index.html and each pair's HTML report under DIR/pairs/");
+    cmd->add_flag("-a,--all-subimages", a.all_subimages,
+                  "idiff -a: compare every subimage and MIP level; refused (exit 4) when a file "
+                  "has more than one, since only the first is read");
     auto* quiet = cmd->add_flag("-q,--quiet", a.quiet, "Print only the verdict");
     cmd->add_flag("-v,--verbose", a.verbose,
                   "Print every mask's metrics, the inputs' hashes, gain and shift")

@@ -294,3 +294,25 @@ TEST_CASE("compare modes: HDR-FLIP takes NVIDIA's exposure range and the max ove
     CHECK_THAT(d.note, Catch::Contains("median luminance is 0"));
     CHECK_THROWS_AS(cmp::hdr_flip_range(constant(8, 8, 0.0f)), shadecheck::Error);
 }
+
+TEST_CASE("compare modes: idiff's -a is honoured for one subimage and refused for more") {
+    const std::string ab = pair("all", 0, 0);
+    CHECK(run(ab + " -a").exit_code == 0);
+    const fs::path multi = scratch() / "multi.tif";
+    const cmp::Image img = textured(24, 16);
+    OIIO::ImageSpec spec(24, 16, 3, OIIO::TypeDesc::FLOAT);
+    const OIIO::ImageSpec specs[2] = {spec, spec};
+    auto out = OIIO::ImageOutput::create(multi.string());
+    REQUIRE(out);
+    REQUIRE(out->supports("multiimage"));
+    REQUIRE(out->open(multi.string(), 2, specs));
+    REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data()));
+    REQUIRE(out->open(multi.string(), spec, OIIO::ImageOutput::AppendSubimage));
+    REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data()));
+    REQUIRE(out->close());
+    const Result r = run(q(multi) + " " + q(multi) + " -a");
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 4);
+    CHECK_THAT(r.err, Catch::Contains("-a: the file has 2 subimages"));
+    CHECK(run(q(multi) + " " + q(multi)).exit_code == 0);  // without -a: the first subimage
+}
