@@ -29,6 +29,7 @@
 #include "renderer/render.h"
 #include "scene/error.h"
 #include "scene/loader.h"
+#include "tests/support/interior.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
@@ -90,21 +91,13 @@ Timed time_native(const fs::path& file, const Args& a, scene::Method method,
 
 double interior_error(const renderer::Render& n, const reference::LinearImage& p) {
     double worst = 0;
+    const auto same = [&](std::size_t q, std::size_t k) {
+        return n.object_id[k] == n.object_id[q] && !renderer::normals_crease(n, q, k);
+    };
     for (int j = 1; j + 1 < n.height; ++j)
         for (int i = 1; i + 1 < n.width; ++i) {
             const std::size_t q = std::size_t(j) * std::size_t(n.width) + std::size_t(i);
-            bool edge = false;
-            for (int dj = -1; dj <= 1; ++dj)
-                for (int di = -1; di <= 1; ++di) {
-                    const std::size_t k =
-                        std::size_t(j + dj) * std::size_t(n.width) + std::size_t(i + di);
-                    const float dot = n.normal[3 * k] * n.normal[3 * q] +
-                                      n.normal[3 * k + 1] * n.normal[3 * q + 1] +
-                                      n.normal[3 * k + 2] * n.normal[3 * q + 2];
-                    edge |= n.object_id[k] != n.object_id[q] ||
-                            (n.object_id[k] && n.object_id[q] && dot < 0.8f);
-                }
-            if (edge) continue;
+            if (!test::neighbourhood_agrees(n.width, n.height, i, j, same)) continue;
             for (std::size_t c = 0; c < 3; ++c)
                 worst = std::max(worst, double(std::abs(n.rgb[3 * q + c] - p.at(i, j, int(c)))));
         }

@@ -8,6 +8,7 @@
 
 #include "renderer/camera.h"
 #include "renderer/illumination.h"
+#include "tests/support/interior.h"
 
 namespace shadecheck::bench {
 
@@ -216,19 +217,11 @@ ClosedForm closed_form(const scene::Scene& s) {
             for (int c = 0; c < 3; ++c) out.rgb[3 * p + std::size_t(c)] = float(I[c]);
         }
     });
-    for (int j = 1; j + 1 < H; ++j)
-        for (int i = 1; i + 1 < W; ++i) {
-            const std::size_t q = std::size_t(j) * std::size_t(W) + std::size_t(i);
-            bool ok = true;
-            for (int dj = -1; dj <= 1 && ok; ++dj)
-                for (int di = -1; di <= 1 && ok; ++di) {
-                    const std::size_t k =
-                        std::size_t(j + dj) * std::size_t(W) + std::size_t(i + di);
-                    ok = object[k] == object[q] && shadow_bits[k] == shadow_bits[q] &&
-                         sides_agree[k] && (object[q] < 0 || normal[k].dot(normal[q]) >= 0.8);
-                }
-            out.interior[q] = ok;
-        }
+    const std::vector<bool> interior = test::interior_mask(W, H, [&](std::size_t q, std::size_t k) {
+        return object[k] == object[q] && shadow_bits[k] == shadow_bits[q] && sides_agree[k] &&
+               (object[q] < 0 || normal[k].dot(normal[q]) >= 0.8);
+    });
+    out.interior.assign(interior.begin(), interior.end());
     return out;
 }
 

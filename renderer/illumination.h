@@ -47,19 +47,25 @@ inline Vec3 normalized(const Vec3& v) {
     return {scale ? v.x() / len : v.x(), scale ? v.y() / len : v.y(), scale ? v.z() / len : v.z()};
 }
 
+/// 0 < x < ∞ (false for NaN): std::isfinite's meaning for a length, written
+/// as two comparisons so that loops over it vectorise (GCC 12 does not
+/// vectorise std::isfinite).
+inline bool finite_positive(double x) {
+    return x > 0 && x <= std::numeric_limits<double>::max();
+}
+
 // --- Normals and the viewer ---------------------------------------------------
 
 /// Whether a normal can be lit: positive, finite length. An unusable normal
 /// leaves only the ambient term.
 inline bool usable(const Vec3& n) {
-    const double len = length(n);
-    return len > 0 && std::isfinite(len);
+    return finite_positive(length(n));
 }
 
 /// n/|n| where |n| is positive and finite, else the zero vector (one square root).
 inline Vec3 unit_or_zero(const Vec3& n) {
     const double len = length(n);
-    const bool unit = len > 0 && std::isfinite(len);
+    const bool unit = finite_positive(len);
     return {unit ? n.x() / len : 0.0, unit ? n.y() / len : 0.0, unit ? n.z() / len : 0.0};
 }
 
@@ -155,7 +161,8 @@ inline double lambert_cosine(const Vec3& N, const Vec3& L) {
 
 /// R = 2N(N·L) − L, L mirrored about N, given n_dot_l = N·L.
 inline Vec3 phong_reflection(const Vec3& N, const Vec3& L, double n_dot_l) {
-    return 2.0 * n_dot_l * N - L;
+    const double k = 2.0 * n_dot_l;
+    return {k * N.x() - L.x(), k * N.y() - L.y(), k * N.z() - L.z()};
 }
 
 /// Phong's highlight cosine R·V.
@@ -165,7 +172,7 @@ inline double phong_cosine(const Vec3& N, const Vec3& L, const Vec3& V, double n
 
 /// Blinn's highlight cosine N·H, H = (L+V)/|L+V|; 0 where L = −V.
 inline double blinn_cosine(const Vec3& N, const Vec3& L, const Vec3& V) {
-    const Vec3 h = L + V;
+    const Vec3 h(L.x() + V.x(), L.y() + V.y(), L.z() + V.z());
     const double len = length(h);
     return len > 0 ? dot(N, h) / len : 0.0;
 }

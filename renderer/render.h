@@ -70,6 +70,21 @@ struct Render {
 /// Depth written for background pixels (as Cycles does).
 inline constexpr float kBackgroundDepth = 1e10f;
 
+/// The cosine below which the shading normals of two neighbouring pixels mark
+/// a geometric edge inside one object (37°): a crease, a self-intersection, or
+/// an internal silhouette where renderers may flip the normal on different
+/// pixels. Comparisons treat such pixels as edges, like object-id changes.
+inline constexpr float kCreaseCosine = 0.8f;
+
+/// Whether pixels p and q of `r` (row-major indices) both show a surface and
+/// their shading normals make an angle past arccos(kCreaseCosine).
+inline bool normals_crease(const Render& r, std::size_t p, std::size_t q) {
+    if (r.object_id[p] == 0 || r.object_id[q] == 0) return false;
+    float dot = 0;
+    for (std::size_t c = 0; c < 3; ++c) dot += r.normal[3 * p + c] * r.normal[3 * q + c];
+    return dot < kCreaseCosine;
+}
+
 /// Renders `scene`. Throws Error for a method or mode that is not available,
 /// or when the render outlives options.time_limit.
 Render render(const scene::Scene& scene, const RenderOptions& options = {});

@@ -14,17 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The cosine below which two neighbours' shading normals mark a crease or an
-/// internal silhouette inside one object (as the POV-Ray agreement tests do).
-constexpr float kCreaseCosine = 0.8f;
-
-bool crease(const renderer::Render& r, std::size_t p, std::size_t q) {
-    if (r.object_id[p] == 0 || r.object_id[q] == 0) return false;
-    float dot = 0;
-    for (std::size_t k = 0; k < 3; ++k) dot += r.normal[3 * p + k] * r.normal[3 * q + k];
-    return dot < kCreaseCosine;
-}
-
 /// Compare's own gate on "all": the plan's exact thresholds, counted and
 /// reported but never failing (the plan's regions decide); NaN and Inf fail.
 compare::GateSet reporting_gates(const GatePlan& plan) {
@@ -78,7 +67,8 @@ std::vector<float> edge_ids(const renderer::Render& r, const std::vector<std::ui
                     const int x = i + di, y = j + dj;
                     if (x < 0 || y < 0 || x >= W || y >= H) continue;
                     const std::size_t q = std::size_t(y) * std::size_t(W) + std::size_t(x);
-                    edge = crease(r, p, q) || (shadowed && (*shadowed)[p] != (*shadowed)[q]);
+                    edge = renderer::normals_crease(r, p, q) ||
+                           (shadowed && (*shadowed)[p] != (*shadowed)[q]);
                 }
             // A checkerboard of two ids no object has: every marked pixel sees a change.
             if (edge) ids[p] = -1.0f - float((i + j) & 1);

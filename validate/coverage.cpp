@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -15,6 +14,7 @@
 #include "renderer/world.h"
 #include "scene/error.h"
 #include "scene/loader.h"
+#include "util/atomic_write.h"
 
 namespace shadecheck::validate {
 
@@ -361,37 +361,39 @@ int rank(const std::string& status) {
 }
 
 /// The column a gating comparison fills: its B side when A is native, else its id.
-std::string column_of(const Json& cmp) {
-    const std::string a = cmp.value("a", ""), b = cmp.value("b", "");
-    return a.rfind("native.", 0) == 0 ? b : cmp.value("id", a + "--" + b);
+std::string column_of(const ComparisonRecord& cmp) {
+    return cmp.a.rfind("native.", 0) == 0 ? cmp.b : cmp.id;
+}
+
+/// How a comparison checked feature f, as comparison_coverage reported it; a
+/// comparison that was SKIPPED or in ERROR checked nothing.
+std::string status_of(const ComparisonRecord& cmp, const std::string& f) {
+    if (cmp.verdict == Verdict::skipped || cmp.verdict == Verdict::error)
+        return fmt::format("not checked: comparison {}: {}", to_string(cmp.verdict),
+                           shorten(cmp.reason, 120));
+    const Json& checked = cmp.features_checked;
+    return checked.is_object()
+               ? checked.value(f, std::string("not checked: not reported by the comparison"))
+               : std::string("not checked: not reported by the comparison");
 }
 
 }  // namespace
 
-Json coverage_table(const Json& results) {
+Json coverage_table(const Results& results) {
     std::vector<std::string> columns = {"native.raster", "native.raster-map", "povray", "blender"};
     std::map<std::string, Json> cells;  // feature → {column → cell}
     std::map<std::string, std::vector<std::string>> exercised;
     std::set<std::string> supported;
-    for (const Json& sc : results.value("scenes", Json::array())) {
-        const std::string name = sc.value("name", "");
-        const Json features = sc.value("features", Json::array());
-        for (const Json& f : features) exercised[f.get<std::string>()].push_back(name);
-        for (const Json& cmp : sc.value("comparisons", Json::array())) {
-            if (!cmp.value("gating", true)) continue;
+    for (const ItemRecord& sc : results.scenes) {
+        const std::vector<std::string> features = sc.features.value_or(std::vector<std::string>{});
+        for (const std::string& f : features) exercised[f].push_back(sc.name);
+        for (const ComparisonRecord& cmp : sc.comparisons) {
+            if (!cmp.gating) continue;
             const std::string col = column_of(cmp);
             if (std::find(columns.begin(), columns.end(), col) == columns.end())
                 columns.push_back(col);
-            const std::string verdict = cmp.value("verdict", "");
-            const Json checked = cmp.value("features_checked", Json::object());
-            for (const Json& fj : features) {
-                const std::string f = fj.get<std::string>();
-                std::string status =
-                    verdict == "SKIPPED" || verdict == "ERROR"
-                        ? fmt::format("not checked: comparison {}: {}", verdict,
-                                      shorten(cmp.value("reason", ""), 120))
-                        : checked.value(f,
-                                        std::string("not checked: not reported by the comparison"));
+            for (const std::string& f : features) {
+                const std::string status = status_of(cmp, f);
                 if (status_means_supported(status)) supported.insert(f);
                 Json& cell = cells[f][col];
                 if (cell.is_null() || rank(status) > rank(cell["status"].get<std::string>())) {
@@ -399,7 +401,7 @@ Json coverage_table(const Json& results) {
                     if (rank(status) == 0) cell["reason"] = status;
                 }
                 if (rank(status) > 0 && rank(status) == rank(cell["status"].get<std::string>()))
-                    cell["scenes"].push_back(name);
+                    cell["scenes"].push_back(sc.name);
             }
         }
     }
@@ -475,12 +477,9 @@ std::string coverage_markdown(const Json& table) {
     return out;
 }
 
-void write_coverage(const Json& results, const fs::path& out) {
-    fs::create_directories(out);
-    const fs::path file = out / "coverage.md";
-    std::ofstream f(file, std::ios::binary);
-    f << "# Coverage of the model\n\n" << coverage_markdown(coverage_table(results));
-    if (!f) throw Error(fmt::format("could not write {}: expected a writable file", file.string()));
+void write_coverage(const Results& results, const fs::path& out) {
+    write_text_atomically(out / "coverage.md", "# Coverage of the model\n\n" +
+                                                   coverage_markdown(coverage_table(results)));
 }
 
 }  // namespace shadecheck::validate

@@ -13,6 +13,7 @@
 
 #include "exporters/fidelity.h"
 #include "scene/scene.h"
+#include "validate/records.h"
 #include "validate/validate.h"
 
 namespace shadecheck::validate {
@@ -71,9 +72,8 @@ std::vector<std::string> fidelity_tags_of(const std::string& feature);
 /// for unsupported, compared-as-Phong, not compared and skipped.
 bool status_means_supported(const std::string& status);
 
-/// The table feature × renderer over a results document
-/// (shadecheck-validate/1): each scene record's "features" and each gating
-/// comparison's "features_checked" (as scene_features and
+/// The table feature × renderer over a run's records: each scene record's
+/// `features` and each gating comparison's `features_checked` (as scene_features and
 /// comparison_coverage give them). Columns are the comparisons' B sides
 /// (native.raster, native.raster-map, povray, blender, then any other in the
 /// order met); a cell is the best status over the suite ("exact" > "bound" >
@@ -85,13 +85,14 @@ bool status_means_supported(const std::string& status);
 /// `supported_unchecked` are the features some renderer supports (a status
 /// for which status_means_supported holds) that no column checks;
 /// `unexercised` the vocabulary's features no scene of the run exercises.
-Json coverage_table(const Json& results);
+Json coverage_table(const Results& results);
 
 /// The table as Markdown: one row per feature, one column per renderer,
 /// numbered notes for the reasons, then the two lists.
 std::string coverage_markdown(const Json& table);
 
-/// Writes OUT/coverage.md (coverage_markdown of coverage_table(results)).
-void write_coverage(const Json& results, const std::filesystem::path& out);
+/// Writes OUT/coverage.md (coverage_markdown of coverage_table(results)),
+/// atomically.
+void write_coverage(const Results& results, const std::filesystem::path& out);
 
 }  // namespace shadecheck::validate

@@ -54,6 +54,9 @@ void own_folder(const fs::path& dir) {
     fs::create_directory(dir);
 }
 
+/// The largest file merge copies from a shard (images and reports are far smaller).
+constexpr std::uintmax_t kMaxShardFile = std::uintmax_t(1) << 30;
+
 /// Copies the regular files under `from` into `to`, keeping their relative
 /// paths. Links are never followed nor copied (a shard folder may hold one to
 /// /etc/passwd or to a folder outside): each one, and anything else that is not
@@ -91,8 +94,12 @@ void copy_tree(const fs::path& from, const fs::path& to, std::vector<std::string
                 fmt::format("{}: expected a regular file or nothing to copy {} onto, found "
                             "{}",
                             dest.string(), it->path().string(), describe_file_type(there.type())));
-        fs::copy_file(it->path(), dest, fs::copy_options::overwrite_existing, ec);
-        if (ec) break;
+        // Read through the checked reader, not fs::copy_file: the entry may have
+        // been replaced by a link since it was listed (refused on open), and the
+        // copy is written under a temporary name and renamed.
+        write_text_atomically(dest,
+                              read_regular_file(it->path(), "shard file", kMaxShardFile,
+                                                "merge copies files up to 1 GiB", Links::refuse));
     }
     if (ec)
         throw Error(ErrorKind::io, fmt::format("{}: cannot copy into {}: {}", from.string(),

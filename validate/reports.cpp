@@ -18,7 +18,7 @@ void write_reports(const Results& records, const fs::path& out, const fs::path& 
     write_results_json(results, out);
     write_junit(records, junit.empty() ? out / "junit.xml" : junit);
     write_summary(records, out);
-    write_coverage(results, out);
+    write_coverage(records, out);
     write_html_pages(records, out);
 }
 

@@ -66,8 +66,11 @@ void check_builtin_scene(const fs::path& file) {
         std::string why;
         for (const auto* row : e.fidelity.with(Fidelity::unsupported))
             why += "\n  " + row->feature + " " + row->subject + ": " + row->why;
-        WARN(s.name << ": skipped, unsupported in POV-Ray:" << why);
-        return;
+        // Every built-in scene is meant to be checked against POV-Ray: one that
+        // POV-Ray cannot render at all would pass this test unchecked, so it fails.
+        FAIL(s.name << ": POV-Ray cannot render this built-in scene, so nothing checks it "
+                       "against POV-Ray:"
+                    << why);
     }
     const reference::PovrayResult pov = reference::render_povray(e, test::test_options());
     for (const scene::Method method : test::kBuiltinMethods) {

@@ -1,43 +1,16 @@
 #include "tests/reference/povray_support.h"
+#include "tests/support/interior.h"
 
 #include <cmath>
 
 namespace shadecheck::test {
 
-namespace {
-
-/// The cosine below which two neighbours' shading normals mark a geometric
-/// edge inside one object: a crease, a self-intersection, or an internal
-/// silhouette where POV-Ray's per-pixel normal flip differs (37°).
-constexpr float kCreaseCosine = 0.8f;
-
-bool normals_break(const renderer::Render& r, std::size_t p, std::size_t q) {
-    if (r.object_id[p] == 0 || r.object_id[q] == 0) return false;
-    float dot = 0;
-    for (std::size_t c = 0; c < 3; ++c) dot += r.normal[3 * p + c] * r.normal[3 * q + c];
-    return dot < kCreaseCosine;
-}
-
-}  // namespace
-
 std::vector<bool> interior_mask(const renderer::Render& native, const std::vector<bool>* shadowed) {
-    const int W = native.width, H = native.height;
-    std::vector<bool> mask(std::size_t(W) * std::size_t(H), false);
-    for (int j = 1; j + 1 < H; ++j)
-        for (int i = 1; i + 1 < W; ++i) {
-            const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
-            bool edge = false;
-            for (int dj = -1; dj <= 1; ++dj)
-                for (int di = -1; di <= 1; ++di) {
-                    const std::size_t q =
-                        std::size_t(j + dj) * std::size_t(W) + std::size_t(i + di);
-                    edge |=
-                        native.object_id[q] != native.object_id[p] || normals_break(native, p, q);
-                    if (shadowed) edge |= (*shadowed)[q] != (*shadowed)[p];
-                }
-            mask[p] = !edge;
-        }
-    return mask;
+    return test::interior_mask(native.width, native.height, [&](std::size_t p, std::size_t q) {
+        return native.object_id[q] == native.object_id[p] &&
+               !renderer::normals_crease(native, p, q) &&
+               (!shadowed || (*shadowed)[q] == (*shadowed)[p]);
+    });
 }
 
 std::vector<bool> shadow_mask(const scene::Scene& s, scene::Method method) {

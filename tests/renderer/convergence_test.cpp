@@ -7,6 +7,7 @@
 
 #include "renderer/render.h"
 #include "test_scenes.h"
+#include "tests/support/interior.h"
 
 using namespace shadecheck;
 
@@ -32,13 +33,11 @@ Errors compare(const renderer::Render& a, const renderer::Render& b) {
     int n = 0;
     for (int j = 1; j + 1 < a.height; ++j)
         for (int i = 1; i + 1 < a.width; ++i) {
-            bool inside = true;
-            for (int dj = -1; dj <= 1 && inside; ++dj)
-                for (int di = -1; di <= 1 && inside; ++di) {
-                    const std::size_t q = std::size_t((j + dj) * a.width + i + di);
-                    inside = a.object_id[q] == 1.0f && b.object_id[q] == 1.0f;
-                }
-            if (!inside) continue;
+            if (!test::neighbourhood_agrees(
+                    a.width, a.height, i, j, [&](std::size_t, std::size_t q) {
+                        return a.object_id[q] == 1.0f && b.object_id[q] == 1.0f;
+                    }))
+                continue;
             const double d = (renderer::pixel(a, i, j) - renderer::pixel(b, i, j)).abs().maxCoeff();
             e.mean += d, e.max = std::max(e.max, d), ++n;
         }

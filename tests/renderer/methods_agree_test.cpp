@@ -6,6 +6,7 @@
 #include "renderer/render.h"
 #include "scene/teapot.h"
 #include "test_scenes.h"
+#include "tests/support/interior.h"
 
 using namespace shadecheck;
 
@@ -35,15 +36,7 @@ scene::Scene mixed_scene() {
 }
 
 bool interior(const renderer::Render& r, int i, int j) {
-    const float id = r.object_id[std::size_t(j * r.width + i)];
-    for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-            const int x = i + di, y = j + dj;
-            if (x < 0 || y < 0 || x >= r.width || y >= r.height ||
-                r.object_id[std::size_t(y * r.width + x)] != id)
-                return false;
-        }
-    return true;
+    return test::same_object_around(r.object_id, r.width, r.height, i, j);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "renderer/raster/rasterizer.h"
 #include "renderer/render.h"
 #include "test_scenes.h"
+#include "tests/support/interior.h"
 
 using namespace shadecheck;
 
@@ -53,14 +54,7 @@ Reference reference_pixel(const scene::Scene& s, const renderer::CameraModel& ca
 
 /// True when no object edge lies in the pixel's 3×3 neighbourhood.
 bool interior(const renderer::Render& r, int i, int j) {
-    const float id = r.object_id[std::size_t(j * r.width + i)];
-    for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-            const int x = i + di, y = j + dj;
-            if (x < 0 || y < 0 || x >= r.width || y >= r.height) return false;
-            if (r.object_id[std::size_t(y * r.width + x)] != id) return false;
-        }
-    return true;
+    return test::same_object_around(r.object_id, r.width, r.height, i, j);
 }
 
 scene::Scene analytic_scene(scene::CameraType type) {

@@ -8,6 +8,7 @@
 #include "renderer/raytrace/bvh.h"
 #include "renderer/raytrace/raytracer.h"
 #include "test_scenes.h"
+#include "tests/support/interior.h"
 
 using namespace shadecheck;
 
@@ -21,14 +22,7 @@ int object_of(const renderer::World& w, std::uint32_t primitive) {
 
 /// True when no object changes in the pixel's 3×3 neighbourhood (raster's ids).
 bool interior(const std::vector<int>& ids, int width, int height, int i, int j) {
-    const int id = ids[std::size_t(j * width + i)];
-    for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-            const int x = i + di, y = j + dj;
-            if (x < 0 || y < 0 || x >= width || y >= height) return false;
-            if (ids[std::size_t(y * width + x)] != id) return false;
-        }
-    return true;
+    return test::same_object_around(ids, width, height, i, j);
 }
 
 /// Screen distance in pixels from (x, y) to the nearest edge of a triangle's

@@ -315,15 +315,24 @@ TEST_CASE(
 
 namespace {
 
-Json comparison(const std::string& a, const std::string& b, const std::string& verdict,
-                Json checked, bool gating = true) {
-    return {{"id", a + "--" + b},
-            {"a", a},
-            {"b", b},
-            {"gating", gating},
-            {"verdict", verdict},
-            {"reason", "why"},
-            {"features_checked", checked}};
+validate::ComparisonRecord comparison(const std::string& a, const std::string& b,
+                                      const std::string& verdict, Json checked,
+                                      bool gating = true) {
+    validate::ComparisonRecord c;
+    c.id = a + "--" + b, c.a = a, c.b = b, c.gating = gating;
+    c.verdict = validate::verdict_from_string(verdict);
+    c.reason = "why";
+    c.features_checked = std::move(checked);
+    return c;
+}
+
+validate::ItemRecord scene_item(const std::string& name, std::vector<std::string> features,
+                                std::vector<validate::ComparisonRecord> comparisons) {
+    validate::ItemRecord item;
+    item.name = name;
+    item.features = std::move(features);
+    item.comparisons = std::move(comparisons);
+    return item;
 }
 
 }  // namespace
@@ -331,27 +340,22 @@ Json comparison(const std::string& a, const std::string& b, const std::string& v
 TEST_CASE(
     "coverage_table: the best status over the suite, with the scenes that reach it, skips check "
     "nothing") {
-    const Json results = {
-        {"format", "shadecheck-validate/1"},
-        {"scenes",
-         {{{"name", "one"},
-           {"features", {"term.lambert", "attenuation.quadratic_clamp_acting"}},
-           {"comparisons",
-            {comparison(
-                 "native.raytrace", "povray", "PASS",
-                 {{"term.lambert", "bound"},
-                  {"attenuation.quadratic_clamp_acting", "not checked: unsupported: no clamp"}}),
-             comparison(
-                 "native.raytrace", "blender", "SKIPPED",
-                 {{"term.lambert", "exact"}, {"attenuation.quadratic_clamp_acting", "exact"}}),
-             comparison("povray", "blender", "INFO", {{"term.lambert", "exact"}}, false)}}},
-          {{"name", "two"},
-           {"features", {"term.lambert"}},
-           {"comparisons",
-            {comparison("native.raytrace", "povray", "FAILURE", {{"term.lambert", "exact"}}),
-             comparison(
-                 "native.raytrace", "xrender", "PASS",
-                 {{"term.lambert", "not checked: no fidelity row of xrender concerns it"}})}}}}}};
+    validate::Results results;
+    results.scenes = {
+        scene_item("one", {"term.lambert", "attenuation.quadratic_clamp_acting"},
+                   {comparison("native.raytrace", "povray", "PASS",
+                               {{"term.lambert", "bound"},
+                                {"attenuation.quadratic_clamp_acting",
+                                 "not checked: unsupported: no clamp"}}),
+                    comparison("native.raytrace", "blender", "SKIPPED",
+                               {{"term.lambert", "exact"},
+                                {"attenuation.quadratic_clamp_acting", "exact"}}),
+                    comparison("povray", "blender", "INFO", {{"term.lambert", "exact"}}, false)}),
+        scene_item("two", {"term.lambert"},
+                   {comparison("native.raytrace", "povray", "FAILURE", {{"term.lambert", "exact"}}),
+                    comparison("native.raytrace", "xrender", "PASS",
+                               {{"term.lambert",
+                                 "not checked: no fidelity row of xrender concerns it"}})})};
     const Json t = validate::coverage_table(results);
     const std::vector<std::string> columns = t.at("columns").get<std::vector<std::string>>();
     CHECK(has(columns, "xrender"));
@@ -381,14 +385,11 @@ TEST_CASE(
 TEST_CASE(
     "coverage_table: a feature a renderer renders without any fidelity row is listed as supported "
     "but unchecked") {
-    const Json results = {
-        {"scenes",
-         {{{"name", "s"},
-           {"features", {"term.ambient"}},
-           {"comparisons",
-            {comparison(
-                "native.raytrace", "povray", "PASS",
-                {{"term.ambient", "not checked: no fidelity row of povray concerns it"}})}}}}}};
+    validate::Results results;
+    results.scenes = {scene_item(
+        "s", {"term.ambient"},
+        {comparison("native.raytrace", "povray", "PASS",
+                    {{"term.ambient", "not checked: no fidelity row of povray concerns it"}})})};
     const Json t = validate::coverage_table(results);
     CHECK(t.at("supported_unchecked") == Json({"term.ambient"}));
     const std::string md = validate::coverage_markdown(t);
