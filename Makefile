@@ -7,11 +7,12 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # Everything shadecheck needs from Debian 12, in one list. openimageio-tools is
 # needed to configure: Debian's OpenImageIO CMake package imports iconvert,
 # idiff, ... as targets and fails when those files are missing (apt-get with
-# --no-install-recommends leaves them out).
+# --no-install-recommends leaves them out). Likewise eslint only recommends the
+# modules its default output needs (node-chalk, ...), without which it cannot run.
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev openimageio-tools libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
   libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium \
-  clang-14 libfuzzer-14-dev clang-format-14 eslint python3-cssutils
+  clang-14 libfuzzer-14-dev clang-format-14 eslint node-chalk node-js-yaml node-strip-ansi node-text-table python3-cssutils
 
 .PHONY: all deps configure build test validate bench clean dev-test format fuzz
 

@@ -95,6 +95,15 @@ FidelityTable fidelity_from_json(const std::string& text, const std::string& lab
     }
 }
 
+ShapesUsed shapes_used(const scene::Scene& s) {
+    ShapesUsed u;
+    for (const scene::Object& o : s.objects) {
+        ++u.count[scene::shape_name(o.shape)];
+        u.transformed |= !o.world_from_object.matrix().isIdentity(0);
+    }
+    return u;
+}
+
 TermsUsed terms_used(const scene::Scene& s) {
     TermsUsed t;
     for (const scene::Material& m : s.materials) {

@@ -3,6 +3,7 @@
 /// references"): for every feature a scene uses, how exactly the target
 /// renderer reproduces it. A comparison holds exact features to tight
 /// thresholds, approximate ones to their bound, and skips unsupported ones.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +62,15 @@ struct TermsUsed {
     bool ambient = false, diffuse = false, phong = false, blinn = false;
 };
 TermsUsed terms_used(const scene::Scene& s);
+
+/// The shapes a scene's objects use, with their counts ("sphere" → 2, by
+/// name), and whether any object has a transform other than the identity:
+/// what each exporter's shape and transform rows describe.
+struct ShapesUsed {
+    std::map<std::string, int> count;
+    bool transformed = false;
+};
+ShapesUsed shapes_used(const scene::Scene& s);
 
 /// Reads what to_json wrote. Throws Error naming `label` on malformed input.
 FidelityTable fidelity_from_json(const std::string& text, const std::string& label);

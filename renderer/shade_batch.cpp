@@ -68,7 +68,8 @@ void SurfaceShader::shade_batch(int mesh_index, const SurfaceHit* const* hits, i
     alignas(64) bool lit[kB];
     for (int q = 0; q < n; ++q) {
         const double side = seen_side(G[q], V[q]);
-        const Vec3 Ng = side * G[q];
+        // side·Ng_front by components: the same products, and the loop vectorises.
+        const Vec3 Ng(side * G.x[q], side * G.y[q], side * G.z[q]);
         G.set(q, Ng);
         N.set(q, mesh_shading_normal(N[q], side, Ng));
         lit[q] = usable(N[q]);

@@ -130,13 +130,8 @@ void scene_rows(const scene::Scene& s, FidelityTable& t) {
         t.add({"background", "", Fidelity::exact,
                "World Background colour, seen by camera rays in the ambient pass only",
                std::nullopt});
-    std::map<std::string, int> shapes;
-    bool transform = false;
-    for (const scene::Object& o : s.objects) {
-        ++shapes[scene::shape_name(o.shape)];
-        transform |= !o.world_from_object.matrix().isIdentity(0);
-    }
-    for (const auto& [name, count] : shapes) {
+    const ShapesUsed shapes = shapes_used(s);
+    for (const auto& [name, count] : shapes.count) {
         if (name == "sphere") continue;  // one row per sphere
         const std::string how = name == "plane" ? "two triangles, the square's corners"
                                 : name == "box" ? "twelve triangles"
@@ -145,7 +140,7 @@ void scene_rows(const scene::Scene& s, FidelityTable& t) {
         t.add({"shape." + name, fmt::format("{} object(s)", count), Fidelity::exact, how,
                std::nullopt});
     }
-    if (transform)
+    if (shapes.transformed)
         t.add({"transform", "", Fidelity::exact,
                "vertices and normals transformed as native before export", std::nullopt});
 }

@@ -116,13 +116,8 @@ void scene_entries(Context& c) {
     if ((s.background > 0).any())
         c.table.add({"background", "", Fidelity::exact,
                      "background colour, no lighting or depth cue", std::nullopt});
-    std::map<std::string, int> shapes;
-    bool transform = false;
-    for (const scene::Object& o : s.objects) {
-        ++shapes[scene::shape_name(o.shape)];
-        transform |= !o.world_from_object.matrix().isIdentity(0);
-    }
-    for (const auto& [name, count] : shapes) {
+    const ShapesUsed shapes = shapes_used(s);
+    for (const auto& [name, count] : shapes.count) {
         const std::string how = name == "sphere"  ? "sphere primitive (double precision)"
                                 : name == "plane" ? "polygon primitive, the square's four corners"
                                 : name == "box"
@@ -131,7 +126,7 @@ void scene_entries(Context& c) {
         c.table.add({"shape." + name, fmt::format("{} object(s)", count), Fidelity::exact, how,
                      std::nullopt});
     }
-    if (transform)
+    if (shapes.transformed)
         c.table.add(
             {"transform", "", Fidelity::exact,
              "primitives: the 4x3 matrix of world_from_object; meshes: vertices and normals "
