@@ -14,6 +14,12 @@ option(SHADECHECK_TESTS "Build the tests" ON)
 option(SHADECHECK_BENCH "Build the benchmarks" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
+# Images: OpenEXR and libpng directly (util/image_file.cpp); OpenImageIO only
+# in the plugin libshadecheck_oiio.so that util/ loads for other formats, in
+# the tests that hold our readers and writers to it, and in bench/.
+find_package(OpenEXR 3 REQUIRED)
+find_package(PNG REQUIRED)
 find_package(OpenImageIO REQUIRED)
 # Debian's OpenImageIO target lists /usr/include/opencv4 although shadecheck
 # uses none of OpenCV and libopencv-dev is not installed: drop that path.

@@ -9,9 +9,10 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # idiff, ... as targets and fails when those files are missing (apt-get with
 # --no-install-recommends leaves them out).
 PACKAGES := cmake ninja-build g++ pkg-config \
-  libopenimageio-dev openimageio-tools libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
+  libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
   libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium \
-  clang-14 libfuzzer-14-dev clang-format-14 eslint python3-cssutils
+  clang-14 libfuzzer-14-dev clang-format-14 eslint python3-cssutils \
+  libembree-dev
 
 .PHONY: all deps configure build test validate bench clean dev-test format fuzz
 

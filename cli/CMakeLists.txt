@@ -16,3 +16,6 @@ target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 # The front door builds build/shadecheck.
 set_target_properties(shadecheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# cmake --install: the command in bin/, the OpenImageIO plugin in
+# lib/shadecheck/ (util/CMakeLists.txt), where the command looks for it.
+install(TARGETS shadecheck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -50,7 +50,7 @@ endforeach()
 target_include_directories(shadecheck_compare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadecheck_compare
   PUBLIC TBB::tbb shadecheck::util
-  PRIVATE OpenImageIO::OpenImageIO Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
           OpenSSL::Crypto shadecheck::warnings shadecheck::sanitizers)
 # The per-pixel loops (FLIP's colour math, the filters) vectorise only when
 # GCC may inline sqrt and evaluate both sides of a select. Neither flag

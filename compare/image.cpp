@@ -1,8 +1,5 @@
 #include "compare/image.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -13,6 +10,7 @@
 #include "compare/colour.h"
 #include "compare/sha256.h"
 #include "util/error.h"
+#include "util/image_file.h"
 #include "util/read_file.h"
 
 namespace shadecheck::compare {
@@ -28,9 +26,11 @@ bool is_colour_channel(const std::string& n) {
     return n == "R" || n == "G" || n == "B" || n == "A" || n == "Y";
 }
 
-int channel_index(const OIIO::ImageSpec& spec, const std::string& name) {
-    for (int c = 0; c < spec.nchannels; ++c)
-        if (spec.channelnames[std::size_t(c)] == name) return c;
+using image_file::Header;
+
+int channel_index(const Header& spec, const std::string& name) {
+    for (std::size_t c = 0; c < spec.channels.size(); ++c)
+        if (spec.channels[c] == name) return int(c);
     return -1;
 }
 
@@ -42,11 +42,10 @@ struct Decode {
 
 /// The decode to linear light named by the file's colour space. Float files
 /// are scene-linear unless tagged otherwise; untagged integer files are sRGB.
-Decode decode_for(const OIIO::ImageSpec& spec, std::vector<std::string>& warnings,
-                  const std::string& path) {
-    const std::string cs = lower(spec.get_string_attribute("oiio:ColorSpace"));
-    const bool integer = !spec.format.is_floating_point();
-    const float gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
+Decode decode_for(const Header& spec, std::vector<std::string>& warnings, const std::string& path) {
+    const std::string cs = lower(spec.colorspace);
+    const bool integer = !spec.floating_point;
+    const float gamma = spec.gamma;
     if (cs.empty()) {
         if (!integer) return {};
         warnings.push_back(fmt::format("{}: no colour space tag; decoded as sRGB", path));
@@ -90,17 +89,13 @@ float apply(const Decode& d, float v) {
     return v;
 }
 
-std::unique_ptr<OIIO::ImageInput> open_input(const std::filesystem::path& file,
-                                             std::uint64_t max_pixels) {
-    // OpenImageIO would open a FIFO and block, or read /dev/zero without end.
+std::unique_ptr<image_file::Reader> open_input(const std::filesystem::path& file,
+                                               std::uint64_t max_pixels) {
+    // A reader would open a FIFO and block, or read /dev/zero without end.
     check_regular_file(file, "image", std::numeric_limits<std::uintmax_t>::max());
-    auto in = OIIO::ImageInput::open(file.string());
-    if (!in) {
-        std::string why = OIIO::geterror();
-        if (why.empty()) why = "not an image OpenImageIO can read";
-        throw Error(ErrorKind::io, fmt::format("{}: cannot read: {}", file.string(), why));
-    }
-    const OIIO::ImageSpec& spec = in->spec();
+    auto in = image_file::open(file);
+    const Header& spec = in->header();
+    const int nchannels = int(spec.channels.size());
     const std::uint64_t pixels =
         std::uint64_t(std::max(spec.width, 0)) * std::uint64_t(std::max(spec.height, 0));
     if (pixels > max_pixels)
@@ -108,23 +103,17 @@ std::unique_ptr<OIIO::ImageInput> open_input(const std::filesystem::path& file,
                     fmt::format("{}: the image is {}x{} ({} pixels), more than the limit of {} "
                                 "pixels (raise it with --max-pixels)",
                                 file.string(), spec.width, spec.height, pixels, max_pixels));
-    if (spec.nchannels > LoadOptions::kMaxFileChannels || spec.depth > 1)
+    if (nchannels > LoadOptions::kMaxFileChannels || spec.depth > 1)
         throw Error(
             ErrorKind::limit,
             fmt::format("{}: the image has {} channels and depth {}; at most {} channels "
                         "of a flat (depth 1) image are read",
-                        file.string(), spec.nchannels, spec.depth, LoadOptions::kMaxFileChannels));
+                        file.string(), nchannels, spec.depth, LoadOptions::kMaxFileChannels));
     return in;
 }
 
-std::vector<float> read_all(OIIO::ImageInput& in, const std::filesystem::path& file) {
-    const OIIO::ImageSpec& spec = in.spec();
-    std::vector<float> all(std::size_t(spec.width) * std::size_t(spec.height) *
-                           std::size_t(spec.nchannels));
-    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
-        throw Error(ErrorKind::io,
-                    fmt::format("{}: cannot read pixels: {}", file.string(), in.geterror()));
-    return all;
+std::vector<float> read_all(image_file::Reader& in) {
+    return in.read(0, int(in.header().channels.size()));
 }
 
 std::vector<float> extract(const std::vector<float>& all, int nch, int c, std::size_t n) {
@@ -133,24 +122,24 @@ std::vector<float> extract(const std::vector<float>& all, int nch, int c, std::s
     return out;
 }
 
-std::vector<std::string> pick_channels(const OIIO::ImageSpec& spec, const LoadOptions& options,
+std::vector<std::string> pick_channels(const Header& spec, const LoadOptions& options,
                                        const std::string& path) {
     std::vector<std::string> chosen;
     for (const auto& name : options.channels) {
         if (channel_index(spec, name) < 0)
             throw Error(ErrorKind::mismatch,
                         fmt::format("{}: channel '{}' requested but the file has [{}]", path, name,
-                                    fmt::join(spec.channelnames, ", ")));
+                                    fmt::join(spec.channels, ", ")));
         chosen.push_back(name);
     }
     if (chosen.empty())
-        for (const auto& name : spec.channelnames)
+        for (const auto& name : spec.channels)
             if (is_colour_channel(name)) chosen.push_back(name);
     if (chosen.empty())
         throw Error(
             ErrorKind::mismatch,
             fmt::format("{}: no colour channel (R, G, B, A or Y) among [{}]; use --channels", path,
-                        fmt::join(spec.channelnames, ", ")));
+                        fmt::join(spec.channels, ", ")));
     return chosen;
 }
 
@@ -158,16 +147,17 @@ std::vector<std::string> pick_channels(const OIIO::ImageSpec& spec, const LoadOp
 
 Image load_image(const std::filesystem::path& file, const LoadOptions& options) {
     auto in = open_input(file, options.max_pixels);
-    const OIIO::ImageSpec spec = in->spec();
+    const Header spec = in->header();
+    const int nchannels = int(spec.channels.size());
     Image img;
     img.width = spec.width;
     img.height = spec.height;
     img.info.path = file.string();
-    img.info.format = in->format_name();
-    img.info.colorspace = spec.get_string_attribute("oiio:ColorSpace");
-    img.info.pixel_type = spec.format.c_str();
-    img.info.display_referred = !spec.format.is_floating_point();
-    img.info.file_channels = spec.channelnames;
+    img.info.format = spec.format;
+    img.info.colorspace = spec.colorspace;
+    img.info.pixel_type = spec.pixel_type;
+    img.info.display_referred = !spec.floating_point;
+    img.info.file_channels = spec.channels;
     if (spec.x != 0 || spec.y != 0 || spec.full_width != spec.width ||
         spec.full_height != spec.height)
         img.warnings.push_back(fmt::format(
@@ -178,22 +168,21 @@ Image load_image(const std::filesystem::path& file, const LoadOptions& options) 
     const Decode decode = decode_for(spec, img.warnings, img.info.path);
     img.info.transfer = decode.name;
     img.channels = pick_channels(spec, options, img.info.path);
-    const std::vector<float> all = read_all(*in, file);
+    const std::vector<float> all = read_all(*in);
     const std::size_t n = img.pixel_count(), nc = img.channels.size();
     img.pixels.resize(n * nc);
     for (std::size_t k = 0; k < nc; ++k) {
         const int src = channel_index(spec, img.channels[k]);
         const bool alpha = img.channels[k] == "A";  // alpha is never colour-decoded
         for (std::size_t p = 0; p < n; ++p) {
-            const float v = all[p * std::size_t(spec.nchannels) + std::size_t(src)];
+            const float v = all[p * std::size_t(nchannels) + std::size_t(src)];
             img.pixels[p * nc + k] = alpha ? v : apply(decode, v);
         }
     }
     if (int c = channel_index(spec, "objectId"); c >= 0)
-        img.object_id = extract(all, spec.nchannels, c, n);
-    if (int c = channel_index(spec, "shadow"); c >= 0)
-        img.shadow = extract(all, spec.nchannels, c, n);
-    in->close();
+        img.object_id = extract(all, nchannels, c, n);
+    if (int c = channel_index(spec, "shadow"); c >= 0) img.shadow = extract(all, nchannels, c, n);
+    in.reset();
     img.info.sha256 = sha256_file(file);
     return img;
 }
@@ -201,12 +190,12 @@ Image load_image(const std::filesystem::path& file, const LoadOptions& options) 
 std::vector<float> load_plane(const std::filesystem::path& file, const std::string& channel,
                               int& width, int& height, std::uint64_t max_pixels) {
     auto in = open_input(file, max_pixels);
-    const OIIO::ImageSpec spec = in->spec();
+    const Header spec = in->header();
     width = spec.width;
     height = spec.height;
-    const std::vector<float> all = read_all(*in, file);
+    const std::vector<float> all = read_all(*in);
     const int c = std::max(0, channel_index(spec, channel));
-    return extract(all, spec.nchannels, c, std::size_t(width) * std::size_t(height));
+    return extract(all, int(spec.channels.size()), c, std::size_t(width) * std::size_t(height));
 }
 
 Image make_image(int width, int height, std::vector<std::string> channels,

@@ -12,4 +12,4 @@ add_library(shadecheck_reference STATIC
 add_library(shadecheck::reference ALIAS shadecheck_reference)
 target_link_libraries(shadecheck_reference
   PUBLIC shadecheck::exporters shadecheck::scene
-  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json fmt::fmt shadecheck::warnings shadecheck::sanitizers)
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt shadecheck::warnings shadecheck::sanitizers)

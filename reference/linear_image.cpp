@@ -2,13 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
 
 #include "scene/error.h"
-#include "util/atomic_write.h"
+#include "util/image_file.h"
 #include "util/read_file.h"
 
 namespace shadecheck::reference {
@@ -37,15 +35,21 @@ LinearImage read_linear_rgb(const std::filesystem::path& file, const ImageExpect
 
 LinearImage decode_linear_rgb(const std::string& bytes, const std::filesystem::path& file,
                               const ImageExpectation& expect) {
-    OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-    OIIO::ImageSpec config;
-    auto in = OIIO::ImageInput::open(file.string(), &config, &proxy);
-    if (!in)
-        throw Error(fmt::format("{}: cannot read the image: {}", file.string(), OIIO::geterror()));
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.nchannels < 3)
+    std::unique_ptr<image_file::Reader> in;
+    try {
+        in = image_file::open_memory(bytes, file);
+    } catch (const Error& e) {
+        // The reader says "FILE: cannot read: WHY"; this reader's message
+        // names the image.
+        std::string why = e.what();
+        const std::string prefix = file.string() + ": cannot read: ";
+        if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
+        throw Error(fmt::format("{}: cannot read the image: {}", file.string(), why));
+    }
+    const image_file::Header& spec = in->header();
+    if (spec.channels.size() < 3)
         throw Error(fmt::format("{}: expected an RGB image, got {} channel(s)", file.string(),
-                                spec.nchannels));
+                                spec.channels.size()));
     if (spec.deep)
         throw Error(fmt::format("{}: expected a flat image, got a deep one", file.string()));
     const int max_side = ImageExpectation::kMaxSide;
@@ -58,10 +62,10 @@ LinearImage decode_linear_rgb(const std::string& bytes, const std::filesystem::p
                                 file.string(), max_side, spec.width, spec.height, spec.depth));
     LinearImage img{spec.width, spec.height, {}};
     img.rgb.resize(3 * std::size_t(spec.width) * std::size_t(spec.height));
-    if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, img.rgb.data()))
+    std::string why;
+    if (!in->read_into(0, 3, img.rgb.data(), why))
         throw Error(fmt::format("{}: cannot read the pixels (a truncated or damaged file?): {}",
-                                file.string(), in->geterror()));
-    in->close();
+                                file.string(), why));
     return img;
 }
 
@@ -82,19 +86,14 @@ void check_pixels(const LinearImage& image, double lo, double hi, const std::str
 
 void write_linear_exr(const LinearImage& image, const std::filesystem::path& file,
                       const Metadata& metadata) {
-    write_atomically(file, [&](const std::filesystem::path& tmp) {
-        auto out = OIIO::ImageOutput::create(tmp.string());
-        if (!out)
-            throw Error(
-                fmt::format("{}: cannot write OpenEXR: {}", file.string(), OIIO::geterror()));
-        OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
-        spec.attribute("compression", "zip");
-        for (const auto& [key, value] : metadata) spec.attribute(key, value);
-        if (!out->open(tmp.string(), spec) ||
-            !out->write_image(OIIO::TypeDesc::FLOAT, image.rgb.data()) || !out->close())
-            throw Error(
-                fmt::format("{}: cannot write OpenEXR: {}", file.string(), out->geterror()));
-    });
+    image_file::WriteSpec spec;
+    spec.width = image.width;
+    spec.height = image.height;
+    spec.channels = {"R", "G", "B"};
+    spec.type = image_file::PixelType::float32;
+    spec.compression = "zip";
+    for (const auto& [key, value] : metadata) spec.attributes.emplace_back(key, value);
+    image_file::write(file, spec, image.rgb.data());
 }
 
 }  // namespace shadecheck::reference

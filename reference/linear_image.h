@@ -32,7 +32,8 @@ struct ImageExpectation {
 /// uncompressed, plus a quarter and 1 MiB for headers, tiles and metadata.
 std::size_t max_image_file_bytes(const ImageExpectation& e);
 
-/// Reads the first three channels of any image OpenImageIO can open, as
+/// Reads the first three channels of any image util/image_file.h reads (EXR,
+/// PNG, and through OpenImageIO any other format), as
 /// float, without any colour conversion (a 16-bit PNG value v reads as
 /// v/65535). Only a regular file of at most max_image_file_bytes(expect) is
 /// read (util/read_file.h), and its size is checked before its pixels

@@ -26,7 +26,7 @@ add_library(shadecheck_renderer STATIC
 add_library(shadecheck::renderer ALIAS shadecheck_renderer)
 target_link_libraries(shadecheck_renderer
   PUBLIC shadecheck::scene shadecheck::illumination TBB::tbb
-  PRIVATE OpenImageIO::OpenImageIO fmt::fmt shadecheck::warnings shadecheck::sanitizers)
+  PRIVATE fmt::fmt shadecheck::warnings shadecheck::sanitizers)
 # The batch shader's loops overlap (and vectorise) only at -O3, with sqrt
 # inlined and both sides of a select evaluated. None of these flags changes a
 # value: nothing reads errno or the floating-point exception flags, and FMA

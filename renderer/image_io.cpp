@@ -1,42 +1,49 @@
 #include "renderer/image_io.h"
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include "scene/error.h"
-#include "util/atomic_write.h"
+#include "util/image_file.h"
 
 namespace shadecheck::renderer {
 
 namespace {
 
-void write_with_oiio(const std::filesystem::path& target, const OIIO::ImageSpec& spec,
-                     OIIO::TypeDesc type, const void* data) {
-    write_atomically(target, [&](const std::filesystem::path& tmp) {
-        auto out = OIIO::ImageOutput::create(tmp.string());
-        if (!out)
-            throw Error(fmt::format("{}: cannot write: {}", target.string(), OIIO::geterror()));
-        if (!out->open(tmp.string(), spec) || !out->write_image(type, data) || !out->close())
-            throw Error(fmt::format("{}: cannot write: {}", target.string(), out->geterror()));
-    });
+constexpr const char* kChannels[] = {"R", "G", "B", "Z", "N.X", "N.Y", "N.Z", "objectId"};
+
+std::string lower_extension(const std::filesystem::path& file) {
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    return ext;
 }
 
 }  // namespace
 
 void write_exr(const Render& r, const std::string& scene_name, const std::filesystem::path& file) {
-    constexpr int kChannels = 8;
-    OIIO::ImageSpec spec(r.width, r.height, kChannels, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"R", "G", "B", "Z", "N.X", "N.Y", "N.Z", "objectId"};
-    spec.z_channel = 3;
-    spec.attribute("compression", "zip");
-    spec.attribute("shadecheck:scene", scene_name);
-    spec.attribute("shadecheck:method", scene::to_string(r.method));
-    spec.attribute("shadecheck:shading", scene::to_string(r.shading));
-    spec.attribute("shadecheck:render_seconds", float(r.seconds));
+    constexpr int kCount = 8;
+    const std::string ext = lower_extension(file);
+    // Formats of at most four channels cannot hold the AOVs: say what to do
+    // instead of the format library's complaint.
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".gif" || ext == ".bmp")
+        throw Error(ErrorKind::io,
+                    fmt::format("{}: a render has 8 channels (R, G, B, Z, N.X, N.Y, N.Z, "
+                                "objectId) and a {} file holds at most 4; write the render to "
+                                ".exr and its picture with --png FILE.png",
+                                file.string(), ext.substr(1)));
+    image_file::WriteSpec spec;
+    spec.width = r.width;
+    spec.height = r.height;
+    spec.channels.assign(std::begin(kChannels), std::end(kChannels));
+    spec.type = image_file::PixelType::float32;
+    spec.compression = "zip";
+    spec.attributes = {{"shadecheck:scene", scene_name},
+                       {"shadecheck:method", std::string(scene::to_string(r.method))},
+                       {"shadecheck:shading", std::string(scene::to_string(r.shading))},
+                       {"shadecheck:render_seconds", float(r.seconds)}};
     const std::size_t n = std::size_t(r.width) * std::size_t(r.height);
-    std::vector<float> data(n * kChannels);
+    std::vector<float> data(n * kCount);
     for (std::size_t p = 0; p < n; ++p) {
-        float* d = &data[p * kChannels];
+        float* d = &data[p * kCount];
         for (int c = 0; c < 3; ++c) {
             d[c] = r.rgb[3 * p + std::size_t(c)];
             d[4 + c] = r.normal[3 * p + std::size_t(c)];
@@ -44,28 +51,28 @@ void write_exr(const Render& r, const std::string& scene_name, const std::filesy
         d[3] = r.depth[p];
         d[7] = r.object_id[p];
     }
-    write_with_oiio(file, spec, OIIO::TypeDesc::FLOAT, data.data());
+    image_file::write(file, spec, data.data());
 }
 
 void write_png(const Render& r, Display display, const std::filesystem::path& file) {
-    OIIO::ImageSpec spec(r.width, r.height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
+    image_file::WriteSpec spec;
+    spec.width = r.width;
+    spec.height = r.height;
+    spec.channels = {"R", "G", "B"};
+    spec.type = image_file::PixelType::uint8;
+    spec.colorspace = "sRGB";
+    spec.compression.clear();
     const std::vector<std::uint8_t> pixels = to_display_srgb8(r.rgb, display);
-    write_with_oiio(file, spec, OIIO::TypeDesc::UINT8, pixels.data());
+    image_file::write(file, spec, pixels.data());
 }
 
 RgbImage read_rgb(const std::filesystem::path& file) {
-    auto in = OIIO::ImageInput::open(file.string());
-    if (!in) throw Error(fmt::format("{}: cannot read: {}", file.string(), OIIO::geterror()));
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.nchannels < 3)
-        throw Error(
-            fmt::format("{}: expected at least 3 channels, got {}", file.string(), spec.nchannels));
-    RgbImage img{spec.width, spec.height, {}};
-    img.rgb.resize(std::size_t(spec.width) * std::size_t(spec.height) * 3);
-    if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, img.rgb.data()))
-        throw Error(fmt::format("{}: cannot read: {}", file.string(), in->geterror()));
-    return img;
+    auto in = image_file::open(file);
+    const image_file::Header& h = in->header();
+    if (h.channels.size() < 3)
+        throw Error(fmt::format("{}: expected at least 3 channels, got {}", file.string(),
+                                h.channels.size()));
+    return {h.width, h.height, in->read(0, 3)};
 }
 
 }  // namespace shadecheck::renderer

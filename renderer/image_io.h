@@ -1,6 +1,8 @@
 #pragma once
-/// Render outputs through OpenImageIO: 32-bit float linear OpenEXR with the
+/// Render outputs (util/image_file.h): 32-bit float linear OpenEXR with the
 /// AOVs as extra channels, and an 8-bit sRGB PNG of a display transform.
+/// Another extension than .exr (.tif, .hdr, ...) is written through
+/// OpenImageIO; a format of at most 4 channels is refused with advice.
 /// Both are written to a temporary name and renamed, so a failure leaves no
 /// partial file.
 #include <filesystem>

@@ -9,6 +9,13 @@ target_link_libraries(util_tests PRIVATE shadecheck::util shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(util_tests)
 
+# Image files (util/image_file): held against OpenImageIO itself, which only
+# this test links directly.
+add_executable(image_file_tests util/image_file_test.cpp)
+target_link_libraries(image_file_tests PRIVATE shadecheck::util OpenImageIO::OpenImageIO
+  shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+catch_discover_tests(image_file_tests)
+
 # Scene loading, validation and primitives.
 add_executable(scene_tests
   scene/loader_test.cpp
