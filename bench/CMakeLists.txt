@@ -3,9 +3,14 @@
 add_executable(raster_bench raster_bench.cpp)
 target_link_libraries(raster_bench PRIVATE shadecheck::renderer fmt::fmt shadecheck::warnings shadecheck::allocator)
 
-# Ray-tracing speed: BVH build, primary and shadow rays/s, time per ray against triangle count.
+# Ray-tracing speed: BVH build, primary and shadow rays/s, time per ray against triangle count,
+# and the same rays through Embree side by side (issue 19).
 add_executable(raytrace_bench raytrace_bench.cpp)
-target_link_libraries(raytrace_bench PRIVATE shadecheck::renderer fmt::fmt shadecheck::warnings)
+# Embree (libembree-dev) is a benchmark-only dependency: the bench traces the
+# same rays through it; nothing else links it.
+find_package(embree 3.13 REQUIRED)
+target_link_libraries(raytrace_bench PRIVATE shadecheck::renderer embree TBB::tbb fmt::fmt
+  shadecheck::warnings)
 
 # Comparison speed: a 2048x2048 EXR pair through every metric (issue 6's benchmark).
 add_executable(compare_bench compare_bench.cpp)

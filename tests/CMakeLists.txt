@@ -52,7 +52,8 @@ target_compile_definitions(renderer_tests PRIVATE SHADECHECK_SCENES="${PROJECT_S
 catch_discover_tests(renderer_tests)
 
 # The command line, run as a user runs it.
-add_executable(cli_tests cli/cli_test.cpp validate/silent_pass_test.cpp renderer/time_limit_cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/image_formats_test.cpp validate/silent_pass_test.cpp
+  renderer/time_limit_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_tests shadecheck)
