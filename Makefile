@@ -7,7 +7,9 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # Everything shadecheck needs from Debian 12, in one list. openimageio-tools is
 # needed to configure: Debian's OpenImageIO CMake package imports iconvert,
 # idiff, ... as targets and fails when those files are missing (apt-get with
-# --no-install-recommends leaves them out).
+# --no-install-recommends leaves them out). libopenexr-dev and libpng-dev: EXR
+# and PNG without OpenImageIO (util/image_file.cpp). libembree-dev: only
+# bench/raytrace_bench, which measures the ray tracer against Embree.
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
   libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium \

@@ -26,8 +26,8 @@
 #include <limits>
 #include <string>
 
-#include "renderer/raytrace/bvh.h"
 #include "renderer/camera.h"
+#include "renderer/raytrace/bvh.h"
 #include "renderer/raytrace/raytracer.h"
 #include "renderer/world.h"
 #include "scene/teapot.h"
@@ -197,12 +197,14 @@ struct EmbreeScene {
                 rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                         3 * sizeof(float), m.mesh.positions.size()));
             for (std::size_t k = 0; k < m.mesh.positions.size(); ++k)
-                for (int c = 0; c < 3; ++c) v[3 * k + std::size_t(c)] = float(m.mesh.positions[k][c]);
+                for (int c = 0; c < 3; ++c)
+                    v[3 * k + std::size_t(c)] = float(m.mesh.positions[k][c]);
             auto* ix = static_cast<unsigned*>(
                 rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                         3 * sizeof(unsigned), m.mesh.triangles.size()));
             for (std::size_t t = 0; t < m.mesh.triangles.size(); ++t)
-                for (int c = 0; c < 3; ++c) ix[3 * t + std::size_t(c)] = m.mesh.triangles[t][std::size_t(c)];
+                for (int c = 0; c < 3; ++c)
+                    ix[3 * t + std::size_t(c)] = m.mesh.triangles[t][std::size_t(c)];
             rtcCommitGeometry(g);
             const unsigned id = rtcAttachGeometry(scene, g);
             rtcReleaseGeometry(g);
@@ -303,13 +305,13 @@ struct Side {
 void embree_table() {
     fmt::print(
         "\nshadecheck against Embree 3.13 at 512x512, the same single rays in the same harness "
-        "(primary: closest hit; shadow: any hit toward the light from each primary hit)\n");
-    fmt::print("{:<8} {:>9} {:>7} {:>9} {:>9} {:>11} {:>11} {:>11} {:>11} {:>8} {:>8} {:>7}\n",
-               "teapot", "triangles", "threads", "build s", "Embree s", "primary", "Embree",
-               "shadow", "Embree", "ratio P", "ratio S", "same %");
-    fmt::print("{:<8} {:>9} {:>7} {:>9} {:>9} {:>11} {:>11} {:>11} {:>11} {:>8} {:>8} {:>7}\n",
-               "", "", "", "", "", "Mrays/s", "Mrays/s", "Mrays/s", "Mrays/s", "(<= 2)",
-               "(<= 2)", "");
+        "(primary: closest hit; shadow: any hit toward the light from each primary hit).\n"
+        "Mrays per CPU-second (the work; steady on a shared machine), best of 3; ratio = Embree / "
+        "shadecheck (goal <= 2); wall-clock ratios after them\n");
+    fmt::print(
+        "{:<8} {:>9} {:>7} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7} {:>7} {:>7} {:>7}\n",
+        "teapot", "triangles", "threads", "build s", "Embree", "primary", "Embree", "shadow",
+        "Embree", "ratio P", "ratio S", "wall P", "wall S", "same %");
     for (int sub : {40, 126}) {
         const scene::Scene s = teapot_scene(sub, 512);
         const renderer::World world(s, scene::Shading::phong);
@@ -329,7 +331,8 @@ void embree_table() {
             const auto their_closest = [&](const renderer::Ray& r, double t_min, double& t) {
                 return embree.closest(r, t_min, t);
             };
-            const Seconds p_ours = best_of_3([&] { trace_all(world, ours_prim, ours_t, ours_closest); });
+            const Seconds p_ours =
+                best_of_3([&] { trace_all(world, ours_prim, ours_t, ours_closest); });
             const Seconds p_theirs =
                 best_of_3([&] { trace_all(world, their_prim, their_t, their_closest); });
             std::size_t same = 0, hits = 0;
@@ -342,30 +345,34 @@ void embree_table() {
             // at 1e-4·d, the usual offset against self-hits in float.
             std::size_t ours_blocked = 0, their_blocked = 0;
             const Seconds s_ours = best_of_3([&] {
-                ours_blocked = shadow_all(world, ours_prim, ours_t,
-                                          [&](const Vec3& P, const Vec3& L, double d, std::uint32_t from) {
-                                              return bvh.any_hit({P, L}, 1e-9 * d, d, from);
-                                          });
+                ours_blocked =
+                    shadow_all(world, ours_prim, ours_t,
+                               [&](const Vec3& P, const Vec3& L, double d, std::uint32_t from) {
+                                   return bvh.any_hit({P, L}, 1e-9 * d, d, from);
+                               });
             });
             const Seconds s_theirs = best_of_3([&] {
-                their_blocked = shadow_all(world, ours_prim, ours_t,
-                                           [&](const Vec3& P, const Vec3& L, double d, std::uint32_t) {
-                                               return embree.occluded(P, L, 1e-4 * d, d);
-                                           });
+                their_blocked =
+                    shadow_all(world, ours_prim, ours_t,
+                               [&](const Vec3& P, const Vec3& L, double d, std::uint32_t) {
+                                   return embree.occluded(P, L, 1e-4 * d, d);
+                               });
             });
             const double rays = double(ours_prim.size()), shadows = double(hits);
-            const double po = rays / p_ours.wall / 1e6, pt = rays / p_theirs.wall / 1e6;
-            const double so = shadows / s_ours.wall / 1e6, st = shadows / s_theirs.wall / 1e6;
+            const double po = rays / p_ours.cpu / 1e6, pt = rays / p_theirs.cpu / 1e6;
+            const double so = shadows / s_ours.cpu / 1e6, st = shadows / s_theirs.cpu / 1e6;
             fmt::print(
-                "{:<8} {:>9} {:>7} {:>9.3f} {:>9.3f} {:>11.2f} {:>11.2f} {:>11.2f} {:>11.2f} "
-                "{:>8.2f} {:>8.2f} {:>7.2f}\n",
+                "{:<8} {:>9} {:>7} {:>8.3f} {:>8.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.2f} {:>7.2f} "
+                "{:>7.2f} {:>7.2f} {:>7.2f} {:>7.2f}\n",
                 fmt::format("s={}", sub), world.triangle_count(), threads,
                 bvh.stats().build_seconds, embree.build_seconds, po, pt, so, st, pt / po, st / so,
+                p_ours.wall / p_theirs.wall, s_ours.wall / s_theirs.wall,
                 100.0 * double(same) / rays);
             if (ours_blocked != their_blocked)
-                fmt::print("         occluded: ours {}, Embree {} (float offsets differ at grazing "
-                           "light)\n",
-                           ours_blocked, their_blocked);
+                fmt::print(
+                    "         occluded: ours {}, Embree {} (float offsets differ at grazing "
+                    "light)\n",
+                    ours_blocked, their_blocked);
         }
     }
 }

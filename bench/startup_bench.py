@@ -9,13 +9,15 @@ includes waiting for a core.
 
     python3 bench/startup_bench.py [--binary build/shadecheck] [--repeat 20]
 
-The commands: `--version`; `render` of a small built-in scene (256x256
-phong-m11, so the render itself is well under a millisecond) to EXR and
-PNG; `compare` of two EXRs and of two PNGs (the raster and raytrace
-renders of that scene). It also prints how many shared libraries `ldd`
+The commands: `--version`; `render` of a built-in scene (phong-m11) made
+16x16, so that the render and the comparison cost next to nothing and what
+is timed is the process: start-up, reading the scene, writing or reading the
+files; `render` of the same at its own 256x256 for scale; `compare` of two
+16x16 EXRs and of two PNGs (the raster and raytrace renders). It also prints how many shared libraries `ldd`
 lists for the executable. Exit status 0; it is a measurement, not a test.
 """
 import argparse
+import json
 import os
 import resource
 import statistics
@@ -53,9 +55,13 @@ def main():
     ap.add_argument("--repeat", type=int, default=20)
     a = ap.parse_args()
     exe = a.binary
-    scene = str(ROOT / "scenes" / "phong-m11.json")
+    full_scene = str(ROOT / "scenes" / "phong-m11.json")
     with tempfile.TemporaryDirectory(prefix="shadecheck-startup-") as tmp:
         t = Path(tmp)
+        doc = json.loads(Path(full_scene).read_text())
+        doc["image"]["width"] = doc["image"]["height"] = 16
+        scene = str(t / "phong-m11-16.json")
+        Path(scene).write_text(json.dumps(doc))
         for method in ("raster", "raytrace"):
             subprocess.run([exe, "render", scene, "-o", str(t / f"{method}.exr"), "--png",
                             str(t / f"{method}.png"), "--method", method, "-q"], check=True)
@@ -63,6 +69,8 @@ def main():
             ("--version", [exe, "--version"]),
             ("render -> EXR + PNG", [exe, "render", scene, "-o", str(t / "out.exr"), "--png",
                                      str(t / "out.png"), "-q"]),
+            ("render 256x256 (scale)", [exe, "render", full_scene, "-o", str(t / "big.exr"), "--png",
+                                        str(t / "big.png"), "-q"]),
             ("compare EXR", [exe, "compare", str(t / "raster.exr"), str(t / "raytrace.exr")]),
             ("compare PNG", [exe, "compare", str(t / "raster.png"), str(t / "raytrace.png")]),
         ]
@@ -70,11 +78,11 @@ def main():
         count = sum(1 for line in libs.splitlines() if "=>" in line or line.strip().startswith("/"))
         print(f"shadecheck start-up, {a.repeat} runs each; {exe} maps {count} shared libraries "
               f"(ldd); load average {os.getloadavg()[0]:.2f}")
-        print(f"{'command':<22} {'median wall ms':>15} {'fastest ms':>11} {'CPU ms':>8} {'goal ms':>8}")
+        print(f"{'command':<24} {'median wall ms':>15} {'fastest ms':>11} {'CPU ms':>8} {'goal ms':>8}")
         for name, cmd in commands:
             med, best, cpu = measure(cmd, a.repeat)
-            print(f"{name:<22} {1e3 * med:>15.1f} {1e3 * best:>11.1f} {1e3 * cpu:>8.1f} "
-                  f"{'<= %g' % GOAL_MS:>8}")
+            goal = "" if "scale" in name else "<= %g" % GOAL_MS
+            print(f"{name:<24} {1e3 * med:>15.1f} {1e3 * best:>11.1f} {1e3 * cpu:>8.1f} {goal:>8}")
     return 0
 
 

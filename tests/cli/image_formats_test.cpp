@@ -47,15 +47,14 @@ TEST_CASE("image formats: the shadecheck executable does not link OpenImageIO, e
 TEST_CASE("image formats: render and compare through OpenImageIO for TIFF, EXR and PNG natively") {
     const fs::path exr = scratch() / "m.exr", tif = scratch() / "m.tif";
     for (const fs::path& out : {exr, tif}) {
-        const Result r = run("render '" + scene_path("phong-m11.json") + "' -o '" + out.string() +
-                             "'");
+        const Result r =
+            run("render '" + scene_path("phong-m11.json") + "' -o '" + out.string() + "'");
         INFO(r.err);
         REQUIRE(r.exit_code == 0);
     }
     // The same render through both writers: compare reads the TIFF through the
     // plugin (which names its 4th channel A) and finds every value the same.
-    const Result c =
-        run("compare '" + exr.string() + "' '" + tif.string() + "' --channels R,G,B");
+    const Result c = run("compare '" + exr.string() + "' '" + tif.string() + "' --channels R,G,B");
     INFO(c.out << c.err);
     CHECK(c.exit_code == 0);
     CHECK_THAT(c.out, Catch::Contains("PASS"));
