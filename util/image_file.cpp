@@ -724,7 +724,10 @@ std::vector<std::filesystem::path> plugin_candidates() {
     const std::filesystem::path exe = executable_folder();
     if (!exe.empty()) {
         out.push_back(exe / "libshadecheck_oiio.so");
-        out.push_back(exe.parent_path() / "lib" / "shadecheck" / "libshadecheck_oiio.so");
+#ifdef SHADECHECK_OIIO_PLUGIN_INSTALL_DIR
+        out.push_back(exe.parent_path() / SHADECHECK_OIIO_PLUGIN_INSTALL_DIR /
+                      "libshadecheck_oiio.so");
+#endif
     }
 #ifdef SHADECHECK_OIIO_PLUGIN_BUILD_PATH
     out.emplace_back(SHADECHECK_OIIO_PLUGIN_BUILD_PATH);

@@ -108,9 +108,10 @@ std::string encode_png(const WriteSpec& spec, const std::uint8_t* data,
 /// Whether the OpenImageIO plugin has been loaded in this process (tests).
 bool openimageio_loaded();
 
-/// Where the plugin is looked for, in order: $SHADECHECK_OIIO_PLUGIN; beside
-/// the running executable; ../lib/shadecheck/ from it (cmake --install);
-/// the build tree.
+/// Where the plugin is looked for, in order: $SHADECHECK_OIIO_PLUGIN (only
+/// it, when set); beside the running executable; ../LIBDIR/shadecheck/ from
+/// it (cmake --install; LIBDIR is CMake's CMAKE_INSTALL_LIBDIR, "lib" for
+/// most prefixes); the build tree.
 std::vector<std::filesystem::path> plugin_candidates();
 
 }  // namespace shadecheck::image_file
