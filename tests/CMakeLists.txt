@@ -9,6 +9,13 @@ target_link_libraries(util_tests PRIVATE shadecheck::util shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(util_tests)
 
+# Image files (util/image_file): held against OpenImageIO itself, which only
+# this test links directly.
+add_executable(image_file_tests util/image_file_test.cpp)
+target_link_libraries(image_file_tests PRIVATE shadecheck::util OpenImageIO::OpenImageIO
+  shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+catch_discover_tests(image_file_tests)
+
 # Scene loading, validation and primitives.
 add_executable(scene_tests
   scene/loader_test.cpp
@@ -45,7 +52,8 @@ target_compile_definitions(renderer_tests PRIVATE SHADECHECK_SCENES="${PROJECT_S
 catch_discover_tests(renderer_tests)
 
 # The command line, run as a user runs it.
-add_executable(cli_tests cli/cli_test.cpp validate/silent_pass_test.cpp renderer/time_limit_cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/image_formats_test.cpp validate/silent_pass_test.cpp
+  renderer/time_limit_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_tests shadecheck)
