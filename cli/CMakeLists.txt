@@ -11,7 +11,7 @@ add_executable(shadecheck
 )
 target_link_libraries(shadecheck PRIVATE shadecheck::validate shadecheck::reference shadecheck::exporters
   shadecheck::renderer shadecheck::scene shadecheck::compare CLI11::CLI11
-  fmt::fmt OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json shadecheck::warnings
+  fmt::fmt nlohmann_json::nlohmann_json shadecheck::warnings
   shadecheck::sanitizers shadecheck::allocator)
 target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_VERSION="${PROJECT_VERSION}"

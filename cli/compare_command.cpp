@@ -5,9 +5,6 @@
 // options before parsing (idiff_spellings).
 #include <fmt/format.h>
 
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/strutil.h>
-
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -26,6 +23,7 @@
 #include "util/atomic_write.h"
 #include "util/error.h"
 #include "util/escape.h"
+#include "util/image_file.h"
 #include "util/read_file.h"
 
 namespace shadecheck::cli {
@@ -106,11 +104,8 @@ struct PairRun {
 /// first, so -a is honoured only where that is all there is.
 void check_single_subimage(const std::string& file) {
     check_regular_file(file, "image", std::numeric_limits<std::uintmax_t>::max());
-    auto in = OIIO::ImageInput::open(file);
-    if (!in) return;  // load_image reports why
-    int subimages = 1, levels = 1;
-    while (in->seek_subimage(subimages, 0)) ++subimages;
-    while (in->seek_subimage(0, levels)) ++levels;
+    const auto in = image_file::open(file);
+    const int subimages = in->header().subimages, levels = in->header().mip_levels;
     if (subimages > 1 || levels > 1)
         throw Error(ErrorKind::input,
                     fmt::format("{}: -a: the file has {} subimages and {} MIP levels; shadecheck "
@@ -163,18 +158,22 @@ int usage_error(const std::string& why) {
 /// What a folder holds at one relative path.
 enum class Entry { image, other };
 
-/// The extensions OpenImageIO reads ("exr", "png", ...), lower case.
+/// The extensions of the image formats folder mode pairs, lower case: those
+/// of the formats Debian's OpenImageIO 2.4 reads (a fixed list, so that the
+/// command need not load OpenImageIO to ask it; docs/compare.md).
 std::set<std::string> image_extensions() {
-    std::string list;
-    OIIO::getattribute("extension_list", list);  // "openexr:exr,sxr;png:png;..."
-    std::set<std::string> out;
-    for (const auto& format : OIIO::Strutil::splitsv(list, ";")) {
-        const auto colon = format.find(':');
-        if (colon == std::string::npos) continue;
-        for (const auto& ext : OIIO::Strutil::splitsv(format.substr(colon + 1), ","))
-            out.insert(OIIO::Strutil::lower(ext));
-    }
-    return out;
+    return {"exr",  "sxr", "mxr",  "png",  "tif",  "tiff", "tx",  "env", "sm",   "vsm", "hdr",
+            "rgbe", "jpg", "jpe",  "jpeg", "jif",  "jfif", "jfi", "bmp", "dib",  "tga", "tpic",
+            "ppm",  "pgm", "pbm",  "pnm",  "pfm",  "dpx",  "sgi", "rgb", "rgba", "bw",  "int",
+            "inta", "psd", "pdd",  "psb",  "webp", "jp2",  "j2k", "j2c", "ico",  "cin", "fits",
+            "dds",  "gif", "heic", "heif", "avif", "iff",  "z",   "rla", "pic",  "ptex"};
+}
+
+/// `s` in lower case (ASCII).
+std::string lower(std::string s) {
+    for (char& c : s)
+        if (c >= 'A' && c <= 'Z') c = char(c - 'A' + 'a');
+    return s;
 }
 
 /// Every image file under `dir` by relative path, and every entry that is not
@@ -193,7 +192,7 @@ std::map<std::string, Entry> folder_entries(const fs::path& dir,
             continue;
         }
         std::string ext = it->path().extension().string();
-        if (!ext.empty()) ext = OIIO::Strutil::lower(ext.substr(1));
+        if (!ext.empty()) ext = lower(ext.substr(1));
         if (extensions.count(ext)) out[rel] = Entry::image;
     }
     return out;

@@ -1,14 +1,12 @@
 #include "compare/diff_image.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <cmath>
 #include <string_view>
 
-#include "util/atomic_write.h"
 #include "util/error.h"
+#include "util/image_file.h"
 
 namespace shadecheck::compare {
 
@@ -24,51 +22,29 @@ std::vector<float> difference_values(const Image& a, const Image& b,
     return d;
 }
 
-namespace {
-
-[[noreturn]] void cannot_write(const std::filesystem::path& file, const std::string& why) {
-    throw Error(ErrorKind::io,
-                fmt::format("{}: cannot write the difference image (-o): {}", file.string(), why));
-}
-
-std::unique_ptr<OIIO::ImageOutput> output_for(const std::filesystem::path& file) {
-    const std::string ext = file.extension().string();
-    if (ext.empty())
-        cannot_write(file,
-                     "the name has no extension, so no format is known; use e.g. .exr "
-                     "(float), .tif or .png");
-    auto out = OIIO::ImageOutput::create(file.string());
-    if (!out)
-        cannot_write(file,
-                     fmt::format("no image format writes '{}'; use e.g. .exr, .tif or .png", ext));
-    return out;
-}
-
-}  // namespace
-
 void write_difference_image(const std::filesystem::path& file, const Image& a, const Image& b,
                             const DiffImageOptions& options) {
     const std::vector<float> d = difference_values(a, b, options);
-    auto out = output_for(file);
-    OIIO::ImageSpec spec(a.width, a.height, a.channel_count(), OIIO::TypeDesc::FLOAT);
-    spec.channelnames = a.channels;
-    // Encoded in memory where the format allows it, so that a full disk is
-    // reported by write_text_atomically's checked writes.
-    if (out->supports("ioproxy")) {
-        std::vector<unsigned char> bytes;
-        OIIO::Filesystem::IOVecOutput proxy(bytes);
-        if (!out->set_ioproxy(&proxy) || !out->open(file.string(), spec) ||
-            !out->write_image(OIIO::TypeDesc::FLOAT, d.data()) || !out->close())
-            cannot_write(file, out->geterror());
-        write_text_atomically(
-            file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-        return;
+    if (file.extension().empty())
+        throw Error(ErrorKind::io,
+                    fmt::format("{}: cannot write the difference image (-o): the name has no "
+                                "extension, so no format is known; use e.g. .exr (float), .tif "
+                                "or .png",
+                                file.string()));
+    image_file::WriteSpec spec;
+    spec.width = a.width, spec.height = a.height;
+    spec.channels = a.channels;
+    spec.type = image_file::PixelType::float32;
+    // Written atomically by image_file (a temporary name, then rename); EXR and
+    // PNG directly, other formats through the OpenImageIO plugin.
+    try {
+        image_file::write(file, spec, d.data());
+    } catch (const Error& e) {
+        throw Error(ErrorKind::io,
+                    fmt::format("cannot write the difference image (-o): {}; use e.g. .exr "
+                                "(float), .tif or .png",
+                                e.what()));
     }
-    write_atomically(file, [&](const std::filesystem::path& tmp) {
-        if (!out->open(tmp.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, d.data()) ||
-            !out->close())
-            cannot_write(file, out->geterror());
-    });
 }
 
 }  // namespace shadecheck::compare

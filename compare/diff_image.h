@@ -1,8 +1,9 @@
 #pragma once
 /// idiff's difference image (-o FILE): A − B per compared channel, or |A − B|
 /// with `absolute` (-abs), times `scale` (-scale), as 32-bit float in any
-/// format OpenImageIO writes, chosen by the file's extension (formats that
-/// have no float store the nearest type they have).
+/// format util/image_file writes (EXR directly, others through the OpenImageIO
+/// plugin), chosen by the file's extension (formats that have no float store
+/// the nearest type they have).
 #include <filesystem>
 
 #include "compare/image.h"

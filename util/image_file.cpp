@@ -709,8 +709,12 @@ void write(const std::filesystem::path& file, const WriteSpec& spec, const void*
     const plugin::Api& api = require_plugin(file.string(), "write");
     write_atomically(file, [&](const std::filesystem::path& tmp) {
         std::string error;
-        if (!api.write(tmp.c_str(), &spec, data, &error))
+        if (!api.write(tmp.c_str(), &spec, data, &error)) {
+            // OpenImageIO names the temporary file; the user knows only theirs.
+            for (std::size_t at; (at = error.find(tmp.string())) != std::string::npos;)
+                error.replace(at, tmp.string().size(), file.string());
             throw Error(ErrorKind::io, fmt::format("{}: cannot write: {}", file.string(), error));
+        }
     });
 }
 

@@ -46,6 +46,8 @@ struct Header {
     float gamma = 0.0f;      ///< oiio:Gamma (a PNG's gAMA chunk), 0 when none
     std::vector<std::pair<std::string, std::string>> strings;  ///< string metadata
     std::vector<std::pair<std::string, float>> floats;         ///< float metadata
+    int subimages = 1;   ///< subimages (EXR parts) in the file; only the first is read
+    int mip_levels = 1;  ///< MIP levels of the first subimage; only the first is read
 };
 
 /// An open image. Create with open() or open_memory().

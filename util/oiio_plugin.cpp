@@ -47,6 +47,14 @@ class OiioReader : public Reader {
             else if (p.type() == OIIO::TypeDesc::FLOAT)
                 h.floats.emplace_back(p.name().string(), p.get_float());
         }
+        // Count the subimages and the first one's MIP levels, then return to
+        // the first level of the first subimage, the one read.
+        while (m_in->seek_subimage(h.subimages, 0)) ++h.subimages;
+        while (m_in->seek_subimage(0, h.mip_levels)) ++h.mip_levels;
+        if (!m_in->seek_subimage(0, 0)) {
+            *error = m_in->geterror();
+            return false;
+        }
         return true;
     }
     bool through_openimageio() const override { return true; }

@@ -11,7 +11,7 @@
 
 namespace shadecheck::image_file::plugin {
 
-constexpr int kAbiVersion = 1;
+constexpr int kAbiVersion = 2;
 
 struct Api {
     int abi_version;
