@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -69,9 +70,11 @@ struct DriverRun {
     std::vector<fs::path> outs;  ///< per export
 };
 
-/// One Blender process running the fixed driver on every export.
+/// One Blender process running the fixed driver on every export; does not
+/// judge how it ended (driver_failure does). Each export has the whole
+/// timeout: it starts again as each scene's result.json appears.
 DriverRun run_driver(const BlenderInstall& install, const ScratchFolder& sb,
-                     const std::vector<Export>& exports, const BlenderOptions& options,
+                     const std::vector<const Export*>& exports, const BlenderOptions& options,
                      const fs::path& blend, bool render) {
     write_file(sb.in() / "driver.py", exporters::blender::driver_source());
     const int threads = options.threads > 0
@@ -87,26 +90,56 @@ DriverRun run_driver(const BlenderInstall& install, const ScratchFolder& sb,
     DriverRun run;
     for (std::size_t k = 0; k < exports.size(); ++k) {
         const fs::path data = sb.in() / fmt::format("scene{}.json", k);
-        write_file(data, exports[k].data_json);
+        write_file(data, exports[k]->data_json);
         argv.push_back(data.string());
         run.outs.push_back(exports.size() > 1 ? sb.out() / fmt::format("scene{}", k) : sb.out());
     }
-    run.process = run_process({argv, sb.environment(), sb.work(), sb.out() / "blender.out",
-                               sb.out() / "blender.log", options.timeout_seconds});
-    const ProcessResult& r = run.process;
+    ProcessSpec spec{argv,
+                     sb.environment(),
+                     sb.work(),
+                     sb.out() / "blender.out",
+                     sb.out() / "blender.log",
+                     options.timeout_seconds};
+    spec.progressed = [outs = run.outs, next = std::size_t(0)]() mutable {
+        const std::size_t before = next;
+        while (next < outs.size() && fs::exists(outs[next] / "result.json")) ++next;
+        return next > before;
+    };
+    run.process = run_process(spec);
+    return run;
+}
+
+/// Why a Blender process did not end well, or nothing when it exited 0.
+std::optional<std::string> driver_failure(const BlenderInstall& install, const ProcessResult& r,
+                                          const std::string& names, const BlenderOptions& options) {
     const std::string log = r.out + "\n" + r.err;
-    std::string names;
-    for (const Export& e : exports) names += (names.empty() ? "'" : ", '") + e.name + "'";
     const std::string what =
         fmt::format("Blender ({}) rendering scene {}", install.executable.string(), names);
     if (r.timed_out)
-        throw Error(fmt::format("{}: timed out after {:g} s and was stopped; last output: {}", what,
-                                options.timeout_seconds, last_lines(log, 6)));
+        return fmt::format("{}: timed out after {:g} s and was stopped; last output: {}", what,
+                           options.timeout_seconds, last_lines(log, 6));
     if (r.exit_code != 0)
-        throw Error(fmt::format("{}: failed ({}); last output: {}", what,
-                                r.signal ? fmt::format("signal {}", r.signal)
-                                         : fmt::format("exit code {}", r.exit_code),
-                                last_lines(log, 6)));
+        return fmt::format("{}: failed ({}); last output: {}", what,
+                           r.signal ? fmt::format("signal {}", r.signal)
+                                    : fmt::format("exit code {}", r.exit_code),
+                           last_lines(log, 6));
+    return std::nullopt;
+}
+
+/// The scenes' names as messages list them: 'a', 'b'.
+std::string quoted_names(const std::vector<const Export*>& exports) {
+    std::string names;
+    for (const Export* e : exports) names += (names.empty() ? "'" : ", '") + e->name + "'";
+    return names;
+}
+
+/// run_driver, throwing Error when the process failed or timed out.
+DriverRun run_driver_or_throw(const BlenderInstall& install, const ScratchFolder& sb,
+                              const std::vector<const Export*>& exports,
+                              const BlenderOptions& options, const fs::path& blend, bool render) {
+    DriverRun run = run_driver(install, sb, exports, options, blend, render);
+    if (const auto why = driver_failure(install, run.process, quoted_names(exports), options))
+        throw Error(*why);
     return run;
 }
 
@@ -253,7 +286,9 @@ std::vector<BlenderResult> render_blender_batch(const std::vector<Export>& expor
     const bool one = exports.size() == 1;
     const fs::path blend =
         one && !options.save_blend.empty() ? sb.out() / "scene.blend" : fs::path();
-    const DriverRun run = run_driver(install, sb, exports, options, blend, true);
+    std::vector<const Export*> all;
+    for (const Export& e : exports) all.push_back(&e);
+    const DriverRun run = run_driver_or_throw(install, sb, all, options, blend, true);
     const std::string log = run.process.out + "\n" + run.process.err;
     std::vector<BlenderResult> results;
     for (std::size_t k = 0; k < exports.size(); ++k) {
@@ -271,6 +306,58 @@ std::vector<BlenderResult> render_blender_batch(const std::vector<Export>& expor
     return results;
 }
 
+std::vector<BlenderBatchItem> render_blender_each(const std::vector<Export>& exports,
+                                                  const BlenderOptions& options,
+                                                  BlenderBatchStats* stats) {
+    std::vector<BlenderBatchItem> items(exports.size());
+    if (exports.empty()) return items;
+    BlenderInstall install;
+    try {
+        install = locate_blender(options);
+    } catch (const Error& e) {
+        for (BlenderBatchItem& item : items) item.error = e.what();
+        return items;
+    }
+    // The driver renders the scenes in order and writes each one's result.json
+    // last: when the process fails, the scenes before the first without one
+    // are done, that one is the cause, and the rest go to a new process.
+    for (std::size_t first = 0; first < exports.size();) {
+        std::vector<const Export*> rest;
+        for (std::size_t k = first; k < exports.size(); ++k) rest.push_back(&exports[k]);
+        try {
+            ScratchFolder sb("blender", options.scratch_parent, options.keep_scratch);
+            const DriverRun run = run_driver(install, sb, rest, options, {}, true);
+            if (stats) ++stats->processes, stats->seconds += run.process.seconds;
+            const std::string log = run.process.out + "\n" + run.process.err;
+            std::size_t done = 0;
+            while (done < rest.size() && fs::exists(run.outs[done] / "result.json")) ++done;
+            const auto failure = driver_failure(install, run.process, "", options);
+            for (std::size_t k = 0; k < done; ++k) {
+                BlenderBatchItem& item = items[first + k];
+                try {
+                    item.result = read_result(*rest[k], run.outs[k], install, log);
+                    item.result->seconds = run.process.seconds / double(done + (failure ? 1 : 0));
+                } catch (const std::exception& e) {
+                    item.error = e.what();
+                }
+            }
+            if (done == rest.size()) break;
+            const std::string culprit = "'" + rest[done]->name + "'";
+            items[first + done].error =
+                failure ? *driver_failure(install, run.process, culprit, options)
+                        : fmt::format(
+                              "Blender ({}) rendering scene {}: the driver ended without "
+                              "its result.json; last output: {}",
+                              install.executable.string(), culprit, last_lines(log, 6));
+            first += done + 1;
+        } catch (const std::exception& e) {  // the process could not be started at all
+            for (std::size_t k = first; k < exports.size(); ++k) items[k].error = e.what();
+            break;
+        }
+    }
+    return items;
+}
+
 BlenderResult render_blender(const Export& e, const BlenderOptions& options) {
     return std::move(render_blender_batch({e}, options).front());
 }
@@ -280,7 +367,7 @@ void save_blend(const Export& e, const BlenderOptions& options, const fs::path& 
     // The driver checks the version (3.4 or later) in the same process.
     ScratchFolder sb("blender", options.scratch_parent, options.keep_scratch);
     const fs::path blend = sb.out() / "scene.blend";
-    const DriverRun run = run_driver(install, sb, {e}, options, blend, false);
+    const DriverRun run = run_driver_or_throw(install, sb, {&e}, options, blend, false);
     if (!fs::exists(blend))
         throw Error(
             fmt::format("Blender {}: the driver saved no .blend for scene '{}'; last "

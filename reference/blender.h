@@ -11,6 +11,7 @@
 /// bounces, denoising, adaptive sampling, clamping or light-sampling
 /// threshold: two runs give identical images.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,29 @@ BlenderResult render_blender(const exporters::blender::Export& e, const BlenderO
 /// process's share per scene (the process time divided by the count).
 std::vector<BlenderResult> render_blender_batch(
     const std::vector<exporters::blender::Export>& exports, const BlenderOptions& options);
+
+/// One scene of render_blender_each: its render, or the error it met.
+struct BlenderBatchItem {
+    std::optional<BlenderResult> result;
+    std::string error;  ///< when there is no result
+};
+
+/// What render_blender_each spent: Blender processes and their wall time.
+struct BlenderBatchStats {
+    int processes = 0;
+    double seconds = 0;
+};
+
+/// Renders every export in one Blender process when none of them fails, each
+/// exactly as render_blender would, with results, timeouts and errors per
+/// scene: each scene has the whole timeout (it starts again as each scene
+/// finishes); a scene that makes Blender fail, crash or hang gets that error
+/// (Blender's last lines), the scenes before it keep their results and the
+/// scenes after it are rendered by a new process. `seconds` of a result is
+/// its share of its process. Never throws for a scene's failure.
+std::vector<BlenderBatchItem> render_blender_each(
+    const std::vector<exporters::blender::Export>& exports, const BlenderOptions& options,
+    BlenderBatchStats* stats = nullptr);
 
 /// Builds the scene in Blender without rendering and saves it as a .blend at
 /// `blend` (atomically), for a person to open. Throws Error as render_blender.

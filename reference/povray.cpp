@@ -4,11 +4,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <regex>
 #include <thread>
 
@@ -139,13 +144,45 @@ PovrayInstall find_povray(const PovrayOptions& options) {
 
 namespace {
 
+// POV-Ray 3.7 gives up when its worker thread has not started within its
+// own short wait (vfeInitializeTimedOut), which happens on a loaded
+// machine: that failure, and only it, is retried.
+constexpr const char* kStartupTimeout = "Timed out waiting for worker thread startup";
+constexpr int kAttempts = 4;
+
+/// One POV-Ray process (retried as above), its output captured as
+/// out/STEM.out and out/STEM.log.
+ProcessResult run_povray_process(const ScratchFolder& sb, const std::vector<std::string>& argv,
+                                 const std::string& stem, double timeout_seconds,
+                                 const std::function<bool()>& progressed) {
+    ProcessResult r;
+    for (int attempt = 1;; ++attempt) {
+        ProcessSpec spec{argv,
+                         sb.environment(),
+                         sb.work(),
+                         sb.out() / (stem + ".out"),
+                         sb.out() / (stem + ".log"),
+                         timeout_seconds};
+        spec.progressed = progressed;
+        r = run_process(spec);
+        const std::string log = r.err + "\n" + r.out;
+        if (r.exit_code == 0 || r.timed_out || attempt == kAttempts ||
+            log.find(kStartupTimeout) == std::string::npos)
+            return r;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
+    }
+}
+
+int thread_count(const PovrayOptions& options) {
+    return options.threads > 0 ? options.threads
+                               : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 LinearImage run_once(const PovrayInstall& install, const ScratchFolder& sb, const Export& e,
                      const PovrayOptions& options, const RunSpec& spec, PovrayRun& record) {
     const std::string stem = fmt::format("pass{}{}", spec.pass, spec.probe ? "-probe" : "");
     const fs::path image = sb.out() / (stem + (spec.probe ? ".exr" : ".png"));
-    const int threads = options.threads > 0
-                            ? options.threads
-                            : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = thread_count(options);
     std::vector<std::string> argv = {install.executable.string(),
                                      "+I" + (sb.in() / "scene.pov").string(),
                                      "+O" + image.string(),
@@ -154,22 +191,8 @@ LinearImage run_once(const PovrayInstall& install, const ScratchFolder& sb, cons
                                      fmt::format("Declare=SC_Exposure={:.6e}", spec.exposure)};
     for (const std::string& s : exporters::povray::render_settings(e, spec.probe ? "E" : "N"))
         argv.push_back(s);
-    // POV-Ray 3.7 gives up when its worker thread has not started within its
-    // own short wait (vfeInitializeTimedOut), which happens on a loaded
-    // machine: that failure, and only it, is retried.
-    constexpr const char* kStartupTimeout = "Timed out waiting for worker thread startup";
-    constexpr int kAttempts = 4;
-    ProcessResult r;
-    std::string log;
-    for (int attempt = 1;; ++attempt) {
-        r = run_process({argv, sb.environment(), sb.work(), sb.out() / (stem + ".out"),
-                         sb.out() / (stem + ".log"), options.timeout_seconds});
-        log = r.err + "\n" + r.out;
-        if (r.exit_code == 0 || r.timed_out || attempt == kAttempts ||
-            log.find(kStartupTimeout) == std::string::npos)
-            break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
-    }
+    ProcessResult r = run_povray_process(sb, argv, stem, options.timeout_seconds, {});
+    const std::string log = r.err + "\n" + r.out;
     const std::string what =
         fmt::format("POV-Ray {} rendering scene '{}' (pass {}{})", install.version, e.name,
                     spec.pass, spec.probe ? ", exposure probe" : "");
@@ -316,6 +339,15 @@ exporters::FidelityEntry precision_entry(const PovrayOptions& options, const Pov
         exporters::Bound{r.precision_bound, exporters::BoundKind::absolute}};
 }
 
+/// The summed image checked, and the table with the precision row.
+void finish(const Export& e, const PovrayOptions& options, PovrayResult& result) {
+    check_pixels(result.image, 0, std::numeric_limits<float>::max(),
+                 fmt::format("POV-Ray's image of scene '{}'", e.name));
+    result.precision_relative = options.precision == Precision::half;
+    result.fidelity = e.fidelity;
+    result.fidelity.add(precision_entry(options, result));
+}
+
 }  // namespace
 
 PovrayResult render_povray(const Export& e, const PovrayOptions& options) {
@@ -340,12 +372,301 @@ PovrayResult render_povray(const Export& e, const PovrayOptions& options) {
         result.precision_bound =
             options.precision == Precision::half ? bound : result.precision_bound + bound;
     }
-    check_pixels(result.image, 0, std::numeric_limits<float>::max(),
-                 fmt::format("POV-Ray's image of scene '{}'", e.name));
-    result.precision_relative = options.precision == Precision::half;
-    result.fidelity = e.fidelity;
-    result.fidelity.add(precision_entry(options, result));
+    finish(e, options, result);
     return result;
+}
+
+namespace {
+
+/// One frame of a batch: a pass of a scene at an exposure, as half-float
+/// OpenEXR (the probe, or the `half` precision) or 16-bit PNG.
+struct Frame {
+    std::size_t scene = 0;  ///< index into the batch's exports
+    int pass = 0;
+    double exposure = 1;
+    bool exr = false;
+};
+
+/// What a frame gave: its image (unscaled) and its run record, or nothing.
+struct FrameResult {
+    std::optional<LinearImage> image;
+    PovrayRun run;
+};
+
+/// The file POV-Ray writes for frame `n` (1-based) of an animation of
+/// `count` frames with +OSTEM.EXT: the frame number is inserted before the
+/// extension, zero-padded to the digits of the last frame
+/// (tests/reference/batch_test.cpp pins it).
+fs::path frame_file(const fs::path& dir, const std::string& stem, const std::string& ext, int n,
+                    int count) {
+    const int digits = int(std::to_string(count).size());
+    return dir / fmt::format("{}{:0{}d}.{}", stem, n, digits, ext);
+}
+
+/// The animation's SDL: frame n declares its pass and exposure, then
+/// includes its scene's own (checked) SDL. Only the selected case is parsed.
+std::string batch_sdl(const std::vector<Frame>& frames, const std::vector<fs::path>& scene_files) {
+    std::string sdl =
+        "#version 3.7;\n// shadecheck's batch: frame N is one pass of one scene\n"
+        "#switch (frame_number)\n";
+    for (std::size_t n = 0; n < frames.size(); ++n)
+        sdl += fmt::format(
+            "#case ({}) #declare SC_Pass = {}; #declare SC_Exposure = {:.6e}; #include \"{}\" "
+            "#break\n",
+            n + 1, frames[n].pass, frames[n].exposure, scene_files[frames[n].scene].string());
+    return sdl + "#end\n";
+}
+
+/// The statistics of each frame in order ("Parse Time", "Trace Time" and the
+/// CPU-seconds), when the log holds one set per frame; otherwise zeros.
+std::vector<PovrayRun> frame_statistics(const std::string& log, std::size_t count) {
+    std::vector<PovrayRun> runs(count);
+    const std::vector<std::string> blocks = [&] {
+        std::vector<std::string> out;
+        const std::string marker = "Parse Time:";
+        for (std::size_t at = log.find(marker); at != std::string::npos;) {
+            const std::size_t next = log.find(marker, at + 1);
+            out.push_back(
+                log.substr(at, next == std::string::npos ? std::string::npos : next - at));
+            at = next;
+        }
+        return out;
+    }();
+    if (blocks.size() != count) return runs;
+    for (std::size_t n = 0; n < count; ++n) {
+        runs[n].parse_seconds = stat_seconds(blocks[n], "Parse Time");
+        runs[n].trace_seconds = stat_seconds(blocks[n], "Trace Time");
+        runs[n].trace_cpu_seconds = trace_cpu_seconds(blocks[n]);
+    }
+    return runs;
+}
+
+/// One POV-Ray process rendering `frames` (all of one size and output type)
+/// as an animation, +KFI1 +KFF<count>. Each frame has the whole timeout (it
+/// starts again as each frame's file appears). A frame whose image is
+/// missing or unreadable has none; when the process failed, so has every
+/// frame from the last one written on (it may be incomplete).
+std::vector<FrameResult> render_frames(const PovrayInstall& install, const ScratchFolder& sb,
+                                       const std::vector<const Export*>& exports,
+                                       const std::vector<fs::path>& scene_files,
+                                       const std::vector<Frame>& frames,
+                                       const PovrayOptions& options, const std::string& stem,
+                                       PovrayBatchStats* stats, std::mutex& stats_mutex) {
+    std::vector<FrameResult> out(frames.size());
+    if (frames.empty()) return out;
+    const bool exr = frames.front().exr;
+    const std::string ext = exr ? "exr" : "png";
+    const int count = int(frames.size());
+    const fs::path sdl = sb.in() / (stem + ".pov");
+    write_text_atomically(sdl, batch_sdl(frames, scene_files));
+    std::vector<std::string> argv = {install.executable.string(),
+                                     "+I" + sdl.string(),
+                                     "+O" + (sb.out() / (stem + "." + ext)).string(),
+                                     fmt::format("+WT{}", thread_count(options)),
+                                     "+KFI1",
+                                     fmt::format("+KFF{}", count)};
+    for (const std::string& x :
+         exporters::povray::render_settings(*exports[frames.front().scene], exr ? "E" : "N"))
+        argv.push_back(x);
+    auto progressed = [&, next = 1]() mutable {
+        const int before = next;
+        while (next <= count && fs::exists(frame_file(sb.out(), stem, ext, next, count))) ++next;
+        return next > before;
+    };
+    const ProcessResult r = run_povray_process(sb, argv, stem, options.timeout_seconds, progressed);
+    {
+        std::lock_guard lock(stats_mutex);
+        if (stats) ++stats->processes, stats->seconds += r.seconds;
+    }
+    const bool ok = r.exit_code == 0 && !r.timed_out;
+    int written = 0;
+    while (written < count && fs::exists(frame_file(sb.out(), stem, ext, written + 1, count)))
+        ++written;
+    const int trusted = ok ? count : std::max(0, written - 1);
+    const std::vector<PovrayRun> statistics = frame_statistics(r.err + "\n" + r.out, frames.size());
+    for (int n = 0; n < trusted; ++n) {
+        const Frame& f = frames[std::size_t(n)];
+        const Export& e = *exports[f.scene];
+        FrameResult& fr = out[std::size_t(n)];
+        fr.run = statistics[std::size_t(n)];
+        fr.run.pass = f.pass, fr.run.exposure = f.exposure;
+        fr.run.probe = f.exr && options.precision == Precision::png16;
+        fr.run.seconds = r.seconds / double(count);
+        try {
+            fr.image =
+                read_linear_rgb(frame_file(sb.out(), stem, ext, n + 1, count), {e.width, e.height});
+        } catch (const Error&) {
+            fr.image.reset();  // the scene is rendered again on its own, which reports it
+        }
+    }
+    return out;
+}
+
+/// Whether a half-float frame can stand for the first step of half_render:
+/// no +inf (which would need a further scale), no NaN or negative value.
+bool usable_half(const LinearImage& img) {
+    return std::all_of(img.rgb.begin(), img.rgb.end(),
+                       [](float v) { return std::isfinite(v) && v >= 0; });
+}
+
+/// Renders a chunk of same-sized scenes in (at most) two processes: the
+/// probes (or, for `half`, the images) of every pass, then the 16-bit
+/// images at their exposures. Scenes whose frames all came back clean get
+/// the result render_povray gives; the others are left for a render of
+/// their own.
+void render_chunk(const PovrayInstall& install, const std::vector<const Export*>& exports,
+                  const std::vector<std::size_t>& chunk, const PovrayOptions& options,
+                  std::vector<PovrayBatchItem>& items, PovrayBatchStats* stats,
+                  std::mutex& stats_mutex) {
+    ScratchFolder sb("povray", options.scratch_parent, options.keep_scratch);
+    std::vector<fs::path> files(exports.size());
+    for (std::size_t i : chunk) {
+        files[i] = sb.in() / fmt::format("scene{}.pov", i);
+        write_text_atomically(files[i], exports[i]->pov);
+    }
+    const bool png16 = options.precision == Precision::png16;
+    std::map<std::pair<std::size_t, int>, std::pair<PovrayRun, double>> first;  // probe run, k
+    std::map<std::pair<std::size_t, int>, std::pair<PovrayRun, LinearImage>> final_pass;
+    std::map<std::size_t, bool> clean;
+    for (std::size_t i : chunk) clean[i] = true;
+    // Phase 1: the probes at k = 1 (png16), or the half images.
+    std::vector<Frame> frames;
+    for (std::size_t i : chunk)
+        for (const auto& p : exports[i]->passes) frames.push_back({i, p.index, 1.0, true});
+    std::vector<FrameResult> got = render_frames(install, sb, exports, files, frames, options,
+                                                 "batch-probe", stats, stats_mutex);
+    for (std::size_t n = 0; n < frames.size(); ++n) {
+        const Frame& f = frames[n];
+        if (!got[n].image || !usable_half(*got[n].image)) {
+            clean[f.scene] = false;
+            continue;
+        }
+        if (png16)
+            first[{f.scene, f.pass}] = {got[n].run,
+                                        exposure_for(double(got[n].image->max_value()))};
+        else
+            final_pass[{f.scene, f.pass}] = {got[n].run, std::move(*got[n].image)};
+    }
+    if (png16) {
+        frames.clear();
+        for (std::size_t i : chunk) {
+            if (!clean[i]) continue;
+            for (const auto& p : exports[i]->passes) {
+                frames.push_back({i, p.index, first.at({i, p.index}).second, false});
+            }
+        }
+        got = render_frames(install, sb, exports, files, frames, options, "batch-final", stats,
+                            stats_mutex);
+        for (std::size_t n = 0; n < frames.size(); ++n) {
+            const Frame& f = frames[n];
+            const bool clipped =
+                got[n].image && std::any_of(got[n].image->rgb.begin(), got[n].image->rgb.end(),
+                                            [](float v) { return v >= 1.0f; });
+            if (!got[n].image || clipped) {
+                clean[f.scene] = false;  // a re-render at twice k: render_povray does it
+                continue;
+            }
+            final_pass[{f.scene, f.pass}] = {got[n].run, std::move(*got[n].image)};
+        }
+    }
+    for (std::size_t i : chunk) {
+        if (!clean[i]) continue;
+        const Export& e = *exports[i];
+        PovrayResult result;
+        result.version = install.version;
+        result.image = {e.width, e.height,
+                        std::vector<float>(3 * std::size_t(e.width) * std::size_t(e.height))};
+        for (const auto& p : e.passes) {
+            if (png16) result.runs.push_back(first.at({i, p.index}).first);
+            auto& [run, img] = final_pass.at({i, p.index});
+            result.runs.push_back(run);
+            // As render_pass: scale back by k (png16) or by 1 (half).
+            const double k = png16 ? run.exposure : 1.0;
+            for (float& v : img.rgb) v = float(double(v) * k);
+            for (std::size_t q = 0; q < img.rgb.size(); ++q) result.image.rgb[q] += img.rgb[q];
+            result.precision_bound =
+                png16 ? result.precision_bound + k * 0.5 / 65535.0 : std::ldexp(1.0, -11);
+        }
+        try {
+            finish(e, options, result);
+            items[i].result = std::move(result);
+        } catch (const Error&) {
+            clean[i] = false;  // its own render reports it
+        }
+    }
+}
+
+}  // namespace
+
+std::vector<PovrayBatchItem> render_povray_each(const std::vector<Export>& exports,
+                                                const PovrayOptions& options,
+                                                PovrayBatchStats* stats) {
+    std::vector<PovrayBatchItem> items(exports.size());
+    if (exports.empty()) return items;
+    std::vector<const Export*> all;
+    for (const Export& e : exports) all.push_back(&e);
+    // Chunks of scenes of one size (an animation has one resolution), at most
+    // options.batch_processes of them in flight: POV-Ray's per-frame wait is
+    // idle time, which processes side by side overlap.
+    std::map<std::pair<int, int>, std::vector<std::size_t>> by_size;
+    for (std::size_t i = 0; i < exports.size(); ++i) {
+        try {
+            check_sdl(exports[i].pov, exports[i].name);
+            by_size[{exports[i].width, exports[i].height}].push_back(i);
+        } catch (const std::exception& e) {
+            items[i].error = e.what();
+        }
+    }
+    std::vector<std::size_t> batched;
+    for (const auto& [size, scenes] : by_size)
+        if (scenes.size() > 1) batched.insert(batched.end(), scenes.begin(), scenes.end());
+    // A given --exposure has its own checks and re-renders: render_povray's.
+    if (!batched.empty() && !options.exposure) {
+        try {
+            const PovrayInstall install = find_povray(options);
+            const int lanes = std::max(1, options.batch_processes);
+            std::vector<std::vector<std::size_t>> chunks;
+            for (const auto& [size, scenes] : by_size) {
+                if (scenes.size() < 2) continue;
+                const std::size_t n = std::min<std::size_t>(std::size_t(lanes), scenes.size() / 2);
+                for (std::size_t c = 0; c < n; ++c) {
+                    chunks.emplace_back();
+                    for (std::size_t k = c; k < scenes.size(); k += n)
+                        chunks.back().push_back(scenes[k]);
+                }
+            }
+            std::mutex stats_mutex;
+            std::atomic<std::size_t> next{0};
+            auto lane = [&] {
+                for (std::size_t c; (c = next++) < chunks.size();) try {
+                        render_chunk(install, all, chunks[c], options, items, stats, stats_mutex);
+                    } catch (const std::exception&) {
+                        // the chunk's scenes are rendered on their own below
+                    }
+            };
+            std::vector<std::thread> threads;
+            for (int t = 0; t < std::min<int>(lanes, int(chunks.size())); ++t)
+                threads.emplace_back(lane);
+            for (std::thread& t : threads) t.join();
+        } catch (const std::exception&) {
+            // find_povray failed: each scene's own render says why
+        }
+    }
+    // The fallback: one render_povray per scene not done above.
+    for (std::size_t i = 0; i < exports.size(); ++i) {
+        if (items[i].result || !items[i].error.empty()) continue;
+        try {
+            items[i].result = render_povray(exports[i], options);
+            if (stats) {
+                ++stats->fallbacks;
+                stats->processes += int(items[i].result->runs.size());
+                stats->seconds += items[i].result->seconds();
+            }
+        } catch (const std::exception& e) {
+            items[i].error = e.what();
+        }
+    }
+    return items;
 }
 
 void write_povray_result(const PovrayResult& result, const std::string& scene_name,

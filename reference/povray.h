@@ -37,6 +37,9 @@ struct PovrayOptions {
     std::optional<double> exposure;
     std::filesystem::path scratch_parent;  ///< empty: the system temporary folder
     bool keep_scratch = false;
+    /// render_povray_each: POV-Ray processes side by side (their per-frame
+    /// waits are idle time, so more than the cores is fine).
+    int batch_processes = 4;
 };
 
 struct PovrayInstall {
@@ -75,6 +78,35 @@ struct PovrayResult {
 /// wrong POV-Ray, a failed or timed-out run (with POV-Ray's last lines), or
 /// an unreadable image.
 PovrayResult render_povray(const exporters::povray::Export& e, const PovrayOptions& options);
+
+/// One scene of render_povray_each: its render, or the error it met.
+struct PovrayBatchItem {
+    std::optional<PovrayResult> result;
+    std::string error;  ///< when there is no result
+};
+
+/// What render_povray_each spent: POV-Ray processes, their wall time, and
+/// the scenes that were rendered on their own after the batch.
+struct PovrayBatchStats {
+    int processes = 0;
+    double seconds = 0;
+    int fallbacks = 0;
+};
+
+/// Renders several exports with as few POV-Ray processes as it can, each
+/// result identical to render_povray's: scenes of one size are frames of one
+/// animation (+KFI1 +KFF<n>; frame n declares its scene's SC_Pass and
+/// SC_Exposure and includes that scene's SDL), one process for the probes and
+/// one for the 16-bit images, in up to `batch_processes` chunks side by side.
+/// POV-Ray 3.7 still waits about 0.2 s per frame, but its ~0.5 s of process
+/// start and end is paid once per chunk. A scene that is alone at its size,
+/// whose batch process failed or timed out (each frame has the whole
+/// timeout), whose probe overflowed a half float or whose 16-bit image
+/// clipped is rendered on its own by render_povray, which also gives each
+/// scene's error. Never throws for a scene's failure.
+std::vector<PovrayBatchItem> render_povray_each(
+    const std::vector<exporters::povray::Export>& exports, const PovrayOptions& options,
+    PovrayBatchStats* stats = nullptr);
 
 /// Writes the image as 32-bit float OpenEXR (metadata: renderer version,
 /// precision, times) and, beside it, NAME.fidelity.json for OUT.exr →

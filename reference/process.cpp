@@ -159,9 +159,21 @@ void keep_only(int* fds, int count) {
     const int pidfd = int(syscall(SYS_pidfd_open, pid, 0));
     // A timeout beyond ten years is no timeout (and cannot overflow the clock).
     const double seconds = spec.timeout_seconds > 0 ? std::min(spec.timeout_seconds, 3.2e8) : 0.0;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(seconds));
-    int event = wait_event(pid, pidfd, ctl, deadline);
+    const auto deadline_after = [seconds] {
+        return Clock::now() +
+               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    };
+    auto deadline = deadline_after();
+    int event;
+    // shadecheck writes 'E' when the batch made progress (the timeout starts
+    // again), anything else or EOF to end the tree.
+    while ((event = wait_event(pid, pidfd, ctl, deadline)) == 2) {
+        char byte = 0;
+        const ssize_t n = read(ctl, &byte, 1);
+        if (n < 0 && errno == EINTR) continue;
+        if (n != 1 || byte != 'E') break;
+        deadline = deadline_after();
+    }
     if (event == 0) {
         rep.timed_out = 1;
         kill(-pid, SIGTERM);
@@ -209,12 +221,17 @@ enum class Waited { done, interrupted };
 /// shadecheck's side: waits for the watchdog's report, or for a signal
 /// (reference/interrupt.h), in which case it asks the watchdog to end the
 /// tree now and waits for that.
-Waited wait_for_watchdog(pid_t watchdog, int ctl, int status_in, WatchReport& rep, bool& reported) {
+Waited wait_for_watchdog(pid_t watchdog, int ctl, int status_in, WatchReport& rep, bool& reported,
+                         const std::function<bool()>& progressed) {
     Waited how = Waited::done;
     for (;;) {
         pollfd fds[2] = {{status_in, POLLIN, 0}, {interrupt_fd(), POLLIN, 0}};
-        const int n = poll(fds, fds[1].fd >= 0 ? 2 : 1, -1);
+        const int n = poll(fds, fds[1].fd >= 0 ? 2 : 1, progressed ? 100 : -1);
         if (n < 0 && errno == EINTR) continue;
+        if (n == 0) {
+            if (how == Waited::done && progressed()) (void)!write(ctl, "E", 1);
+            continue;
+        }
         if (n > 0 && fds[1].revents && how == Waited::done) {
             how = Waited::interrupted;
             (void)!write(ctl, "K", 1);
@@ -264,7 +281,7 @@ ProcessResult run_process(const ProcessSpec& spec) {
                 throw Error(fmt::format("{}: cannot start: fork failed: {}", spec.argv[0],
                                         std::strerror(fork_errno)));
             }
-            how = wait_for_watchdog(watcher, ctl[1], status[0], rep, reported);
+            how = wait_for_watchdog(watcher, ctl[1], status[0], rep, reported, spec.progressed);
             close(ctl[1]);
             close(status[0]);
         }

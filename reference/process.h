@@ -3,6 +3,7 @@
 /// folder and environment, output captured to files, and a timeout that
 /// ends the whole group.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,12 @@ struct ProcessSpec {
     double timeout_seconds = 600;
     /// RLIMIT_AS for the child in bytes; 0 leaves it unlimited.
     unsigned long long memory_limit_bytes = 0;
+    /// Polled about every 100 ms while the renderer runs; each time it returns
+    /// true the timeout starts again. A batch (one process rendering several
+    /// scenes) returns true when one more scene is done, so that each scene
+    /// gets the whole timeout and a hanging one is stopped as a single
+    /// render would be.
+    std::function<bool()> progressed = {};
 };
 
 struct ProcessResult {
@@ -27,7 +34,8 @@ struct ProcessResult {
 };
 
 /// Runs the process to completion or until the timeout, then SIGTERM and,
-/// one second later, SIGKILL to its whole process group. Throws Error when
+/// one second later, SIGKILL to its whole process group (the timeout starts
+/// again whenever `progressed` says so). Throws Error when
 /// it cannot be started (naming argv[0] and the reason).
 ProcessResult run_process(const ProcessSpec& spec);
 

@@ -118,6 +118,7 @@ add_executable(reference_tests
   reference/runner_test.cpp
   reference/process_tree_test.cpp
   reference/cli_povray_test.cpp
+  reference/batch_test.cpp
 )
 target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
   shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
@@ -168,6 +169,7 @@ add_executable(blender_tests
   blender/process_tree_test.cpp
   blender/cli_blender_test.cpp
   blender/exporter_test.cpp
+  blender/batch_test.cpp
 )
 target_link_libraries(blender_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
   nlohmann_json::nlohmann_json shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)

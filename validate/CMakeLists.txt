@@ -9,6 +9,7 @@ add_library(shadecheck_validate STATIC
   gate_plan.cpp
   closed_form_shading.cpp
   scene_job.cpp
+  reference_batch.cpp
   coverage.cpp
   chart.cpp
   chart_svg.cpp

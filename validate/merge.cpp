@@ -111,6 +111,9 @@ std::vector<RendererRecord> merge_renderers(const std::vector<Results>& docs) {
                 out.push_back(r);
                 continue;
             }
+            // The shards' times add up (they may have run side by side).
+            if (r.seconds) it->seconds = it->seconds.value_or(0) + *r.seconds;
+            if (r.processes) it->processes = it->processes.value_or(0) + *r.processes;
             const bool available = r.status == RendererStatus::available;
             if (available && it->status != RendererStatus::available)
                 *it = r;

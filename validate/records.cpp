@@ -284,6 +284,8 @@ Json to_json(const Results& results) {
         put(rj, "version", r.version);
         put(rj, "exporter_version", r.exporter_version);
         put(rj, "reason", r.reason);
+        put(rj, "seconds", r.seconds);
+        put(rj, "processes", r.processes);
         j["renderers"].push_back(rj);
     }
     const RunRecord& run = results.run;
@@ -321,6 +323,8 @@ Results results_from_json(const Json& j) {
         get(r, "version", rr.version, "renderer");
         get(r, "exporter_version", rr.exporter_version, "renderer");
         get(r, "reason", rr.reason, "renderer");
+        get(r, "seconds", rr.seconds, "renderer");
+        get(r, "processes", rr.processes, "renderer");
         out.renderers.push_back(std::move(rr));
     }
     const Json run = j.value("run", Json::object());

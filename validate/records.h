@@ -117,6 +117,11 @@ struct RendererRecord {
     std::optional<std::string> version;
     std::optional<int> exporter_version;
     std::optional<std::string> reason;
+    /// This run's time in the renderer: native, its renders' seconds summed; a
+    /// reference, the wall time of the processes it started, summed (a batch
+    /// process once, processes side by side each), and their count.
+    std::optional<double> seconds;
+    std::optional<int> processes;
 };
 
 struct RunRecord {

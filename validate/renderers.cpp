@@ -16,6 +16,21 @@
 
 namespace shadecheck::validate {
 
+std::vector<BatchItem> Reference::render_batch(const std::vector<const Prepared*>& prepared,
+                                               BatchStats& stats) const {
+    std::vector<BatchItem> items(prepared.size());
+    for (std::size_t k = 0; k < prepared.size(); ++k) {
+        try {
+            items[k].render = render(*prepared[k]);
+            stats.processes += items[k].render->processes;
+            stats.seconds += items[k].render->seconds;
+        } catch (const std::exception& e) {
+            items[k].error = e.what();
+        }
+    }
+    return items;
+}
+
 namespace {
 
 /// Scenes may ask for shadow maps; reference renderers trace shadow rays, which
@@ -49,17 +64,36 @@ class Povray final : public Reference {
     }
     ReferenceRender render(const Prepared& p) const override {
         const auto& e = *static_cast<const exporters::povray::Export*>(p.handle.get());
-        const reference::PovrayResult r = reference::render_povray(e, options());
+        return converted(reference::render_povray(e, options()));
+    }
+    std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
+                                        BatchStats& stats) const override {
+        std::vector<exporters::povray::Export> exports;
+        for (const Prepared* p : prepared)
+            exports.push_back(*static_cast<const exporters::povray::Export*>(p->handle.get()));
+        reference::PovrayBatchStats spent;
+        std::vector<reference::PovrayBatchItem> got =
+            reference::render_povray_each(exports, options(), &spent);
+        stats.processes += spent.processes, stats.seconds += spent.seconds;
+        std::vector<BatchItem> items(got.size());
+        for (std::size_t k = 0; k < got.size(); ++k) {
+            if (got[k].result) items[k].render = converted(*got[k].result);
+            items[k].error = got[k].error;
+        }
+        return items;
+    }
+
+  private:
+    static ReferenceRender converted(const reference::PovrayResult& r) {
         ReferenceRender out;
         out.image = r.image;
         out.fidelity = r.fidelity;
         out.version = r.version;
         out.seconds = r.seconds();
         out.render_seconds = r.trace_seconds();
+        out.processes = int(r.runs.size());
         return out;
     }
-
-  private:
     reference::PovrayOptions options() const {
         reference::PovrayOptions o;
         o.povray = m_config.executable;
@@ -94,7 +128,27 @@ class Blender final : public Reference {
     }
     ReferenceRender render(const Prepared& p) const override {
         const auto& e = *static_cast<const exporters::blender::Export*>(p.handle.get());
-        const reference::BlenderResult r = reference::render_blender(e, options());
+        return converted(reference::render_blender(e, options()));
+    }
+    std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
+                                        BatchStats& stats) const override {
+        std::vector<exporters::blender::Export> exports;
+        for (const Prepared* p : prepared)
+            exports.push_back(*static_cast<const exporters::blender::Export*>(p->handle.get()));
+        reference::BlenderBatchStats spent;
+        std::vector<reference::BlenderBatchItem> got =
+            reference::render_blender_each(exports, options(), &spent);
+        stats.processes += spent.processes, stats.seconds += spent.seconds;
+        std::vector<BatchItem> items(got.size());
+        for (std::size_t k = 0; k < got.size(); ++k) {
+            if (got[k].result) items[k].render = converted(*got[k].result);
+            items[k].error = got[k].error;
+        }
+        return items;
+    }
+
+  private:
+    static ReferenceRender converted(const reference::BlenderResult& r) {
         ReferenceRender out;
         out.image = r.image;
         for (const auto& t : r.terms) out.terms.push_back({t.name, t.image});
@@ -104,8 +158,6 @@ class Blender final : public Reference {
         out.render_seconds = r.render_seconds;
         return out;
     }
-
-  private:
     reference::BlenderOptions options() const {
         reference::BlenderOptions o;
         o.blender = m_config.executable;

@@ -3,6 +3,7 @@
 /// renderer (the subject), and the reference renderers POV-Ray and Blender,
 /// each of which exports a scene (with its fidelity table) and renders it.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,21 @@ struct ReferenceRender {
     std::vector<Term> terms;            ///< per-term images where the renderer gives them
     exporters::FidelityTable fidelity;  ///< the export's table plus the output-precision row
     std::string version;
-    double seconds = 0;         ///< every process, wall
+    double seconds = 0;         ///< every process, wall (a batch's: this scene's share)
     double render_seconds = 0;  ///< the renderer's own render time
+    int processes = 1;          ///< the processes render() started (a batch counts its own)
+};
+
+/// One scene of Reference::render_batch: its render, or the error it met.
+struct BatchItem {
+    std::optional<ReferenceRender> render;
+    std::string error;  ///< when there is no render: what render() would have thrown
+};
+
+/// What a batch spent: its processes and their wall time, summed.
+struct BatchStats {
+    int processes = 0;
+    double seconds = 0;
 };
 
 /// A scene exported for one reference renderer: the text the cache key hashes
@@ -50,6 +64,12 @@ class Reference {
     virtual std::string settings() const = 0;
     virtual Prepared prepare(const scene::Scene& scene) const = 0;
     virtual ReferenceRender render(const Prepared& prepared) const = 0;
+    /// Renders several prepared scenes in as few processes as the renderer
+    /// can, each exactly as render() would: one item per scene, in order, and
+    /// one scene's failure costs no other its render. The default calls
+    /// render() for each.
+    virtual std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
+                                                BatchStats& stats) const;
 };
 
 struct ReferenceConfig {

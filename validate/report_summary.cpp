@@ -121,6 +121,13 @@ std::string summary_table(const Results& results) {
         s += "pass*: passed, but Gouraud was not checked by that renderer (it has none: compared "
              "as Phong;\n"
              "       the native column's closed-form Gouraud check covers it)\n";
+    std::string times;  // the one line on time per renderer (RendererRecord::seconds)
+    for (const RendererRecord& r : results.renderers)
+        if (r.seconds)
+            times += fmt::format("{}{} {:.1f} s{}", times.empty() ? "time per renderer: " : ", ",
+                                 r.label.value_or(r.name), *r.seconds,
+                                 r.processes ? fmt::format(" ({} processes)", *r.processes) : "");
+    if (!times.empty()) s += times + "\n";
     s += fmt::format("{} pass, {} fail, {} error, {} skipped",
                      counts[Verdict::pass] + counts[Verdict::warning], counts[Verdict::failure],
                      counts[Verdict::error], counts[Verdict::skipped]);

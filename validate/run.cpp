@@ -258,6 +258,10 @@ Json run_validate(const ValidateOptions& o) {
         if (int(i % std::size_t(o.shard.count)) + 1 == o.shard.index) mine.emplace_back(i, &all[i]);
 
     const auto t0 = std::chrono::steady_clock::now();
+    std::vector<fs::path> scene_files;
+    for (const auto& [index, item] : mine)
+        if (item->kind == "scene") scene_files.push_back(item->file);
+    start_reference_batches(c, scene_files);
     std::vector<ItemRecord> records(mine.size());
     std::atomic<std::size_t> next{0}, done{0};
     const int jobs = std::max(1, o.jobs > 0 ? o.jobs : int(std::thread::hardware_concurrency()));
@@ -288,11 +292,17 @@ Json run_validate(const ValidateOptions& o) {
     std::vector<std::thread> threads;
     for (int t = 0; t < std::min<int>(jobs, int(mine.size())); ++t) threads.emplace_back(worker);
     for (auto& t : threads) t.join();
+    join_reference_batches(c);
     if (!o.allow_missing) require_renderers(c, records);
 
     Results results;
-    if (c.native)
-        results.renderers.push_back({"native", {}, RendererStatus::available, {}, {}, {}, {}});
+    if (c.native) {
+        RendererRecord native{"native", {}, RendererStatus::available, {}, {}, {}, {}, 0.0, {}};
+        for (const ItemRecord& rec : records)
+            for (const RenderRecord& x : rec.renders)
+                if (x.renderer == "native") *native.seconds += x.seconds.value_or(0);
+        results.renderers.push_back(std::move(native));
+    }
     for (const auto& r : c.references) {
         RendererRecord j;
         j.name = r.ref->name();
@@ -301,9 +311,11 @@ Json run_validate(const ValidateOptions& o) {
                    : o.allow_missing ? RendererStatus::skipped
                                      : RendererStatus::missing;
         j.required = !o.allow_missing;
-        if (r.available)
+        if (r.available) {
             j.version = r.version, j.exporter_version = r.ref->exporter_version();
-        else
+            const RendererTime spent = c.renderer_time[j.name];
+            j.seconds = spent.seconds, j.processes = spent.processes;
+        } else
             j.reason = r.reason + (o.allow_missing ? " (--allow-missing: skipped)" : kRequired);
         results.renderers.push_back(std::move(j));
     }
@@ -330,7 +342,7 @@ int exit_code(const Json& results) {
 Json without_run_details(Json j) {
     static const std::vector<std::string> drop = {"seconds", "render_seconds", "cache",
                                                   "run",     "created_unix",   "trace_seconds",
-                                                  "pareto",  "warnings"};
+                                                  "pareto",  "warnings",       "processes"};
     if (j.is_object()) {
         for (const std::string& k : drop) j.erase(k);
         // compare's own timing and the chart's measured times

@@ -3,10 +3,13 @@
 /// renderers found, the cache, the warnings) and the helpers that render,
 /// compare and record.
 #include <filesystem>
+#include <future>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "compare/compare.h"
@@ -28,6 +31,20 @@ struct ReferenceState {
     std::string reason;  ///< why it is not available (a loud skip)
 };
 
+/// A reference render made ahead by the run's batches (reference_batch.cpp),
+/// waiting for the scene job that needs it.
+struct BatchedRender {
+    std::shared_future<BatchItem> item;
+    std::once_flag stored;  ///< the first job to take it stores it in the cache
+};
+
+/// What one reference renderer cost this run: its processes and their wall
+/// time, summed (processes side by side count each).
+struct RendererTime {
+    int processes = 0;
+    double seconds = 0;
+};
+
 struct Context {
     const ValidateOptions& options;
     ReferenceCache cache;
@@ -35,11 +52,19 @@ struct Context {
     std::vector<ReferenceState> references;
     std::mutex log_mutex;
     std::vector<std::string> warnings;
+    /// Batched renders by batch_key(); filled before the jobs start, then only read.
+    std::map<std::string, std::shared_ptr<BatchedRender>> batched;
+    std::vector<std::thread> batch_threads;
+    std::map<std::string, RendererTime> renderer_time;  ///< by renderer name; under log_mutex
 
     Context(const ValidateOptions& o, ReferenceCache c) : options(o), cache(std::move(c)) {}
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
     ReferenceState* find(const std::string& name);
     void warn(const std::string& message);
     void progress(const std::string& message);
+    void spent(const std::string& renderer, int processes, double seconds);
 };
 
 /// A reference render through the cache, or why there is none.
@@ -57,6 +82,27 @@ struct ReferenceOutcome {
         gouraud_reason;  ///< the reference's unsupported-Gouraud rows, when compared as Phong
 };
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s);
+
+/// What reference_render decides before rendering: the export to render and
+/// its cache key, or (no export) an outcome that is already final (a feature
+/// the renderer does not support). Throws Error when the export fails.
+struct ReferencePlan {
+    ReferenceOutcome out;
+    std::optional<Prepared> prepared;
+    CacheKeyInputs key;
+};
+ReferencePlan plan_reference(const ReferenceState& r, const scene::Scene& s);
+
+/// The key of a render in Context::batched: the renderer and its content hash.
+std::string batch_key(const CacheKeyInputs& key);
+
+/// Loads this run's scenes, plans each available reference render and
+/// starts, on threads of their own, one batch per renderer
+/// (Reference::render_batch) of those the cache does not hold, so that the
+/// scene jobs find them in Context::batched.
+void start_reference_batches(Context& c, const std::vector<std::filesystem::path>& scene_files);
+/// Waits for every batch to end (their times are then in Context::renderer_time).
+void join_reference_batches(Context& c);
 
 /// A linear RGB image as the comparison sees it.
 compare::Image to_image(const renderer::Render& r);

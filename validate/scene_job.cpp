@@ -132,6 +132,46 @@ void shrink(scene::Scene& s, int height) {
     s.image.height = height;
 }
 
+ReferencePlan plan_reference(const ReferenceState& r, const scene::Scene& s) {
+    ReferencePlan plan;
+    ReferenceOutcome& out = plan.out;
+    Prepared p = r.ref->prepare(s);
+    out.fidelity = p.fidelity;
+    const auto unsupported = p.fidelity.with(exporters::Fidelity::unsupported);
+    out.gouraud_as_phong = !unsupported.empty() &&
+                           std::all_of(unsupported.begin(), unsupported.end(), [](const auto* e) {
+                               return e->feature == "shading.gouraud";
+                           });
+    if (!unsupported.empty() && !out.gouraud_as_phong) {
+        out.status = RenderStatus::skipped;
+        out.reason = "unsupported in " + r.ref->label() + ": " +
+                     fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
+        return plan;
+    }
+    if (out.gouraud_as_phong) {
+        // What stands in for Gouraud is the reference's export of the meshes
+        // shaded Phong: render that, and take the thresholds from its table.
+        out.gouraud_reason = fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
+        p = r.ref->prepare(gouraud_as_phong(s));
+    }
+    // The export's fidelity table is hashed with its content: a cached render
+    // is only used with the table it was judged by.
+    const std::string hashed =
+        p.content + "\n--fidelity--\n" + exporters::to_json(p.fidelity, s.name);
+    plan.key = {r.ref->name(),
+                r.version,
+                r.ref->settings(),
+                s.name,
+                r.ref->exporter_version(),
+                compare::sha256_bytes(hashed)};
+    plan.prepared = std::move(p);
+    return plan;
+}
+
+std::string batch_key(const CacheKeyInputs& key) {
+    return key.renderer + ":" + key.content_sha256;
+}
+
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s) {
     ReferenceOutcome out;
     if (!r.available) {
@@ -141,51 +181,38 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
     }
     const auto t0 = std::chrono::steady_clock::now();
     try {
-        Prepared p = r.ref->prepare(s);
-        out.fidelity = p.fidelity;
-        const auto unsupported = p.fidelity.with(exporters::Fidelity::unsupported);
-        out.gouraud_as_phong =
-            !unsupported.empty() &&
-            std::all_of(unsupported.begin(), unsupported.end(),
-                        [](const auto* e) { return e->feature == "shading.gouraud"; });
-        if (!unsupported.empty() && !out.gouraud_as_phong) {
-            out.status = RenderStatus::skipped;
-            out.reason = "unsupported in " + r.ref->label() + ": " +
-                         fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
-            return out;
-        }
-        if (out.gouraud_as_phong) {
-            // What stands in for Gouraud is the reference's export of the meshes
-            // shaded Phong: render that, and take the thresholds from its table.
-            out.gouraud_reason = fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
-            p = r.ref->prepare(gouraud_as_phong(s));
-        }
-        // The export's fidelity table is hashed with its content: a cached render
-        // is only used with the table it was judged by.
-        const std::string hashed =
-            p.content + "\n--fidelity--\n" + exporters::to_json(p.fidelity, s.name);
-        const CacheKeyInputs key{r.ref->name(),
-                                 r.version,
-                                 r.ref->settings(),
-                                 s.name,
-                                 r.ref->exporter_version(),
-                                 compare::sha256_bytes(hashed)};
+        ReferencePlan plan = plan_reference(r, s);
+        out = std::move(plan.out);
+        if (!plan.prepared) return out;
+        const CacheKeyInputs& key = plan.key;
         CacheLookup hit = c.cache.find(key);
         out.cache = hit.state;
         if (hit.state.rfind("corrupted", 0) == 0)
             c.warn(fmt::format("{}: {} cache entry {}", s.name, r.ref->label(), hit.state));
+        const auto batched = c.batched.find(batch_key(key));
+        bool store = true;
         if (hit.render) {
             out.render = std::move(hit.render);
+            store = false;
+        } else if (batched != c.batched.end()) {
+            // Rendered ahead by the run's batch: its result, or the error that
+            // scene met there (the same text render() would throw).
+            const BatchItem& item = batched->second->item.get();
+            if (!item.render) throw Error(item.error);
+            out.render = *item.render;
+            store = false;
+            std::call_once(batched->second->stored, [&] { store = true; });
         } else {
             c.progress(fmt::format("{}: rendering with {}", s.name, r.ref->label()));
-            out.render = r.ref->render(p);
-            try {
+            out.render = r.ref->render(*plan.prepared);
+            c.spent(r.ref->name(), out.render->processes, out.render->seconds);
+        }
+        if (store && !hit.render) try {
                 c.cache.store(key, *out.render);
             } catch (const std::exception& e) {
                 c.warn(fmt::format("{}: could not store the {} render in the cache: {}", s.name,
                                    r.ref->label(), e.what()));
             }
-        }
         out.fidelity = out.render->fidelity;
         out.status = RenderStatus::ok;
     } catch (const std::exception& e) {
