@@ -134,8 +134,8 @@ PairRun compare_pair(const CompareArgs& a, const std::string& file_a, const std:
         if (!fidelity->ids.empty())
             o.object_id = fidelity->ids, o.object_id_source = fidelity->ids_source;
     }
-    run.result =
-        cmp::compare_images(ia, ib, o, fidelity ? reporting_gates(fidelity->plan) : gates_from(a));
+    run.result = cmp::compare_images(
+        ia, ib, o, fidelity ? validate::reporting_gates(fidelity->plan) : gates_from(a));
     if (fidelity) add_fidelity_checks(*fidelity, ia, ib, run.result);
     return run;
 }

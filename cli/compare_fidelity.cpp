@@ -134,16 +134,6 @@ FidelityGate fidelity_gate(const FidelityInputs& in, const cmp::Image& a) {
     return g;
 }
 
-cmp::GateSet reporting_gates(const validate::GatePlan& plan) {
-    cmp::Gate all;
-    all.fail = all.warn = plan.regions.front().abs;
-    all.fail_relative = all.warn_relative = plan.regions.front().rel;
-    all.fail_percent = all.warn_percent = 100.0;
-    cmp::GateSet g;
-    g.masks["all"] = all;
-    return g;
-}
-
 void add_fidelity_checks(const FidelityGate& gate, const cmp::Image& a, const cmp::Image& b,
                          cmp::CompareResult& result) {
     const validate::PlanOutcome out = validate::evaluate_plan(gate.plan, a, b);

@@ -33,11 +33,6 @@ struct FidelityGate {
 /// ids and none are given.
 FidelityGate fidelity_gate(const FidelityInputs& in, const compare::Image& a);
 
-/// The gate compare evaluates beside the plan (validate's choice): mask all
-/// at the plan's exact thresholds, counted but never failing; NaN and Inf
-/// still fail.
-compare::GateSet reporting_gates(const validate::GatePlan& plan);
-
 /// Evaluates the plan on B against A and adds one check per region that has
 /// pixels and one for the edge band to `result` (its verdict becomes the
 /// worst of all checks).

@@ -12,13 +12,8 @@ void write_png(const std::filesystem::path& file, const Rgb8Image& image) {
     // Always a PNG, whatever the extension: encoded in memory (libpng, the
     // bytes OpenImageIO wrote), then written with checked writes, so a full
     // disk is an error and not a truncated PNG.
-    image_file::WriteSpec spec;
-    spec.width = image.width;
-    spec.height = image.height;
-    spec.channels = {"R", "G", "B"};
-    spec.type = image_file::PixelType::uint8;
-    spec.colorspace = "sRGB";
-    spec.compression.clear();
+    const image_file::WriteSpec spec =
+        image_file::rgb_spec(image.width, image.height, image_file::PixelType::uint8);
     write_text_atomically(file, image_file::encode_png(spec, image.rgb.data(), file));
 }
 

@@ -86,12 +86,8 @@ void check_pixels(const LinearImage& image, double lo, double hi, const std::str
 
 void write_linear_exr(const LinearImage& image, const std::filesystem::path& file,
                       const Metadata& metadata) {
-    image_file::WriteSpec spec;
-    spec.width = image.width;
-    spec.height = image.height;
-    spec.channels = {"R", "G", "B"};
-    spec.type = image_file::PixelType::float32;
-    spec.compression = "zip";
+    image_file::WriteSpec spec =
+        image_file::rgb_spec(image.width, image.height, image_file::PixelType::float32);
     for (const auto& [key, value] : metadata) spec.attributes.emplace_back(key, value);
     image_file::write(file, spec, image.rgb.data());
 }

@@ -55,13 +55,8 @@ void write_exr(const Render& r, const std::string& scene_name, const std::filesy
 }
 
 void write_png(const Render& r, Display display, const std::filesystem::path& file) {
-    image_file::WriteSpec spec;
-    spec.width = r.width;
-    spec.height = r.height;
-    spec.channels = {"R", "G", "B"};
-    spec.type = image_file::PixelType::uint8;
-    spec.colorspace = "sRGB";
-    spec.compression.clear();
+    const image_file::WriteSpec spec =
+        image_file::rgb_spec(r.width, r.height, image_file::PixelType::uint8);
     const std::vector<std::uint8_t> pixels = to_display_srgb8(r.rgb, display);
     image_file::write(file, spec, pixels.data());
 }

@@ -95,6 +95,18 @@ struct WriteSpec {
     std::vector<std::pair<std::string, std::variant<std::string, float>>> attributes;
 };
 
+/// The spec of an R, G, B image as shadecheck writes one: uint8 is an sRGB
+/// picture (a PNG, no compression attribute), float32 a linear image (zip,
+/// no colour-space attribute).
+inline WriteSpec rgb_spec(int width, int height, PixelType type) {
+    WriteSpec spec;
+    spec.width = width, spec.height = height;
+    spec.channels = {"R", "G", "B"};
+    spec.type = type;
+    if (type == PixelType::uint8) spec.colorspace = "sRGB", spec.compression.clear();
+    return spec;
+}
+
 /// Writes `data` (width·height·channels values of spec.type, interleaved)
 /// to `file` atomically (util/atomic_write.h), in the format its extension
 /// names: .exr and .png directly, any other through OpenImageIO. Throws

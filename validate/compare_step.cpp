@@ -12,22 +12,6 @@ namespace shadecheck::validate {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-/// Compare's own gate on "all": the plan's exact thresholds, counted and
-/// reported but never failing (the plan's regions decide); NaN and Inf fail.
-compare::GateSet reporting_gates(const GatePlan& plan) {
-    compare::Gate all;
-    all.fail = all.warn = plan.regions.front().abs;
-    all.fail_relative = all.warn_relative = plan.regions.front().rel;
-    all.fail_percent = all.warn_percent = 100.0;
-    compare::GateSet g;
-    g.masks["all"] = all;
-    return g;
-}
-
-}  // namespace
-
 compare::Image to_image(const renderer::Render& r) {
     return compare::make_image(r.width, r.height, {"R", "G", "B"},
                                std::vector<float>(r.rgb.begin(), r.rgb.end()));

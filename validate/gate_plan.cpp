@@ -184,6 +184,16 @@ GatePlan plan_uniform(double abs, double rel, double interior_percent, double ba
     return plan;
 }
 
+compare::GateSet reporting_gates(const GatePlan& plan) {
+    compare::Gate all;
+    all.fail = all.warn = plan.regions.front().abs;
+    all.fail_relative = all.warn_relative = plan.regions.front().rel;
+    all.fail_percent = all.warn_percent = 100.0;
+    compare::GateSet g;
+    g.masks["all"] = all;
+    return g;
+}
+
 PlanOutcome evaluate_plan(const GatePlan& plan, const compare::Image& a, const compare::Image& b,
                           const std::vector<std::uint8_t>* only) {
     PlanOutcome out;

@@ -112,6 +112,11 @@ struct PlanOutcome {
 PlanOutcome evaluate_plan(const GatePlan& plan, const compare::Image& a, const compare::Image& b,
                           const std::vector<std::uint8_t>* only = nullptr);
 
+/// Compare's own gate beside a plan: mask "all" at the plan's exact
+/// thresholds, counted and reported but never failing (the plan's regions
+/// decide); NaN and Inf still fail.
+compare::GateSet reporting_gates(const GatePlan& plan);
+
 /// The plan and its outcome as results.json records them.
 Json plan_json(const GatePlan& plan, const PlanOutcome& outcome);
 

@@ -40,6 +40,26 @@ std::optional<scene::ShadowMode> reference_shadows(const scene::Scene& s) {
     return std::nullopt;
 }
 
+/// A batch through a reference's render_*_each: the exports behind
+/// `prepared` (their handles), the time and processes added to `stats`, each
+/// scene's result converted or its error kept.
+template <class Export, class Stats, class Each, class Convert>
+std::vector<BatchItem> batch_of(const std::vector<const Prepared*>& prepared, BatchStats& stats,
+                                const Each& each, const Convert& convert) {
+    std::vector<Export> exports;
+    for (const Prepared* p : prepared)
+        exports.push_back(*static_cast<const Export*>(p->handle.get()));
+    Stats spent;
+    const auto got = each(exports, &spent);
+    stats.processes += spent.processes, stats.seconds += spent.seconds;
+    std::vector<BatchItem> items(got.size());
+    for (std::size_t k = 0; k < got.size(); ++k) {
+        if (got[k].result) items[k].render = convert(*got[k].result);
+        items[k].error = got[k].error;
+    }
+    return items;
+}
+
 class Povray final : public Reference {
   public:
     explicit Povray(ReferenceConfig c) : m_config(std::move(c)) {}
@@ -68,19 +88,12 @@ class Povray final : public Reference {
     }
     std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
                                         BatchStats& stats) const override {
-        std::vector<exporters::povray::Export> exports;
-        for (const Prepared* p : prepared)
-            exports.push_back(*static_cast<const exporters::povray::Export*>(p->handle.get()));
-        reference::PovrayBatchStats spent;
-        std::vector<reference::PovrayBatchItem> got =
-            reference::render_povray_each(exports, options(), &spent);
-        stats.processes += spent.processes, stats.seconds += spent.seconds;
-        std::vector<BatchItem> items(got.size());
-        for (std::size_t k = 0; k < got.size(); ++k) {
-            if (got[k].result) items[k].render = converted(*got[k].result);
-            items[k].error = got[k].error;
-        }
-        return items;
+        return batch_of<exporters::povray::Export, reference::PovrayBatchStats>(
+            prepared, stats,
+            [&](const auto& exports, auto* spent) {
+                return reference::render_povray_each(exports, options(), spent);
+            },
+            converted);
     }
 
   private:
@@ -132,19 +145,12 @@ class Blender final : public Reference {
     }
     std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
                                         BatchStats& stats) const override {
-        std::vector<exporters::blender::Export> exports;
-        for (const Prepared* p : prepared)
-            exports.push_back(*static_cast<const exporters::blender::Export*>(p->handle.get()));
-        reference::BlenderBatchStats spent;
-        std::vector<reference::BlenderBatchItem> got =
-            reference::render_blender_each(exports, options(), &spent);
-        stats.processes += spent.processes, stats.seconds += spent.seconds;
-        std::vector<BatchItem> items(got.size());
-        for (std::size_t k = 0; k < got.size(); ++k) {
-            if (got[k].result) items[k].render = converted(*got[k].result);
-            items[k].error = got[k].error;
-        }
-        return items;
+        return batch_of<exporters::blender::Export, reference::BlenderBatchStats>(
+            prepared, stats,
+            [&](const auto& exports, auto* spent) {
+                return reference::render_blender_each(exports, options(), spent);
+            },
+            converted);
     }
 
   private:
