@@ -30,6 +30,8 @@ find_package(tinyobjloader REQUIRED)
 find_package(fmt REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
+# The GL reference's worker: EGL (surfaceless) and GL through glvnd, Mesa behind them.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 include(cmake/warnings.cmake)
 

@@ -3,6 +3,8 @@
 //   [--keep-scratch] [-q]
 // shadecheck reference blender SCENE -o OUT.exr [--blender PATH] [--timeout S]
 //   [--threads N] [--blend FILE] [--shading] [--shadows] [--keep-scratch] [-q]
+// shadecheck reference gl SCENE -o OUT.exr [--gl-worker PATH] [--timeout S]
+//   [--threads N] [--shading] [--shadows] [--keep-scratch] [-q]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -10,6 +12,7 @@
 #include "cli/commands.h"
 #include "exporters/povray/exporter.h"
 #include "reference/blender.h"
+#include "reference/gl.h"
 #include "reference/povray.h"
 #include "scene/error.h"
 #include "scene/loader.h"
@@ -28,7 +31,8 @@ exporters::povray::ExportOptions export_options(const std::string& shading,
 
 struct ReferenceArgs {
     scene::Limits limits;
-    std::string scene, output, povray, blender, blend, shading, shadows, precision = "png16";
+    std::string scene, output, povray, blender, blend, gl_worker, shading, shadows,
+        precision = "png16";
     double timeout = 600;
     int threads = 0;
     double exposure = 0;
@@ -85,6 +89,27 @@ int run_reference_blender(const ReferenceArgs& a) {
     return 0;
 }
 
+int run_reference_gl(const ReferenceArgs& a) {
+    const scene::Scene s = scene::load_scene(a.scene, a.limits);
+    print_warnings(s.warnings);
+    const auto po = export_options(a.shading, a.shadows);
+    const auto e = exporters::gl::export_scene(s, {po.shading, po.shadows});
+    reference::GlOptions o;
+    o.worker = a.gl_worker;
+    o.timeout_seconds = a.timeout;
+    o.threads = a.threads;
+    o.keep_scratch = a.keep;
+    const reference::GlResult r = reference::render_gl(e, o);
+    reference::write_gl_result(r, s.name, a.output);
+    if (!a.quiet)
+        std::cout << fmt::format(
+            "{}: OpenGL {} ({}) {}x{}, {} light pass(es), {} triangles, fidelity {}; {:.3f} s "
+            "(one worker process; drawing and read-back {:.3f} s) -> {}\n",
+            s.name, r.version, r.renderer, e.width, e.height, e.passes(), e.triangles(),
+            exporters::to_string(r.fidelity.overall()), r.seconds, r.render_seconds, a.output);
+    return 0;
+}
+
 }  // namespace
 
 Run add_reference_command(CLI::App& app) {
@@ -130,9 +155,29 @@ Run add_reference_command(CLI::App& app) {
     add_shadows_option(bl, args->shadows, "Shadows (none: no light casts any)");
     bl->add_flag("--keep-scratch", args->keep, "Keep Blender's scratch folder (for debugging)");
     bl->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
-    return [args, pov, bl] {
+    CLI::App* gl = cmd->add_subcommand(
+        "gl",
+        "Draw with OpenGL fixed-function lighting (Mesa llvmpipe, headless EGL, float "
+        "framebuffer), write linear float OpenEXR with object ids");
+    gl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    add_limit_options(gl, args->limits);
+    gl->add_option("-o,--output", args->output,
+                   "Output OpenEXR (32-bit float, linear RGB and objectId)")
+        ->required();
+    gl->add_option("--gl-worker", args->gl_worker,
+                   "The GL worker executable (default: shadecheck-gl-worker beside shadecheck)");
+    gl->add_option("--timeout", args->timeout, "Seconds allowed for the worker process")
+        ->check(CLI::PositiveNumber);
+    gl->add_option("--threads", args->threads, "llvmpipe threads (0: Mesa's default)")
+        ->check(CLI::NonNegativeNumber);
+    add_shading_option(gl, args->shading);
+    add_shadows_option(gl, args->shadows, "Shadows (GL has none: only none is exact)");
+    gl->add_flag("--keep-scratch", args->keep, "Keep the worker's scratch folder (for debugging)");
+    gl->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
+    return [args, pov, bl, gl] {
         if (pov->parsed()) return run_reference_povray(*args);
         if (bl->parsed()) return run_reference_blender(*args);
+        if (gl->parsed()) return run_reference_gl(*args);
         return 0;
     };
 }

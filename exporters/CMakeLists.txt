@@ -24,6 +24,7 @@ add_library(shadecheck_exporters STATIC
   blender/fidelity_rows.cpp
   blender/specular.cpp
   blender/sphere_tessellation.cpp
+  gl/exporter.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/blender/driver_source.cpp
 )
 add_library(shadecheck::exporters ALIAS shadecheck_exporters)

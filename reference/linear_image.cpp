@@ -97,4 +97,32 @@ void write_linear_exr(const LinearImage& image, const std::filesystem::path& fil
     });
 }
 
+void write_linear_exr(const LinearImage& image, const std::vector<float>& object_id,
+                      const std::filesystem::path& file, const Metadata& metadata) {
+    const std::size_t n = std::size_t(image.width) * std::size_t(image.height);
+    if (object_id.size() != n || image.rgb.size() != 3 * n)
+        throw Error(fmt::format("{}: expected {} object ids and {} colour values, got {} and {}",
+                                file.string(), n, 3 * n, object_id.size(), image.rgb.size()));
+    std::vector<float> rgba(4 * n);
+    for (std::size_t p = 0; p < n; ++p) {
+        for (std::size_t c = 0; c < 3; ++c) rgba[4 * p + c] = image.rgb[3 * p + c];
+        rgba[4 * p + 3] = object_id[p];
+    }
+    write_atomically(file, [&](const std::filesystem::path& tmp) {
+        auto out = OIIO::ImageOutput::create(tmp.string());
+        if (!out)
+            throw Error(
+                fmt::format("{}: cannot write OpenEXR: {}", file.string(), OIIO::geterror()));
+        OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT);
+        spec.channelnames = {"R", "G", "B", "objectId"};
+        spec.alpha_channel = -1;
+        spec.attribute("compression", "zip");
+        for (const auto& [key, value] : metadata) spec.attribute(key, value);
+        if (!out->open(tmp.string(), spec) ||
+            !out->write_image(OIIO::TypeDesc::FLOAT, rgba.data()) || !out->close())
+            throw Error(
+                fmt::format("{}: cannot write OpenEXR: {}", file.string(), out->geterror()));
+    });
+}
+
 }  // namespace shadecheck::reference

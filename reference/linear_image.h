@@ -56,4 +56,10 @@ using Metadata = std::vector<std::pair<std::string, std::string>>;
 void write_linear_exr(const LinearImage& image, const std::filesystem::path& file,
                       const Metadata& metadata = {});
 
+/// The same with a fourth channel, `objectId` (object index + 1, 0 for the
+/// background), as the native renderer names it; `object_id` holds one value
+/// per pixel.
+void write_linear_exr(const LinearImage& image, const std::vector<float>& object_id,
+                      const std::filesystem::path& file, const Metadata& metadata = {});
+
 }  // namespace shadecheck::reference
