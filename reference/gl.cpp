@@ -98,8 +98,12 @@ Output read_output(const fs::path& file, const Export& e, const std::string& wha
     const std::size_t passes = std::size_t(e.passes());
     const std::size_t floats = passes * 3 * n + n + (e.depth_cue ? n : 0);
     const std::size_t bytes = 8 + 16 + 512 + 4 * floats + 8;
-    const std::string data =
-        read_regular_file(file, "GL worker's output", bytes, {}, Links::refuse);
+    std::string data;
+    try {
+        data = read_regular_file(file, "GL worker's output", bytes, {}, Links::refuse);
+    } catch (const Error& ex) {
+        throw Error(ErrorKind::renderer, fmt::format("{}: {}", what, ex.what()));
+    }
     if (data.size() != bytes || std::memcmp(data.data(), exporters::gl::kOutputMagic, 8) != 0)
         throw Error(ErrorKind::renderer,
                     fmt::format("{}: {}: expected the worker's output of {} bytes, found {} "

@@ -178,6 +178,24 @@ target_compile_definitions(blender_tests PRIVATE
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(blender_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 
+# OpenGL fixed-function lighting (Mesa llvmpipe) as a reference: real draws
+# through the GL worker, so EGL and llvmpipe must be installed (exit 77 =
+# skipped only with SHADECHECK_ALLOW_SKIP=1).
+add_executable(gl_tests
+  reference/povray_support.cpp
+  gl/facts_test.cpp
+  gl/builtin_test.cpp
+  gl/runner_test.cpp
+)
+target_link_libraries(gl_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
+  OpenImageIO::OpenImageIO shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+add_dependencies(gl_tests shadecheck shadecheck-gl-worker)
+target_compile_definitions(gl_tests PRIVATE
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(gl_tests PROPERTIES SKIP_RETURN_CODE 77)
+
 # The mutation bench's snippets still occur exactly once each (bench/mutation_score.py --check).
 add_test(NAME bench.mutants_apply COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/mutation_score.py --check --source ${PROJECT_SOURCE_DIR})
 

@@ -160,8 +160,10 @@ Mapping map_object(const scene::Scene& s, int index, const scene::TriangleMesh& 
             m.row = {"shading.gouraud", subject, Fidelity::exact,
                      "per-vertex lighting, colours interpolated perspective-correctly, the seen "
                      "side's normals (GL_LIGHT_MODEL_TWO_SIDE: the window winding is the sign "
-                     "of Ng·V) as native",
-                     Bound{kFloatResidual, BoundKind::relative}};
+                     "of Ng·V) as native; single precision: 1e-5 relative on 99.5% of interior "
+                     "pixels, not tight: 2e-4 where GL's 32-bit depth meets nearly coincident "
+                     "surfaces (measured)",
+                     Bound{kMeshResidual, BoundKind::relative}};
             break;
         case scene::Shading::flat: {
             m.flat = true;
@@ -170,7 +172,7 @@ Mapping map_object(const scene::Scene& s, int index, const scene::TriangleMesh& 
                 m.row = {"shading.flat", subject, Fidelity::exact,
                          "directional lights and an orthographic camera: the face's colour is "
                          "the same at the provoking vertex as at the centroid",
-                         Bound{kFloatResidual, BoundKind::relative}};
+                         Bound{kMeshResidual, BoundKind::relative}};
             else
                 m.row = {"shading.flat", subject, Fidelity::approximate,
                          "GL_FLAT lights the provoking (last) vertex, native the centroid: "

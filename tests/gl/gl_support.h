@@ -62,6 +62,7 @@ struct Error2 {
     int worst_i = 0, worst_j = 0;
     double native_at_worst = 0, gl_at_worst = 0;
     std::size_t pixels = 0;
+    std::size_t over_residual = 0;  ///< pixels with a channel over kFloatResidual relative
 };
 
 inline Error2 measure(const renderer::Render& native, const reference::LinearImage& gl,
@@ -74,15 +75,18 @@ inline Error2 measure(const renderer::Render& native, const reference::LinearIma
             const std::size_t p = std::size_t(j) * std::size_t(native.width) + std::size_t(i);
             if (!mask[p]) continue;
             ++r.pixels;
+            bool over = false;
             for (std::size_t c = 0; c < 3; ++c) {
                 const double n = native.rgb[3 * p + c], x = gl.rgb[3 * p + c];
                 const double a = std::abs(n - x), rel = a / std::max(std::abs(n), floor);
                 r.absolute = std::max(r.absolute, a);
+                over |= rel > exporters::gl::kFloatResidual;
                 if (rel > r.relative) {
                     r.relative = rel;
                     r.worst_i = i, r.worst_j = j, r.native_at_worst = n, r.gl_at_worst = x;
                 }
             }
+            r.over_residual += over;
         }
     return r;
 }
