@@ -1,4 +1,4 @@
-// shadecheck validate [SCENE...] [--renderers native,povray,blender] [--allow-missing]
+// shadecheck validate [SCENE...] [--renderers native,povray,blender,gl] [--allow-missing]
 //   [--out DIR] [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
 // Parse, run the suite (validate/validate.h), print the summary, exit 0 when
 // every comparison passes, 2 when any fails or errors (a required renderer
@@ -21,7 +21,7 @@ struct ValidateArgs {
     scene::Limits limits;
     std::optional<double> time_limit;
     std::vector<std::string> scenes;
-    std::string out = "report", junit, shard = "1/1", renderers = "native,povray,blender";
+    std::string out = "report", junit, shard = "1/1", renderers = "native,povray,blender,gl";
     std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
     int jobs = 0, max_height = 0;
     double timeout = 600;
@@ -97,7 +97,7 @@ Run add_validate_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "validate", "Render the suite natively and with POV-Ray and Blender, compare, report");
     cmd->add_option("scenes", args->scenes, "Scene files (default: the built-in suite)");
-    cmd->add_option("--renderers", args->renderers, "Comma-separated: native, povray, blender")
+    cmd->add_option("--renderers", args->renderers, "Comma-separated: native, povray, blender, gl")
         ->capture_default_str();
     cmd->add_flag(
         "--allow-missing", args->allow_missing,

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "exporters/blender/exporter.h"
+#include "exporters/gl/wire.h"
 
 namespace shadecheck::reference {
 
@@ -33,9 +34,20 @@ std::string blender_runner_identity(const std::string& driver_text) {
         kRunnerVersion, flags, driver_text.size(), driver_text);
 }
 
+std::string gl_runner_identity() {
+    // The worker is built from this source tree; its draw passes and this
+    // side's combination (sum in double, fog factor, background) are what
+    // kGlRunnerVersion versions.
+    return fmt::format(
+        "gl-runner/{}\nworker=shadecheck-gl-worker (EGL surfaceless, GL 4.5 compatibility, "
+        "GL_RGBA32F, glClampColor off, reversed depth, passes of {} lights, id and fog passes)",
+        kGlRunnerVersion, exporters::gl::kLightsPerPass);
+}
+
 std::string runner_identity(const std::string& renderer) {
     if (renderer == "povray") return povray_runner_identity();
     if (renderer == "blender") return blender_runner_identity(exporters::blender::driver_source());
+    if (renderer == "gl") return gl_runner_identity();
     return "";
 }
 

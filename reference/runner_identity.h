@@ -31,6 +31,12 @@ const std::vector<std::string>& blender_fixed_flags();
 /// `driver_text` (the driver script Blender runs; the cache hashes it).
 std::string blender_runner_identity(const std::string& driver_text);
 
+/// Bump when the GL worker or the combination of its passes changes.
+inline constexpr int kGlRunnerVersion = 1;
+
+/// "gl-runner/N" with what the worker draws and how its passes combine.
+std::string gl_runner_identity();
+
 /// The identity of the runner validate uses for `renderer` ("povray",
 /// "blender") with its default settings and the driver built into this
 /// shadecheck; empty for any other name.

@@ -186,9 +186,11 @@ add_executable(gl_tests
   gl/facts_test.cpp
   gl/builtin_test.cpp
   gl/runner_test.cpp
+  gl/validate_gl_test.cpp
 )
-target_link_libraries(gl_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
-  OpenImageIO::OpenImageIO shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+target_link_libraries(gl_tests PRIVATE shadecheck::validate shadecheck::reference shadecheck::renderer
+  fmt::fmt OpenImageIO::OpenImageIO shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers
+  shadecheck::allocator)
 add_dependencies(gl_tests shadecheck shadecheck-gl-worker)
 target_compile_definitions(gl_tests PRIVATE
   SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"

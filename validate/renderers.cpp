@@ -1,11 +1,13 @@
 // The reference renderers as validate sees them: POV-Ray (exporters/povray,
-// reference/povray) and Blender (exporters/blender, reference/blender, when
-// this build has them).
+// reference/povray), Blender (exporters/blender, reference/blender, when
+// this build has them) and OpenGL (exporters/gl, reference/gl).
 #include "validate/renderers.h"
 
 #include <fmt/format.h>
 
+#include "exporters/gl/exporter.h"
 #include "exporters/povray/exporter.h"
+#include "reference/gl.h"
 #include "reference/povray.h"
 #include "scene/error.h"
 
@@ -136,7 +138,58 @@ class Blender final : public Reference {
 };
 #endif
 
+/// GL: one worker process per scene (a context and a draw cost well under a
+/// second); the draw data is what the cache hashes.
+class Gl final : public Reference {
+  public:
+    explicit Gl(ReferenceConfig c) : m_config(std::move(c)) {}
+    std::string name() const override { return "gl"; }
+    std::string label() const override { return "OpenGL"; }
+    std::string probe() override {
+        const reference::GlInstall i = reference::find_gl(options());
+        return i.version + " " + i.renderer;
+    }
+    int exporter_version() const override { return exporters::gl::kExporterVersion; }
+    std::string settings() const override {
+        return "fixed-function lighting, GL_RGBA32F, no clamping, 8 lights a pass, fog-factor "
+               "pass, one sample at each pixel centre";
+    }
+    Prepared prepare(const scene::Scene& s) const override {
+        auto e = std::make_shared<exporters::gl::Export>(exporters::gl::export_scene(s));
+        Prepared p;
+        p.content = e->serialize();
+        p.fidelity = e->fidelity;
+        p.handle = e;
+        return p;
+    }
+    ReferenceRender render(const Prepared& p) const override {
+        const auto& e = *static_cast<const exporters::gl::Export*>(p.handle.get());
+        const reference::GlResult r = reference::render_gl(e, options());
+        ReferenceRender out;
+        out.image = r.image;
+        out.fidelity = r.fidelity;
+        out.version = r.version + " " + r.renderer;
+        out.seconds = r.seconds;
+        out.render_seconds = r.render_seconds;
+        return out;
+    }
+
+  private:
+    reference::GlOptions options() const {
+        reference::GlOptions o;
+        o.worker = m_config.executable;
+        o.timeout_seconds = m_config.timeout_seconds;
+        o.threads = m_config.threads;
+        return o;
+    }
+    ReferenceConfig m_config;
+};
+
 }  // namespace
+
+std::unique_ptr<Reference> make_gl(const ReferenceConfig& config) {
+    return std::make_unique<Gl>(config);
+}
 
 std::unique_ptr<Reference> make_povray(const ReferenceConfig& config) {
     return std::make_unique<Povray>(config);

@@ -63,6 +63,10 @@ std::unique_ptr<Reference> make_povray(const ReferenceConfig& config);
 /// support, probe() throws "Blender support not built".
 std::unique_ptr<Reference> make_blender(const ReferenceConfig& config);
 
+/// OpenGL fixed-function lighting through Mesa's llvmpipe (exporters/gl,
+/// reference/gl); `executable` is the GL worker (empty: beside shadecheck).
+std::unique_ptr<Reference> make_gl(const ReferenceConfig& config);
+
 /// True when this build includes the Blender exporter and runner.
 bool blender_support_built();
 

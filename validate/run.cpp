@@ -148,6 +148,7 @@ void probe_renderers(Context& c, const ValidateOptions& o) {
     std::vector<std::unique_ptr<Reference>> refs;
     refs.push_back(make_povray(pov));
     refs.push_back(make_blender(bl));
+    refs.push_back(make_gl({{}, o.timeout_seconds, std::max(1, int(hw) / jobs)}));
     c.native = std::find(o.renderers.begin(), o.renderers.end(), "native") != o.renderers.end();
     for (auto& r : refs) {
         if (std::find(o.renderers.begin(), o.renderers.end(), r->name()) == o.renderers.end())
@@ -243,9 +244,9 @@ ItemRecord run_item(Context& c, const Item& item) {
 
 Json run_validate(const ValidateOptions& o) {
     for (const std::string& r : o.renderers)
-        if (r != "native" && r != "povray" && r != "blender")
+        if (r != "native" && r != "povray" && r != "blender" && r != "gl")
             throw Error(
-                fmt::format("--renderers: expected native, povray or blender, got '{}'", r));
+                fmt::format("--renderers: expected native, povray, blender or gl, got '{}'", r));
     const std::vector<Item> all = suite_items(o);
     check_suite(all, o);
     create_output_folder(o.out, "output");

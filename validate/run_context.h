@@ -55,6 +55,10 @@ struct ReferenceOutcome {
     bool gouraud_as_phong = false;
     std::string
         gouraud_reason;  ///< the reference's unsupported-Gouraud rows, when compared as Phong
+    /// Phong's R·V is the only unsupported feature (GL): the renderer drew the
+    /// scene's Blinn twin, so compare with a native render of that twin.
+    bool phong_as_blinn = false;
+    std::string blinn_reason;  ///< the reference's unsupported R·V rows, when compared as Blinn
 };
 ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Scene& s);
 

@@ -73,6 +73,7 @@ std::string native_id(NativeMethod m) {
 /// without Gouraud).
 constexpr const char* kUnshadowedId = "native.raytrace-unshadowed";
 constexpr const char* kAsPhongId = "native.raytrace-as-phong";
+constexpr const char* kAsBlinnId = "native.raytrace-as-blinn";
 
 struct Variant {
     NativeMethod method;
@@ -119,6 +120,18 @@ scene::Scene gouraud_as_phong(scene::Scene s) {
     return s;
 }
 
+/// The scene with every Phong (R·V) highlight made Blinn (N·H): what a
+/// reference without R·V renders (GL), compared with native's render of it.
+scene::Scene phong_as_blinn(scene::Scene s) {
+    for (scene::Material& m : s.materials) m.highlight = scene::Highlight::blinn;
+    return s;
+}
+
+bool only_feature(const std::vector<const exporters::FidelityEntry*>& rows, const char* feature) {
+    return !rows.empty() && std::all_of(rows.begin(), rows.end(),
+                                        [&](const auto* e) { return e->feature == feature; });
+}
+
 double since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -148,7 +161,8 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
             !unsupported.empty() &&
             std::all_of(unsupported.begin(), unsupported.end(),
                         [](const auto* e) { return e->feature == "shading.gouraud"; });
-        if (!unsupported.empty() && !out.gouraud_as_phong) {
+        out.phong_as_blinn = only_feature(unsupported, "specular.phong");
+        if (!unsupported.empty() && !out.gouraud_as_phong && !out.phong_as_blinn) {
             out.status = RenderStatus::skipped;
             out.reason = "unsupported in " + r.ref->label() + ": " +
                          fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
@@ -159,6 +173,10 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
             // shaded Phong: render that, and take the thresholds from its table.
             out.gouraud_reason = fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
             p = r.ref->prepare(gouraud_as_phong(s));
+        }
+        if (out.phong_as_blinn) {
+            out.blinn_reason = fidelity_reasons(p.fidelity, exporters::Fidelity::unsupported);
+            p = r.ref->prepare(phong_as_blinn(s));
         }
         // The export's fidelity table is hashed with its content: a cached render
         // is only used with the table it was judged by.
@@ -221,6 +239,7 @@ struct SceneRun {
     std::vector<std::string> features;           ///< scene_features(s): what the scene exercises
     std::optional<renderer::Render> unshadowed;  ///< see unshadowed_native()
     std::optional<renderer::Render> as_phong;    ///< see as_phong_native()
+    std::optional<renderer::Render> as_blinn;    ///< see as_blinn_native()
     /// The references that rendered, for the pairwise comparisons.
     std::vector<std::pair<std::string, ReferenceRender>> refs;
 
@@ -245,6 +264,8 @@ struct SceneRun {
     const renderer::Render* unshadowed_native();
     /// Native raytrace of the scene with Gouraud meshes as Phong (rendered once).
     const renderer::Render& as_phong_native();
+    /// Native raytrace of the scene's Blinn twin (rendered once).
+    const renderer::Render& as_blinn_native();
     /// The closed-form flat and Gouraud checks of the modes the scene's meshes use.
     void closed_form_comparisons();
     void closed_form_comparison(ClosedFormShading& form, const renderer::Render& a,
@@ -392,6 +413,19 @@ const renderer::Render& SceneRun::as_phong_native() {
     return *as_phong;
 }
 
+const renderer::Render& SceneRun::as_blinn_native() {
+    if (!as_blinn) {
+        renderer::RenderOptions ro;
+        ro.method = scene::Method::raytrace;
+        ro.shadows = raytrace->shadows;
+        as_blinn = native(phong_as_blinn(s), ro);
+        renders.insert(renders.begin() + std::ptrdiff_t(natives.size()),
+                       native_record(kAsBlinnId, *as_blinn, scene::Method::raytrace,
+                                     "the Blinn twin (Phong highlights as Blinn)", std::nullopt));
+    }
+    return *as_blinn;
+}
+
 void SceneRun::closed_form_comparisons() {
     if (!raytrace) return;
     // The checks have no shadows: compare with a native render that has none either.
@@ -504,13 +538,21 @@ void SceneRun::reference_comparison(ReferenceState& r) {
             "Gouraud not checked by {} (it has no Gouraud: {}); its meshes are compared as Phong: ",
             r.ref->label(), o.gouraud_reason);
     }
+    if (o.phong_as_blinn) {
+        a = &as_blinn_native();
+        a_id = kAsBlinnId;
+        note = fmt::format(
+            "R·V not checked by {} (it has only Blinn: {}); compared with native's Blinn twin of "
+            "the scene: ",
+            r.ref->label(), o.blinn_reason);
+    }
     const std::vector<const exporters::FidelityTable*> tables = {&o.fidelity};
     const GatePlan plan = plan_from_fidelity(tables, subjects_for(tables), "fidelity: " + id);
     ComparisonRecord rec = compare_record(c, cid, a_id, to_image(*a), id, to_image(o.render->image),
                                           ids, plan, true, dir + "/" + cid);
     if (!note.empty()) {
         rec.reason = note + rec.reason;
-        rec.not_checked = {"shading.gouraud"};
+        rec.not_checked = {o.phong_as_blinn ? "specular.phong" : "shading.gouraud"};
     }
     rec.features_checked = comparison_coverage(features, id, &o.fidelity, o.gouraud_as_phong);
     comparisons.push_back(std::move(rec));

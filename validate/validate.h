@@ -34,7 +34,7 @@ Shard parse_shard(const std::string& text);
 struct ValidateOptions {
     std::vector<std::filesystem::path> scenes;  ///< empty: the built-in suite
     std::filesystem::path scenes_dir;           ///< the built-in suite's folder
-    std::vector<std::string> renderers = {"native", "povray", "blender"};
+    std::vector<std::string> renderers = {"native", "povray", "blender", "gl"};
     /// Every renderer in `renderers` is required: one that cannot be used (not
     /// installed, wrong version, no Blender support in this build) makes each
     /// comparison with it an ERROR. With allow_missing they are SKIPPED instead

@@ -55,6 +55,26 @@ inline scene::Scene blinn_twin(scene::Scene s) {
     return s;
 }
 
+/// Each vertex's normal replaced by the next corner's of the first triangle
+/// that uses it: what a Gouraud that lights a vertex with a neighbour's
+/// normal renders.
+inline scene::Scene neighbour_normals(scene::Scene s) {
+    for (scene::Object& o : s.objects) {
+        auto& m = o.mesh;
+        if (!m.has_vertex_normals()) continue;
+        std::vector<Vec3> moved = m.normals;
+        std::vector<bool> done(m.normals.size(), false);
+        for (const auto& t : m.triangles)
+            for (std::size_t k = 0; k < 3; ++k)
+                if (!done[t[k]]) {
+                    moved[t[k]] = m.normals[t[(k + 1) % 3]];
+                    done[t[k]] = true;
+                }
+        m.normals = moved;
+    }
+    return s;
+}
+
 /// The largest |gl − native| over masked pixels, absolute and relative to
 /// max(|native|, floor).
 struct Error2 {
