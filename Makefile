@@ -11,7 +11,8 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev openimageio-tools libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev \
   libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium \
-  clang-14 libfuzzer-14-dev clang-format-14 eslint python3-cssutils
+  clang-14 libfuzzer-14-dev clang-format-14 eslint python3-cssutils \
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
 
 .PHONY: all deps configure build test validate bench clean dev-test format fuzz
 

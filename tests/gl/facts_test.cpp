@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <numbers>
 
 #include "tests/gl/gl_support.h"
@@ -341,6 +342,60 @@ TEST_CASE("gl facts: the EXR has R, G, B and objectId, and the fidelity table li
     CHECK(px[4 * centre] == r.image.rgb[3 * centre]);
     CHECK(std::filesystem::is_regular_file(dir / "out.fidelity.json"));
     std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace shadecheck::test
+
+namespace shadecheck::test {
+namespace {
+
+/// The interior pixels of object 0 in a native render.
+std::vector<bool> interior_of_quad(const renderer::Render& native) {
+    std::vector<bool> m = interior_mask(native);
+    for (std::size_t p = 0; p < m.size(); ++p) m[p] = m[p] && native.object_id[p] == 1.0f;
+    return m;
+}
+
+const exporters::FidelityEntry* row(const reference::GlResult& r, const std::string& feature) {
+    for (const auto& e : r.fidelity.entries)
+        if (e.feature == feature) return &e;
+    return nullptr;
+}
+
+TEST_CASE(
+    "gl rows: quadratic attenuation whose clamp acts at a vertex stays within its "
+    "relative bound, and the bound is not loose") {
+    scene::Scene s = quad_scene({0.4, 2.2, 4.5});
+    s.lights[0].position = {0.5, 0.2, 0.6};
+    s.lights[0].intensity = {0.6, 0.5, 0.4};
+    s.lights[0].attenuation = {scene::AttenuationModel::quadratic, 0.3, 0, 0.8};
+    const auto r = render_gl(s);
+    check_closed_form(s, r, kTolerance);  // GL has no clamp: the closed form has none either
+    const auto* a = row(r, "attenuation.quadratic");
+    REQUIRE(a);
+    REQUIRE(a->status == exporters::Fidelity::approximate);
+    const renderer::Render native = render_native(s, std::nullopt, scene::Method::raytrace);
+    const Error2 e = measure(native, r.image, interior_of_quad(native));
+    std::cout << fmt::format(
+        "gl rows: attenuation.quadratic clamp: measured {:.3g} relative, "
+        "bound {:.3g}\n",
+        e.relative, a->bound->value);
+    CHECK(e.relative <= a->bound->value);
+    CHECK(e.relative > a->bound->value / 3);
+}
+
+TEST_CASE("gl rows: flat shading with directional lights and an orthographic camera is exact") {
+    scene::Scene s = quad_scene({0.4, 2.2, 4.5}, true, scene::Shading::flat);
+    s.lights.erase(s.lights.begin());  // the directional light alone
+    const auto r = render_gl(s);
+    const auto* f = row(r, "shading.flat");
+    REQUIRE(f);
+    CHECK(f->status == exporters::Fidelity::exact);
+    const renderer::Render native = render_native(s, std::nullopt, scene::Method::raytrace);
+    const Error2 e = measure(native, r.image, interior_of_quad(native));
+    CHECK(e.pixels > 300);
+    CHECK(e.relative <= exporters::gl::kFloatResidual);
 }
 
 }  // namespace
