@@ -223,7 +223,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "gl facts: colours above 1 come back unclamped; the compatibility profile's default "
+    "gl facts: colours above 1 come back unclamped, and the compatibility profile's default "
     "clamps vertex colours to [0, 1]") {
     scene::Scene s = quad_scene({0.4, 2.2, 4.5});
     s.lights[1].intensity = {6, 5, 4};  // the directional light alone lifts every vertex above 1
@@ -275,7 +275,7 @@ TEST_CASE(
 
 TEST_CASE(
     "gl facts: the depth cue from GL's linear fog factor, s_near and s_far both inside "
-    "(0, 1); background and object ids") {
+    "(0, 1), with the background and the object ids") {
     scene::Scene s = quad_scene({0.4, 2.2, 4.5});
     // near and far inside the quad's depth range, so both clamps act.
     const Camera frame(s);
@@ -367,8 +367,10 @@ TEST_CASE(
     "gl rows: quadratic attenuation whose clamp acts at a vertex stays within its "
     "relative bound, and the bound is not loose") {
     scene::Scene s = quad_scene({0.4, 2.2, 4.5});
-    s.lights[0].position = {0.5, 0.2, 0.6};
+    s.lights[0].position = {1.4, 0.9, 0.4};  // 0.42 from the corner (1.5, 1, 0): the clamp acts
     s.lights[0].intensity = {0.6, 0.5, 0.4};
+    s.lights[1].intensity = {0.02, 0.02, 0.02};
+    s.ambient = {0.01, 0.01, 0.01};
     s.lights[0].attenuation = {scene::AttenuationModel::quadratic, 0.3, 0, 0.8};
     const auto r = render_gl(s);
     check_closed_form(s, r, kTolerance);  // GL has no clamp: the closed form has none either
