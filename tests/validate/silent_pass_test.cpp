@@ -151,7 +151,7 @@ TEST_CASE(
     "(exit 2)") {
     const fs::path dir = scratch("missing-renderer");
     const fs::path out = dir / "out";
-    // The default set (native, povray, blender) with both references missing.
+    // The default set (native, povray, blender, gl) with POV-Ray and Blender missing.
     const Result r = run("validate " + builtin("ambient-only") + " " + builtin("lambert-sphere") +
                              " --povray " + quoted(dir / "no-such-povray") + " --blender " +
                              quoted(dir / "no-such-blender") + " --out " + quoted(out) + kQuick,
@@ -169,7 +169,9 @@ TEST_CASE(
         for (const Json& s : doc["scenes"]) {
             INFO(s["name"]);
             CHECK(s["verdict"] == "ERROR");
-            CHECK_THAT(s["reason"].get<std::string>(), Catch::Contains("2 errors, 0 skipped"));
+            // GL is there: it passes ambient-only and skips lambert-sphere (a lit analytic
+            // sphere is unsupported in GL), so only the error count is fixed.
+            CHECK_THAT(s["reason"].get<std::string>(), Catch::Contains("0 failed, 2 errors"));
             const Json* c = comparison(s, std::string("native.raytrace--") + name);
             REQUIRE(c);
             CHECK((*c)["verdict"] == "ERROR");
