@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -136,9 +137,15 @@ Output read_output(const fs::path& file, const Export& e, const std::string& wha
     return out;
 }
 
+/// GL's linear fog factor (GL 4.5 compatibility §16.3) at view depth z:
+/// f = (end − z)/(end − start) clamped to [0, 1], start = near, end = far.
+double linear_fog(const scene::DepthCue& cue, double z) {
+    return std::clamp((cue.far - z) / (cue.far - cue.near), 0.0, 1.0);
+}
+
 /// The passes summed in double; the depth cue s·I + (1 − s)·I_dc with s from
-/// GL's fog factor f (s = s_far + (s_near − s_far)·f); the background where
-/// no object was drawn.
+/// GL's fog factor f at the depth pass's view depth (s = s_far + (s_near −
+/// s_far)·f); the background where no object was drawn.
 LinearImage combine(const Export& e, const Output& o) {
     const std::size_t n = std::size_t(e.width) * std::size_t(e.height);
     LinearImage img{e.width, e.height, std::vector<float>(3 * n)};
@@ -146,7 +153,8 @@ LinearImage combine(const Export& e, const Output& o) {
         const bool object = o.ids[px] != 0;
         double s = 1;
         if (e.depth_cue && object)
-            s = e.depth_cue->s_far + (e.depth_cue->s_near - e.depth_cue->s_far) * double(o.fog[px]);
+            s = e.depth_cue->s_far + (e.depth_cue->s_near - e.depth_cue->s_far) *
+                                         linear_fog(*e.depth_cue, double(o.fog[px]));
         for (std::size_t c = 0; c < 3; ++c) {
             double I = 0;
             for (const auto& pass : o.passes) I += double(pass[3 * px + c]);

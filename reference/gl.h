@@ -4,8 +4,9 @@
 /// executable `shadecheck-gl-worker` (reference/gl_worker.cpp), which renders
 /// headless on EGL's surfaceless platform into a 32-bit float framebuffer
 /// object and writes every pass as floats; this side checks and combines
-/// them (light passes summed in double, the depth cue from GL's fog factor,
-/// the background where the id pass found nothing).
+/// them (light passes summed in double, the depth cue from GL's linear fog
+/// formula at the view depth GL interpolated, the background where the id
+/// pass found nothing).
 ///
 /// The worker is a separate process, run like POV-Ray and Blender
 /// (reference/process.h: its own process group under the watchdog, a

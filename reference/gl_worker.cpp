@@ -12,7 +12,7 @@
 // Output (docs/gl.md, "The worker"): kOutputMagic, width, height, passes,
 // fog (int32 each), the GL_VERSION and GL_RENDERER strings (256 bytes each,
 // NUL-padded), then per light pass W×H×3 floats, the object-id pass W×H
-// floats and, with fog, the fog-factor pass W×H floats, rows top first; last
+// floats and, with a depth cue, the view-depth pass W×H floats, rows top first; last
 // the seconds spent drawing and reading back (a double).
 #define GL_GLEXT_PROTOTYPES 1
 #define EGL_EGLEXT_PROTOTYPES 1
@@ -85,6 +85,7 @@ struct Input {
     float fog_start = 0, fog_end = 1;
     std::vector<Batch> batches;
     std::vector<float> positions, normals;
+    std::vector<float> view_depth;  ///< (−z_e, 0, 0) per vertex: the depth pass's colours
 };
 
 Input read_input(const std::string& path) {
@@ -129,6 +130,8 @@ Input read_input(const std::string& path) {
     r.floats(in.positions.data(), in.positions.size());
     r.floats(in.normals.data(), in.normals.size());
     if (!r.done()) throw Fail("input: bytes after the vertices");
+    in.view_depth.assign(3 * vertices, 0.f);
+    for (std::size_t v = 0; v < vertices; ++v) in.view_depth[3 * v] = -in.positions[3 * v + 2];
     return in;
 }
 
@@ -259,33 +262,34 @@ void set_lights(const Input& in, int pass) {
     check_gl("lights");
 }
 
-enum class Pass { light, id, fog };
+enum class Pass { light, id, depth };
 
 /// Draws every batch; returns the colour buffer, rows top first (GL's row 0
 /// is the bottom one), `channels` of RGBA per pixel.
 std::vector<float> draw(const Input& in, Pass pass, int channels) {
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    if (pass == Pass::fog) {
-        // f·1 + (1 − f)·0 = f, GL's own linear fog factor per fragment.
-        glEnable(GL_FOG);
-        glFogi(GL_FOG_MODE, GL_LINEAR);
-        glFogf(GL_FOG_START, in.fog_start);
-        glFogf(GL_FOG_END, in.fog_end);
-        glFogfv(GL_FOG_COLOR, kZero);
-        glFogi(GL_FOG_COORD_SRC, GL_FRAGMENT_DEPTH);
-        glHint(GL_FOG_HINT, GL_NICEST);  // per fragment
+    glDisable(GL_FOG);
+    if (pass == Pass::depth) {
+        // Each vertex's colour is its view depth −z_e: GL interpolates it
+        // perspective-correctly, so the buffer holds the exact view depth of
+        // each pixel's point, from which reference/gl.cpp computes GL's linear
+        // fog factor. (GL's own fog unit is not used: llvmpipe gives a wrong
+        // fog coordinate across triangles clipped at the near plane, with
+        // GL_FRAGMENT_DEPTH and GL_FOG_COORD alike; measured on
+        // depth-cue-outside-range, whose floor reaches behind the eye.)
+        glEnableClientState(GL_COLOR_ARRAY);
+        glColorPointer(3, GL_FLOAT, 0, in.view_depth.data());
     } else {
-        glDisable(GL_FOG);
+        glDisableClientState(GL_COLOR_ARRAY);
     }
     for (const Batch& b : in.batches) {
         if (b.count == 0) continue;
-        glShadeModel(b.flat ? GL_FLAT : GL_SMOOTH);
-        if (pass == Pass::light) {
-            set_material(b);
-        } else {
-            glColor4f(pass == Pass::id ? b.id : 1.f, 0, 0, 1);
-        }
+        // Only the light passes' colours are flat; the id and fog passes' are
+        // constant per batch anyway (and flat shading must not touch the fog).
+        glShadeModel(b.flat && pass == Pass::light ? GL_FLAT : GL_SMOOTH);
+        if (pass == Pass::light) set_material(b);
+        if (pass == Pass::id) glColor4f(b.id, 0, 0, 1);
         glDrawArrays(GL_TRIANGLES, b.first, b.count);
     }
     glFinish();
@@ -347,7 +351,7 @@ int run(int argc, char** argv) {
     }
     glDisable(GL_LIGHTING);
     write(draw(in, Pass::id, 1));
-    if (in.fog) write(draw(in, Pass::fog, 1));
+    if (in.fog) write(draw(in, Pass::depth, 1));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     f.write(reinterpret_cast<const char*>(&seconds), sizeof seconds);

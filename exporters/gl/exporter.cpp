@@ -459,9 +459,9 @@ Export export_scene(const scene::Scene& s, const ExportOptions& o) {
                std::nullopt});
     if (s.depth_cue)
         T.add({"depth_cue", "", Fidelity::exact,
-               "GL's linear fog factor f = (far − z)/(far − near), clamped, z the eye-plane "
-               "depth, rendered as its own pass: s = s_far + (s_near − s_far)·f, I' = s·I + "
-               "(1 − s)·I_dc, combined in double",
+               "GL's linear fog factor f = (far − z)/(far − near), clamped, at the view depth z "
+               "GL interpolates per pixel (a pass of its own): s = s_far + (s_near − s_far)·f, "
+               "I' = s·I + (1 − s)·I_dc, combined in double",
                std::nullopt});
     if ((s.background != 0).any())
         T.add(

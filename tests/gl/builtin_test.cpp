@@ -78,6 +78,12 @@ TEST_CASE("gl builtin: an unlit sphere (tessellated for GL) is exact inside its 
     check_rows("ambient-only");
 }
 
+TEST_CASE(
+    "gl builtin: a floor clipped at the near plane is depth-cued exactly, before near, "
+    "between and beyond far") {
+    check_rows("depth-cue-outside-range");
+}
+
 TEST_CASE("gl builtin: the Phong scenes say what GL cannot draw") {
     const auto e = exporters::gl::export_scene(
         scene::load_scene(fs::path(SHADECHECK_SCENES) / "teapot-gouraud.json"));

@@ -4,7 +4,7 @@
 // two-sided lighting, the local viewer, attenuation, unclamped colours (and
 // that the compatibility profile does clamp vertex colours by default), more
 // than 8 lights, the provoking vertex of GL_FLAT, the depth cue through the
-// fog factor, the background and the object ids.
+// depth pass, the background and the object ids.
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
@@ -274,7 +274,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "gl facts: the depth cue from GL's linear fog factor, s_near and s_far both inside "
+    "gl facts: the depth cue from GL's linear fog at GL's interpolated depth, s_near and s_far "
+    "both inside "
     "(0, 1), with the background and the object ids") {
     scene::Scene s = quad_scene({0.4, 2.2, 4.5});
     // near and far inside the quad's depth range, so both clamps act.
