@@ -11,13 +11,15 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # modules its default output needs (node-chalk, ...), without which it cannot run.
 # libopenexr-dev and libpng-dev: EXR and PNG without OpenImageIO
 # (util/image_file.cpp). libembree-dev: only bench/raytrace_bench, which
-# measures the ray tracer against Embree.
+# measures the ray tracer against Embree. The EGL and GL packages: the GL
+# reference's worker (reference/gl_worker.cpp, Mesa llvmpipe, headless).
 PACKAGES := cmake ninja-build g++ pkg-config \
   libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev libeigen3-dev catch2 \
   nlohmann-json3-dev libcli11-dev \
   libtinyobjloader-dev libfmt-dev libtbb-dev povray blender libssl-dev chromium \
   clang-14 libfuzzer-14-dev clang-format-14 eslint node-chalk node-js-yaml node-strip-ansi \
-  node-text-table python3-cssutils libembree-dev
+  node-text-table python3-cssutils libembree-dev \
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
 
 .PHONY: all deps configure build test validate bench clean dev-test format fuzz
 

@@ -92,4 +92,22 @@ void write_linear_exr(const LinearImage& image, const std::filesystem::path& fil
     image_file::write(file, spec, image.rgb.data());
 }
 
+void write_linear_exr(const LinearImage& image, const std::vector<float>& object_id,
+                      const std::filesystem::path& file, const Metadata& metadata) {
+    const std::size_t n = std::size_t(image.width) * std::size_t(image.height);
+    if (object_id.size() != n || image.rgb.size() != 3 * n)
+        throw Error(fmt::format("{}: expected {} object ids and {} colour values, got {} and {}",
+                                file.string(), n, 3 * n, object_id.size(), image.rgb.size()));
+    std::vector<float> rgba(4 * n);
+    for (std::size_t p = 0; p < n; ++p) {
+        for (std::size_t c = 0; c < 3; ++c) rgba[4 * p + c] = image.rgb[3 * p + c];
+        rgba[4 * p + 3] = object_id[p];
+    }
+    image_file::WriteSpec spec =
+        image_file::rgb_spec(image.width, image.height, image_file::PixelType::float32);
+    spec.channels.push_back("objectId");
+    for (const auto& [key, value] : metadata) spec.attributes.emplace_back(key, value);
+    image_file::write(file, spec, rgba.data());
+}
+
 }  // namespace shadecheck::reference
