@@ -32,7 +32,7 @@ Run add_merge_command(CLI::App& app) {
     cmd->add_option("--junit", args->junit, "JUnit XML file (default: OUT/junit.xml)");
     cmd->add_flag("--allow-partial", args->allow_partial,
                   "Merge even when a shard is missing (a warning, not an error)");
-    cmd->add_flag("-q,--quiet", args->quiet, "Print only warnings and errors");
+    cmd->add_flag("-q,--quiet", args->quiet, "Print only the verdict line, warnings and errors");
     return [args] { return run_merge(*args); };
 }
 

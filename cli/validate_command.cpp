@@ -1,8 +1,10 @@
 // shadecheck validate [SCENE...] [--renderers native,povray,blender] [--allow-missing]
 //   [--out DIR] [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
+//   [-k PATTERN]... [--list] [--last-failed] [--summary-md FILE]
 // Parse, run the suite (validate/validate.h), print the summary, exit 0 when
 // every comparison passes, 2 when any fails or errors (a required renderer
-// missing), 1 for bad input (no scene, duplicate names, a shard count too big).
+// missing), 1 for bad input (no scene, duplicate names, a shard count too big,
+// a selection that selects nothing).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -11,6 +13,8 @@
 
 #include "cli/commands.h"
 #include "scene/error.h"
+#include "util/atomic_write.h"
+#include "util/read_file.h"
 #include "validate/validate.h"
 
 namespace shadecheck::cli {
@@ -20,13 +24,14 @@ namespace {
 struct ValidateArgs {
     scene::Limits limits;
     std::optional<double> time_limit;
-    std::vector<std::string> scenes;
-    std::string out = "report", junit, shard = "1/1", renderers = "native,povray,blender";
+    std::vector<std::string> scenes, select;
+    std::string out = "report", junit, summary_md, shard = "1/1",
+                renderers = "native,povray,blender";
     std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
     int jobs = 0, max_height = 0;
     double timeout = 600;
     bool no_cache = false, no_chart = false, no_atlas = false, allow_missing = false, quiet = false,
-         keep_exr = false;
+         keep_exr = false, list = false, last_failed = false;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -41,6 +46,38 @@ std::vector<std::string> split(const std::string& s) {
         start = comma + 1;
     }
     return out;
+}
+
+/// --last-failed: the items that failed or errored in OUT/results.json. None
+/// failed: every item runs (as pytest's --last-failed does), and it says so.
+std::optional<std::vector<std::string>> last_failed(const std::string& out) {
+    const std::filesystem::path file = std::filesystem::path(out) / "results.json";
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec))
+        throw Error(
+            fmt::format("--last-failed: expected the previous run's results in {}, found "
+                        "no such file (run validate with --out {} first)",
+                        file.string(), out));
+    const std::string text = read_regular_file(file, "previous results", 256u << 20);
+    const validate::Json j = validate::Json::parse(text, nullptr, false);
+    if (j.is_discarded()) throw Error(fmt::format("--last-failed: {} is not JSON", file.string()));
+    std::vector<std::string> failed = validate::failed_items(j);
+    if (failed.empty()) {
+        std::cerr << fmt::format("--last-failed: no item failed in {}: running every item\n",
+                                 file.string());
+        return std::nullopt;
+    }
+    return failed;
+}
+
+/// --summary-md FILE: appended, as $GITHUB_STEP_SUMMARY expects, but through a
+/// whole new file renamed into place (util/atomic_write.h).
+void write_summary_md(const std::string& file, const validate::Json& results) {
+    std::string before;
+    std::error_code ec;
+    if (std::filesystem::exists(file, ec))
+        before = read_regular_file(file, "Markdown summary", 64u << 20);
+    write_text_atomically(file, before + validate::summary_markdown(results));
 }
 
 int run_validate(const ValidateArgs& a) {
@@ -71,21 +108,32 @@ int run_validate(const ValidateArgs& a) {
     o.chart = !a.no_chart;
     o.atlas = !a.no_atlas;
     o.keep_exr = a.keep_exr;
-    // Progress only on a terminal: one rewritten line.
+    o.select = a.select;
+    if (a.last_failed) o.only_names = last_failed(a.out);
+    if (a.list) {
+        for (const std::string& item : validate::list_items(o)) std::cout << item << "\n";
+        return 0;
+    }
+    // On a terminal one rewritten line; piped or in CI one plain line per
+    // finished item, so that a log shows how far the run is.
     const bool tty = ::isatty(STDOUT_FILENO) && !a.quiet;
     if (tty)
         o.progress = [](const std::string& line) {
             std::cout << "\r\033[K" << line.substr(0, 100) << std::flush;
         };
+    else if (!a.quiet)
+        o.finished = [](const std::string& line) { std::cout << line << std::endl; };
     const validate::Json results = validate::run_validate(o);
     if (tty) std::cout << "\r\033[K";
+    if (!a.summary_md.empty()) write_summary_md(a.summary_md, results);
     return finish_validation(results, a.out, a.quiet);
 }
 
 }  // namespace
 
 int finish_validation(const validate::Json& results, const std::string& out, bool quiet) {
-    if (!quiet) std::cout << validate::summary_table(results);
+    // -q keeps the verdict line: a quiet run still says how it ended.
+    std::cout << (quiet ? validate::verdict_line(results) : validate::summary_table(results));
     for (const auto& w : results["run"].value("warnings", validate::Json::array()))
         std::cerr << "warning: " << w.get<std::string>() << "\n";
     if (!quiet) std::cout << fmt::format("report: {}/index.html\n", out);
@@ -125,7 +173,16 @@ Run add_validate_command(CLI::App& app) {
                   "Also write every render as 32-bit float EXR (OUT/scenes/NAME/RENDER.exr)");
     cmd->add_option("--scenes-dir", args->scenes_dir, "Folder of the built-in suite")
         ->capture_default_str();
-    cmd->add_flag("-q,--quiet", args->quiet, "Print only warnings and errors");
+    cmd->add_flag("-q,--quiet", args->quiet, "Print only the verdict line, warnings and errors");
+    cmd->add_option("-k", args->select,
+                    "Run only the scenes, chart studies and atlas regimes whose name this "
+                    "regular expression finds (repeatable: any of them)")
+        ->allow_extra_args(false);
+    cmd->add_flag("--list", args->list, "List the items that would run (after -k), run nothing");
+    cmd->add_flag("--last-failed", args->last_failed,
+                  "Run only the items that failed or errored in OUT/results.json");
+    cmd->add_option("--summary-md", args->summary_md,
+                    "Append a Markdown summary to FILE (e.g. $GITHUB_STEP_SUMMARY)");
     cmd->add_option("--time-limit", args->time_limit,
                     "Seconds each native render may take; a scene over it is an ERROR")
         ->check(CLI::PositiveNumber);

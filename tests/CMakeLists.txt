@@ -45,7 +45,8 @@ target_compile_definitions(renderer_tests PRIVATE SHADECHECK_SCENES="${PROJECT_S
 catch_discover_tests(renderer_tests)
 
 # The command line, run as a user runs it.
-add_executable(cli_tests cli/cli_test.cpp validate/silent_pass_test.cpp renderer/time_limit_cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp validate/silent_pass_test.cpp renderer/time_limit_cli_test.cpp
+  validate/validate_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_tests shadecheck)
@@ -138,10 +139,12 @@ add_executable(validate_tests
   validate/gate_plan_test.cpp
   validate/planted_native_test.cpp
   validate/coverage_test.cpp
+  validate/report_test.cpp
 )
 target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
-target_compile_definitions(validate_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+target_compile_definitions(validate_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+  SHADECHECK_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 catch_discover_tests(validate_tests PROPERTIES SKIP_RETURN_CODE 77)
 
 # The validate report in headless Chromium.

@@ -7,6 +7,7 @@ add_library(shadecheck_validate STATIC
   cache.cpp
   compare_step.cpp
   gate_plan.cpp
+  gate_map.cpp
   closed_form_shading.cpp
   scene_job.cpp
   coverage.cpp
@@ -24,6 +25,8 @@ add_library(shadecheck_validate STATIC
 add_library(shadecheck::validate ALIAS shadecheck_validate)
 shadecheck_embed_web(shadecheck_validate web/report.css shadecheck::validate::web
                      validate/web/web_assets.h report_style)
+shadecheck_embed_web(shadecheck_validate web/report.js shadecheck::validate::web
+                     validate/web/web_assets.h report_script)
 target_include_directories(shadecheck_validate PUBLIC ${PROJECT_SOURCE_DIR})
 # Blender support comes with exporters/blender and reference/blender (issue #5);
 # without them the Blender renderer is a loud skip, never a pass.

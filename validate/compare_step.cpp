@@ -6,6 +6,8 @@
 
 #include "compare/error_maps.h"
 #include "compare/reports.h"
+#include "reference/linear_image.h"
+#include "validate/gate_map.h"
 #include "validate/run_context.h"
 
 namespace shadecheck::validate {
@@ -35,6 +37,17 @@ compare::GateSet reporting_gates(const GatePlan& plan) {
     compare::GateSet g;
     g.masks["all"] = all;
     return g;
+}
+
+/// An RGB image of a comparison as 32-bit float EXR, so that a report's
+/// failure can be measured again (shadecheck compare) from the artifact alone.
+void write_input_exr(const compare::Image& image, const fs::path& file) {
+    reference::LinearImage out{image.width, image.height, {}};
+    out.rgb.reserve(image.pixel_count() * 3);
+    const std::size_t nc = image.channels.size();
+    for (std::size_t p = 0; p < image.pixel_count(); ++p)
+        for (std::size_t k = 0; k < 3; ++k) out.rgb.push_back(image.pixels[p * nc + k]);
+    reference::write_linear_exr(out, file);
 }
 
 }  // namespace
@@ -122,9 +135,17 @@ ComparisonRecord compare_record(Context& c, const std::string& id, const std::st
         const fs::path dir = c.options.out / rel_dir;
         fs::create_directories(dir);
         const double scale = compare::default_scale(r);
-        compare::write_error_maps(r, dir, scale);
-        rec.maps = ErrorMapFiles{rel_dir + "/abs.png", rel_dir + "/signed.png", std::nullopt};
+        // compare's own page of the pair (A/B flip, zoom, its maps), named by the renders.
+        compare::CompareResult named = r;
+        named.a.path = a_name, named.b.path = b_name;
+        compare::write_html(dir, named, a, b, scale);
+        rec.maps.emplace();
+        rec.maps->abs = rel_dir + "/abs.png", rec.maps->signed_map = rel_dir + "/signed.png";
         if (!r.flip.v.empty()) rec.maps->flip = rel_dir + "/flip.png";
+        rec.maps->viewer = rel_dir + "/index.html";
+        compare::write_png(dir / "gate.png",
+                           gate_map_image(gate_ratio(plan, a, b, only), a.width, a.height));
+        rec.maps->gate = rel_dir + "/gate.png";
         rec.map_scale = scale;
         // NaN or Inf anywhere fails whatever the regions say.
         compare::Verdict measured = outcome.verdict;
@@ -133,6 +154,10 @@ ComparisonRecord compare_record(Context& c, const std::string& id, const std::st
             if (check.test == "nonfinite" && check.outcome == compare::Verdict::fail)
                 measured = compare::Verdict::fail, reason = check.message;
         rec.measured_verdict = verdict_from_compare(measured);
+        if (c.options.keep_exr || measured == compare::Verdict::fail) {
+            write_input_exr(a, dir / "a.exr"), write_input_exr(b, dir / "b.exr");
+            rec.maps->a_exr = rel_dir + "/a.exr", rec.maps->b_exr = rel_dir + "/b.exr";
+        }
         rec.verdict = gating ? *rec.measured_verdict : Verdict::info;
         if (!gating) reason = "informational (not gated): " + reason;
         rec.reason = reason;

@@ -120,6 +120,10 @@ Json to_json(const ComparisonRecord& c) {
     if (c.maps) {
         j["maps"] = {{"abs", c.maps->abs}, {"signed", c.maps->signed_map}};
         put(j["maps"], "flip", c.maps->flip);
+        put(j["maps"], "gate", c.maps->gate);
+        put(j["maps"], "viewer", c.maps->viewer);
+        put(j["maps"], "a_exr", c.maps->a_exr);
+        put(j["maps"], "b_exr", c.maps->b_exr);
     }
     put(j, "map_scale", c.map_scale);
     j["verdict"] = to_string(c.verdict);
@@ -149,9 +153,14 @@ ComparisonRecord comparison_from_json(const Json& j) {
     }
     if (j.contains("maps")) {
         const Json& m = j["maps"];
-        c.maps = ErrorMapFiles{need<std::string>(m, "abs", "maps"),
-                               need<std::string>(m, "signed", "maps"), std::nullopt};
+        c.maps.emplace();
+        c.maps->abs = need<std::string>(m, "abs", "maps");
+        c.maps->signed_map = need<std::string>(m, "signed", "maps");
         get(m, "flip", c.maps->flip, "maps");
+        get(m, "gate", c.maps->gate, "maps");
+        get(m, "viewer", c.maps->viewer, "maps");
+        get(m, "a_exr", c.maps->a_exr, "maps");
+        get(m, "b_exr", c.maps->b_exr, "maps");
     }
     get(j, "map_scale", c.map_scale, where);
     c.verdict = verdict_from_string(need<std::string>(j, "verdict", where));

@@ -51,6 +51,9 @@ struct Tolerance {
 struct ErrorMapFiles {
     std::string abs, signed_map;
     std::optional<std::string> flip;
+    std::optional<std::string> gate;          ///< the gate map (gate_map.h)
+    std::optional<std::string> viewer;        ///< compare's own page of the pair (flip, zoom)
+    std::optional<std::string> a_exr, b_exr;  ///< the inputs, kept when failing or --keep-exr
 };
 
 struct ComparisonRecord {

@@ -5,8 +5,10 @@
 // does: data-images-loaded="k/n", data-errors="n", <pre id="errors">.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <string_view>
 
 #include "compare/png_writer.h"
@@ -122,17 +124,42 @@ std::string renderers_block(const Results& results) {
     return s + "</p>\n" + banners;
 }
 
+/// The order of the comparisons table: what needs a look first.
+int order(Verdict v) {
+    switch (v) {
+        case Verdict::error:
+            return 0;
+        case Verdict::failure:
+            return 1;
+        case Verdict::warning:
+            return 2;
+        case Verdict::skipped:
+            return 3;
+        case Verdict::pass:
+            return 4;
+        case Verdict::info:
+            return 5;
+    }
+    return 6;
+}
+
 std::string summary_rows(const Results& results) {
-    std::string s = "<table><tr><th>scene</th>";
+    std::string s = "<table id=\"scenes\"><tr><th>scene</th>";
     for (const RendererRecord& r : results.renderers) s += "<th>" + html_escape(r.name) + "</th>";
     s += "<th>verdict</th><th>reason</th></tr>\n";
-    for (const ItemRecord& scene : results.scenes) {
-        s += fmt::format("<tr><td><a href=\"#{}\">{}</a></td>", anchor_id("scene-", scene.name),
-                         html_escape(scene.name));
+    std::vector<const ItemRecord*> scenes;
+    for (const ItemRecord& scene : results.scenes) scenes.push_back(&scene);
+    std::stable_sort(scenes.begin(), scenes.end(), [](const ItemRecord* x, const ItemRecord* y) {
+        return order(x->verdict) < order(y->verdict);
+    });
+    for (const ItemRecord* scene : scenes) {
+        s += fmt::format("<tr data-verdict=\"{}\"><td><a href=\"#{}\">{}</a></td>",
+                         to_string(scene->verdict), anchor_id("scene-", scene->name),
+                         html_escape(scene->name));
         for (const RendererRecord& r : results.renderers) {
             // native: the first method comparison that did not pass, else PASS.
             std::optional<Verdict> v;
-            for (const ComparisonRecord& c : scene.comparisons)
+            for (const ComparisonRecord& c : scene->comparisons)
                 if ((r.name == "native" && c.id.rfind("native.raytrace--native", 0) == 0 &&
                      (!v || *v == Verdict::pass)) ||
                     c.id == "native.raytrace--" + r.name)
@@ -140,7 +167,7 @@ std::string summary_rows(const Results& results) {
             s += "<td>" + (v ? verdict_span(*v) : verdict_span(std::string())) + "</td>";
         }
         s += fmt::format("<td>{}</td><td><small>{}</small></td></tr>\n",
-                         verdict_span(scene.verdict), html_escape(scene.reason));
+                         verdict_span(scene->verdict), html_escape(scene->reason));
     }
     return s + "</table>\n";
 }
@@ -161,13 +188,25 @@ std::string render_cell(const RenderRecord& r) {
     return s;
 }
 
+/// The comparison's gate map, linked to compare's own page of the pair.
+std::string gate_thumbnail(const ComparisonRecord& c, const char* cls) {
+    if (!c.maps || !c.maps->gate) return "";
+    const std::string img =
+        fmt::format("<img class=\"{}\" src=\"{}\" alt=\"gate map\">", cls, url(*c.maps->gate));
+    if (!c.maps->viewer) return img;
+    return fmt::format(
+        "<a class=\"viewer\" href=\"{}\" title=\"compare's page: A/B flip, zoom\">{}</a>",
+        url(*c.maps->viewer), img);
+}
+
 /// Rows and columns: native raytrace and each reference; the diagonal shows
-/// the render, the upper triangle the |B−A| map of the pair and its verdict.
+/// the render, the upper triangle the pair's verdict and gate map, linked to
+/// compare's page of the pair.
 std::string matrix(const ItemRecord& scene) {
     std::vector<const RenderRecord*> axes;
     for (const RenderRecord& r : scene.renders)
         if (r.id == "native.raytrace" || r.renderer != "native") axes.push_back(&r);
-    std::string s = "<table><tr><th></th>";
+    std::string s = "<table class=\"matrix\"><tr><th></th>";
     for (const RenderRecord* a : axes) s += "<th>" + html_escape(a->id) + "</th>";
     s += "</tr>\n";
     // native.raytrace-as-phong stands in for native.raytrace where a reference has no Gouraud
@@ -195,11 +234,8 @@ std::string matrix(const ItemRecord& scene) {
                 s += "<td>–</td>";
                 continue;
             }
-            s += "<td>" + verdict_span(found->verdict);
-            if (found->maps)
-                s += fmt::format("<br><img class=\"m\" src=\"{}\" alt=\"|B-A|\">",
-                                 url(found->maps->abs));
-            s += "<br><small>" + html_escape(found->reason) + "</small></td>";
+            s += fmt::format("<td class=\"pair\">{}<br>{}</td>", verdict_span(found->verdict),
+                             gate_thumbnail(*found, "m"));
         }
         s += "</tr>\n";
     }
@@ -210,7 +246,7 @@ std::string matrix(const ItemRecord& scene) {
 /// them, its worst error; then the edge band. And the pixels over their own
 /// region's thresholds (band included), of all compared.
 std::pair<std::string, std::string> gates_cells(const ComparisonRecord& c) {
-    if (!c.gates.is_object()) return {"–", "–"};
+    if (!c.gates.is_object()) return {"", "–"};
     std::size_t n = 0, bad = 0;
     for (const Json& g : c.gates["regions"]) {
         n += g.value("pixels", std::size_t(0)) + g.value("band_pixels", std::size_t(0));
@@ -221,43 +257,137 @@ std::pair<std::string, std::string> gates_cells(const ComparisonRecord& c) {
     std::string tol;
     for (const Json& g : c.gates["regions"]) {
         if (g.value("pixels", 0) == 0 && g.value("band_pixels", 0) == 0) continue;
-        tol +=
-            fmt::format("{}{}: &le; {} abs / {} rel, {} of {} over, max {}",
-                        tol.empty() ? "" : "<br>", html_escape(g.value("name", "")), num(g["abs"]),
-                        num(g["rel"]), g.value("over", 0), g.value("pixels", 0), num(g["max_abs"]));
+        tol += fmt::format("<li>{}: gate {} abs / {} rel; {} of {} pixels over; max {}</li>",
+                           html_escape(g.value("name", "")), num(g["abs"]), num(g["rel"]),
+                           g.value("over", 0), g.value("pixels", 0), num(g["max_abs"]));
     }
     const Json& band = c.gates["band"];
-    tol += fmt::format("<br>edge band: {} of {} over (cap {}%)<br><small>{}</small>",
-                       band.value("over", 0), band.value("pixels", 0), num(band["cap_percent"]),
-                       html_escape(c.gates.value("source", "")));
-    return {tol, over};
+    tol += fmt::format("<li>edge band: {} of {} over (cap {}%)</li>", band.value("over", 0),
+                       band.value("pixels", 0), num(band["cap_percent"]));
+    return {fmt::format("<ul>{}</ul><small>gates: {}</small>", tol,
+                        html_escape(c.gates.value("source", ""))),
+            over};
 }
 
-std::string comparisons_table(const ItemRecord& scene) {
-    std::string s =
-        "<table><tr><th>comparison (A vs B)</th><th>verdict</th><th>tolerance</th>"
-        "<th>interior max</th><th>all max</th><th>pixels over their region's gate</th>"
-        "<th>PSNR</th><th>SSIM</th>"
-        "<th>FLIP mean</th><th>maps: |B−A|, B−A, FLIP</th></tr>\n";
-    for (const ComparisonRecord& c : scene.comparisons) {
-        const Json* all = find_mask(c, "all");
-        const Json* interior = find_mask(c, "interior");
-        const auto [tol, over] = gates_cells(c);
-        std::string maps;
-        if (c.maps) {
-            for (const auto& [file, alt] :
-                 {std::pair{&c.maps->abs, "abs"}, std::pair{&c.maps->signed_map, "signed"}})
-                maps += fmt::format("<img class=\"m\" src=\"{}\" alt=\"{}\"> ", url(*file), alt);
-            if (c.maps->flip)
-                maps +=
-                    fmt::format("<img class=\"m\" src=\"{}\" alt=\"flip\"> ", url(*c.maps->flip));
-        }
+/// The scale of every gate map.
+std::string gate_legend() {
+    return "<div class=\"legend\">gate map: each pixel's |B−A| over its own region's gate, "
+           "<span>0</span><span class=\"ramp\"></span><span>1 = the gate</span> · "
+           "<span class=\"over\"></span> over the gate (outlined in cyan) · "
+           "<span class=\"grey\"></span> not compared</div>\n";
+}
+
+/// A word for the shell: single-quoted unless it is plainly safe.
+std::string shell_word(const std::string& w) {
+    if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789._-/,=") == std::string::npos)
+        return w;
+    std::string q = "'";
+    for (const char ch : w) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return q + "'";
+}
+
+/// A regular expression that matches exactly `name` (validate's -k).
+std::string exact_pattern(const std::string& name) {
+    std::string p = "^";
+    for (const char ch : name) {
+        if (std::string_view("\\^$.|?*+()[]{}").find(ch) != std::string_view::npos) p += '\\';
+        p += ch;
+    }
+    return p + "$";
+}
+
+/// The renderer a render id belongs to ("native.raster" → native).
+std::string renderer_of(const std::string& id) {
+    const auto dot = id.find('.');
+    const std::string r = id.substr(0, dot);
+    return r == "closed-form" ? "native" : r;
+}
+
+std::string reproduce(const ItemRecord& scene, const ComparisonRecord& c) {
+    std::string renderers = "native";
+    for (const std::string& r : {renderer_of(c.a), renderer_of(c.b)})
+        if (r != "native" && renderers.find(r) == std::string::npos) renderers += "," + r;
+    std::string s = fmt::format("shadecheck validate -k {} --renderers {} --keep-exr --out {}",
+                                shell_word(exact_pattern(scene.name)), renderers,
+                                shell_word("repro-" + scene.name));
+    if (c.maps && c.maps->a_exr && c.maps->b_exr)
+        s += fmt::format("\nshadecheck compare {} {} -v", shell_word(*c.maps->a_exr),
+                         shell_word(*c.maps->b_exr));
+    return fmt::format(
+        "<p>Reproduce with (the first line in the folder of the suite; for a scene of your own, "
+        "put its file after <code>validate</code>; the second re-measures the kept images "
+        "from this folder):</p><pre class=\"cmd\">{}</pre>\n",
+        html_escape(s));
+}
+
+std::string comparison_details(const ItemRecord& scene, const ComparisonRecord& c,
+                               const std::string& regions) {
+    std::string s = regions;
+    if (c.maps) {
+        s += gate_legend() + "<p>" + gate_thumbnail(c, "big");
+        for (const auto& [file, alt] :
+             {std::pair{&c.maps->abs, "|B−A|"}, std::pair{&c.maps->signed_map, "B−A"}})
+            s += fmt::format(" <img class=\"big\" src=\"{}\" alt=\"{}\">", url(*file), alt);
+        if (c.maps->flip)
+            s += fmt::format(" <img class=\"big\" src=\"{}\" alt=\"FLIP\">", url(*c.maps->flip));
         s += fmt::format(
-            "<tr><td>{} vs {}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-            "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            html_escape(c.a), html_escape(c.b), html_escape(c.reason), verdict_span(c.verdict), tol,
-            metric(interior, "max_abs.error"), metric(all, "max_abs.error"), over,
-            metric(all, "psnr_db"), metric(all, "ssim"), metric(all, "flip.mean"), maps);
+            "</p><p><small>then compare's maps: |B−A| and B−A scaled to this pair's largest "
+            "error ({}), FLIP 0 to 1</small></p>",
+            c.map_scale ? fmt::format("{:.3g}", *c.map_scale) : "–");
+        std::string links;
+        if (c.maps->viewer)
+            links += fmt::format("<a href=\"{}\">compare's page of the pair (A/B flip, zoom)</a>",
+                                 url(*c.maps->viewer));
+        for (const auto* exr : {&c.maps->a_exr, &c.maps->b_exr})
+            if (*exr)
+                links += fmt::format(" · <a href=\"{}\">{}</a>", url(**exr), html_escape(**exr));
+        s += "<p>" + links + "</p>\n";
+    }
+    if (is_problem(c.verdict) || c.verdict == Verdict::warning) s += reproduce(scene, c);
+    return s;
+}
+
+/// Every comparison of the run, worst first, one compact row each with the
+/// full reason and the details below it.
+std::string comparisons_table(const Results& results) {
+    std::vector<std::pair<const ItemRecord*, const ComparisonRecord*>> rows;
+    for (const ItemRecord& scene : results.scenes)
+        for (const ComparisonRecord& c : scene.comparisons) rows.emplace_back(&scene, &c);
+    std::stable_sort(rows.begin(), rows.end(), [](const auto& x, const auto& y) {
+        return order(x.second->verdict) < order(y.second->verdict);
+    });
+    std::map<Verdict, int> counts;
+    for (const auto& [scene, c] : rows) ++counts[c->verdict];
+    std::string s =
+        "<h2 id=\"all-comparisons\">Comparisons, worst first</h2>\n<p id=\"filter\">show ";
+    for (const Verdict v : {Verdict::error, Verdict::failure, Verdict::warning, Verdict::skipped,
+                            Verdict::pass, Verdict::info})
+        s += fmt::format("<label><input type=\"checkbox\" value=\"{0}\" checked> {1} ({2})</label>",
+                         to_string(v), verdict_span(v), counts[v]);
+    s += "<button id=\"only-problems\">only failures and errors</button></p>\n" + gate_legend();
+    s += "<table id=\"comparisons\"><tr><th>scene</th><th>comparison (A vs B)</th><th>verdict</th>"
+         "<th>interior max |B−A|</th><th>all max |B−A|</th><th>pixels over their gate</th>"
+         "<th>PSNR dB</th><th>SSIM</th><th>FLIP mean</th><th>gate map</th></tr>\n";
+    for (const auto& [scene, c] : rows) {
+        const Json* all = find_mask(*c, "all");
+        const Json* interior = find_mask(*c, "interior");
+        const auto [regions, over] = gates_cells(*c);
+        const std::string v = to_string(c->verdict);
+        s += fmt::format(
+            "<tr class=\"cmp\" data-verdict=\"{}\"><td><a href=\"#{}\">{}</a></td><td>{}</td>"
+            "<td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>"
+            "<td class=\"n\">{}</td><td class=\"n\">{}</td><td "
+            "class=\"n\">{}</td><td>{}</td></tr>\n",
+            v, anchor_id("scene-", scene->name), html_escape(scene->name), html_escape(c->id),
+            verdict_span(c->verdict), metric(interior, "max_abs.error"),
+            metric(all, "max_abs.error"), over, metric(all, "psnr_db"), metric(all, "ssim"),
+            metric(all, "flip.mean"), gate_thumbnail(*c, "t"));
+        s += fmt::format(
+            "<tr class=\"more\" data-verdict=\"{}\"><td colspan=\"10\"><details{}>"
+            "<summary class=\"reason\">{}</summary>{}</details></td></tr>\n",
+            v, is_problem(c->verdict) ? " open" : "", html_escape(c->reason),
+            comparison_details(*scene, *c, regions));
     }
     return s + "</table>\n";
 }
@@ -273,22 +403,26 @@ std::string terms_block(const ItemRecord& scene) {
     return s.empty() ? "" : "<h4>Per-term images (linear, summed to the render)</h4>\n" + s + "\n";
 }
 
+/// A scene's renders: folded away unless the scene needs a look.
 std::string scene_section(const ItemRecord& scene) {
     std::string s = fmt::format(
-        "<section id=\"{}\"><h2>{} {}</h2>\n<p><small>{} · {}x{} · validates: "
-        "{}</small></p>\n",
-        anchor_id("scene-", scene.name), html_escape(scene.name), verdict_span(scene.verdict),
-        html_escape(scene.reason), scene.width.value_or(0), scene.height.value_or(0),
+        "<section id=\"{}\"><details class=\"scene\"{}><summary>{} {}</summary>\n<p><small>{} · "
+        "{}x{} · validates: {}</small></p>\n",
+        anchor_id("scene-", scene.name), is_problem(scene.verdict) ? " open" : "",
+        html_escape(scene.name), verdict_span(scene.verdict), html_escape(scene.reason),
+        scene.width.value_or(0), scene.height.value_or(0),
         html_escape(Json(scene.validates.value_or(std::vector<std::string>{})).dump()));
-    if (scene.renders.empty()) return s + "</section>\n";
-    s += "<h4>Renderers (diagonal) and pairwise |B−A| (upper triangle)</h4>\n" + matrix(scene);
+    if (scene.renders.empty()) return s + "</details></section>\n";
+    s += "<h4>Renderers (diagonal) and each pair's verdict and gate map (upper triangle; a map "
+         "opens compare's page of the pair)</h4>\n" +
+         matrix(scene);
     s += "<h4>Native methods</h4><p>";
     for (const RenderRecord& r : scene.renders)
         if (r.renderer == "native")
             s += "<span style=\"display:inline-block;margin-right:1em\">" + render_cell(r) +
                  "</span>";
-    s += "</p>\n" + terms_block(scene) + "<h4>Comparisons</h4>\n" + comparisons_table(scene);
-    return s + "</section>\n";
+    s += "</p>\n" + terms_block(scene);
+    return s + "</details></section>\n";
 }
 
 std::string charts_block(const Results& results) {
@@ -309,19 +443,42 @@ std::string charts_block(const Results& results) {
     return s + "</section>\n";
 }
 
+/// The chart studies and atlas regimes, as rows.
+std::string studies_block(const Results& results) {
+    if (results.charts.empty() && results.atlas.empty()) return "";
+    std::string s =
+        "<table id=\"studies\"><tr><th>study</th><th>verdict</th><th>measured</th></tr>\n";
+    for (const auto& [part, items] :
+         {std::pair{"chart", &results.charts}, std::pair{"atlas", &results.atlas}})
+        for (const ItemRecord& item : *items)
+            s += fmt::format(
+                "<tr data-verdict=\"{}\"><td>{} <a href=\"{}\">{}</a></td><td>{}</td>"
+                "<td><small>{}</small></td></tr>\n",
+                to_string(item.verdict), part,
+                std::string(part) == "chart" ? "#charts"
+                                             : "atlas.html#" + anchor_id("atlas-", item.name),
+                html_escape(item.name), verdict_span(item.verdict), html_escape(item.reason));
+    return s + "</table>\n";
+}
+
 void write_index(const Results& results, const fs::path& out) {
     std::string s = head("shadecheck validate");
     const Verdict verdict = exit_code(results) == 0 ? Verdict::pass : Verdict::failure;
     s += fmt::format("<h1>shadecheck validate: {}</h1>\n", verdict_span(verdict));
     s += renderers_block(results);
-    s +=
-        "<p><a href=\"atlas.html\">Failure atlas</a> · <a href=\"results.json\">results.json</a> · "
-        "<a href=\"junit.xml\">junit.xml</a> · <a href=\"summary.txt\">summary.txt</a> · "
-        "<a href=\"coverage.md\">coverage of the model</a> · "
-        "<a href=\"#charts\">speed against accuracy</a></p>\n";
-    s += "<pre>" + html_escape(summary_table(results)) + "</pre>\n";
-    s += summary_rows(results) + charts_block(results);
+    // Only links whose targets this run wrote: no atlas page without regimes, no charts anchor
+    // without charts.
+    s += "<p><a href=\"#all-comparisons\">comparisons</a> · ";
+    if (!results.atlas.empty()) s += "<a href=\"atlas.html\">failure atlas</a> · ";
+    if (!results.charts.empty()) s += "<a href=\"#charts\">speed against accuracy</a> · ";
+    s += "<a href=\"results.json\">results.json</a> · <a href=\"junit.xml\">junit.xml</a> · "
+         "<a href=\"summary.txt\">summary.txt</a> · <a href=\"coverage.md\">coverage of the "
+         "model</a></p>\n";
+    s += summary_rows(results) + studies_block(results) + comparisons_table(results);
+    s += "<h2>Scenes</h2>\n";
     for (const ItemRecord& scene : results.scenes) s += scene_section(scene);
+    s += charts_block(results);
+    s += fmt::format("<script>{}</script>\n", web::report_script());
     write_text_atomically(out / "index.html", s + tail());
 }
 
@@ -354,7 +511,11 @@ void write_atlas_page(const Results& results, const fs::path& out) {
 
 void write_html_pages(const Results& results, const fs::path& out) {
     write_index(results, out);
-    write_atlas_page(results, out);
+    // A run without regimes writes no atlas page, and leaves no earlier one behind.
+    if (results.atlas.empty())
+        fs::remove(out / "atlas.html");
+    else
+        write_atlas_page(results, out);
 }
 
 }  // namespace shadecheck::validate

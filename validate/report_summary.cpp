@@ -5,6 +5,7 @@
 #include <map>
 
 #include "validate/records.h"
+#include "validate/report_writers.h"
 #include "validate/run_context.h"
 
 namespace shadecheck::validate {
@@ -69,6 +70,18 @@ std::string renderer_cell(const ItemRecord& scene, const std::string& renderer) 
     return partial && (*worst == Verdict::pass || *worst == Verdict::warning) ? cell + "*" : cell;
 }
 
+/// The last line: the items' verdicts, then the comparisons' as junit.xml counts
+/// them (the same numbers), the time and the run's verdict.
+std::string verdict_line(const Results& results, std::map<Verdict, int>& counts) {
+    const CaseCounts n = case_counts(results);
+    return fmt::format(
+        "{} pass, {} fail, {} error, {} skipped; junit: {} tests, {} failures, {} errors, {} "
+        "skipped in {:.1f} s -> {}\n",
+        counts[Verdict::pass] + counts[Verdict::warning], counts[Verdict::failure],
+        counts[Verdict::error], counts[Verdict::skipped], n.tests, n.failures, n.errors, n.skipped,
+        results.run.seconds, exit_code(results) == 0 ? "PASS" : "FAILURE");
+}
+
 }  // namespace
 
 std::string summary_table(const Json& results) {
@@ -103,7 +116,7 @@ std::string summary_table(const Results& results) {
         if (is_problem(scene.verdict))
             for (const ComparisonRecord& c : scene.comparisons)
                 if (is_problem(c.verdict)) {
-                    s += fmt::format("  ({}: {})", c.id, c.reason.substr(0, 60));
+                    s += fmt::format("  ({}: {})", c.id, c.reason);
                     break;
                 }
         s += "\n";
@@ -121,11 +134,68 @@ std::string summary_table(const Results& results) {
         s += "pass*: passed, but Gouraud was not checked by that renderer (it has none: compared "
              "as Phong;\n"
              "       the native column's closed-form Gouraud check covers it)\n";
-    s += fmt::format("{} pass, {} fail, {} error, {} skipped",
-                     counts[Verdict::pass] + counts[Verdict::warning], counts[Verdict::failure],
-                     counts[Verdict::error], counts[Verdict::skipped]);
-    s += fmt::format(" in {:.1f} s", results.run.seconds);
-    s += fmt::format(" -> {}\n", exit_code(results) == 0 ? "PASS" : "FAILURE");
+    return s + verdict_line(results, counts);
+}
+
+std::string verdict_line(const Results& results) {
+    std::map<Verdict, int> counts;
+    for (const auto* items : {&results.scenes, &results.charts, &results.atlas})
+        for (const ItemRecord& item : *items) counts[item.verdict]++;
+    return verdict_line(results, counts);
+}
+
+std::string verdict_line(const Json& results) {
+    return verdict_line(results_from_json(results));
+}
+
+std::string summary_markdown(const Json& results) {
+    return summary_markdown(results_from_json(results));
+}
+
+namespace {
+
+/// Text for a Markdown table cell: pipes escaped, line breaks flattened.
+std::string md_cell(const std::string& text) {
+    std::string out;
+    for (const char ch : text) {
+        if (ch == '|')
+            out += "\\|";
+        else if (ch == '\n' || ch == '\r')
+            out += ' ';
+        else
+            out += ch;
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string summary_markdown(const Results& results) {
+    const bool pass = exit_code(results) == 0;
+    std::string s = fmt::format("## shadecheck validate: {}\n\n", pass ? "PASS" : "FAILURE");
+    s += verdict_line(results) + "\n";
+    for (const RendererRecord& r : results.renderers)
+        if (r.status != RendererStatus::available)
+            s += fmt::format("- **{} {}**: {}\n",
+                             r.status == RendererStatus::missing ? "MISSING" : "SKIPPED", r.name,
+                             md_cell(r.reason.value_or("")));
+    std::string problems;
+    for (const ItemRecord& scene : results.scenes)
+        for (const ComparisonRecord& c : scene.comparisons)
+            if (c.verdict != Verdict::pass && c.verdict != Verdict::info)
+                problems += fmt::format("| {} | `{}` | {} | {} |\n", md_cell(scene.name), c.id,
+                                        to_string(c.verdict), md_cell(c.reason));
+    for (const auto* items : {&results.charts, &results.atlas})
+        for (const ItemRecord& item : *items)
+            if (item.verdict != Verdict::pass)
+                problems += fmt::format("| {} | {} | {} | {} |\n", md_cell(item.name), item.kind,
+                                        to_string(item.verdict), md_cell(item.reason));
+    if (problems.empty())
+        s += "\nEvery comparison passed.\n";
+    else
+        s += "\n| scene | comparison | verdict | reason |\n|---|---|---|---|\n" + problems;
+    s += "\n<details><summary>Every scene</summary>\n\n```\n" + summary_table(results) +
+         "```\n\n</details>\n";
     return s;
 }
 

@@ -16,8 +16,26 @@ namespace shadecheck::validate {
 void write_results_json(const Json& results, const std::filesystem::path& out);
 
 /// JUnit XML: one <testsuite> per scene (and for the charts and the atlas), one
-/// <testcase> per comparison; SKIPPED is <skipped>, FAILURE <failure>, ERROR <error>.
+/// <testcase> per gated comparison (its time: the render it checks plus the
+/// comparison); SKIPPED is <skipped>, FAILURE <failure>, ERROR <error>, with the
+/// metrics and the maps' paths as text; informational comparisons and the
+/// render times are <properties>.
 std::string junit_document(const Results& results);
+
+/// The <testcase> counts of junit.xml, which the summary's last line repeats.
+struct CaseCounts {
+    std::size_t tests = 0, failures = 0, errors = 0, skipped = 0;
+};
+CaseCounts case_counts(const Results& results);
+
+/// The summary's last line: the items' verdicts, junit.xml's counts, the time
+/// and the run's verdict (what `validate -q` still prints).
+std::string verdict_line(const Results& results);
+
+/// The Markdown summary (`--summary-md`, e.g. for $GITHUB_STEP_SUMMARY): the
+/// verdict, the counts, every comparison that did not pass with its full
+/// reason, and the scenes' table.
+std::string summary_markdown(const Results& results);
 void write_junit(const Results& results, const std::filesystem::path& file);
 
 /// OUT/summary.txt: summary_table (records.h).

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <regex>
+#include <set>
 #include <thread>
 
 #include "scene/error.h"
@@ -140,6 +142,52 @@ void check_suite(const std::vector<Item>& items, const ValidateOptions& o) {
     }
 }
 
+/// The names an item answers to: a scene's `name` and its file's stem.
+std::vector<std::string> names_of(const Item& i) {
+    std::vector<std::string> names = {i.name};
+    if (i.kind == "scene")
+        if (const std::optional<std::string> n = declared_name(i.file); n && *n != i.name)
+            names.push_back(*n);
+    return names;
+}
+
+/// The items -k and --last-failed select, in order; refused when none is left,
+/// or when a shard count would leave shards without an item.
+std::vector<Item> selected_items(std::vector<Item> items, const ValidateOptions& o) {
+    if (o.select.empty() && !o.only_names) return items;
+    std::vector<std::regex> patterns;
+    for (const std::string& k : o.select) try {
+            patterns.emplace_back(k, std::regex::ECMAScript);
+        } catch (const std::regex_error& e) {
+            throw Error(fmt::format("-k '{}': expected a regular expression: {}", k, e.what()));
+        }
+    std::set<std::string> only;
+    if (o.only_names) only.insert(o.only_names->begin(), o.only_names->end());
+    std::vector<Item> out;
+    const std::size_t total = items.size();
+    for (Item& i : items) {
+        const std::vector<std::string> names = names_of(i);
+        const bool matched =
+            patterns.empty() || std::any_of(names.begin(), names.end(), [&](const std::string& n) {
+                return std::any_of(patterns.begin(), patterns.end(),
+                                   [&](const std::regex& p) { return std::regex_search(n, p); });
+            });
+        const bool listed =
+            !o.only_names ||
+            std::any_of(names.begin(), names.end(), [&](const auto& n) { return only.count(n); });
+        if (matched && listed) out.push_back(std::move(i));
+    }
+    if (out.empty())
+        throw Error(fmt::format("{}: expected at least one of the suite's {} items, selected none",
+                                o.select.empty() ? std::string("--last-failed")
+                                                 : "-k " + fmt::format("'{}'", o.select.front()),
+                                total));
+    if (std::size_t(o.shard.count) > out.size())
+        throw Error(fmt::format("--shard {}/{}: expected N <= {} (the items selected), got N = {}",
+                                o.shard.index, o.shard.count, out.size(), o.shard.count));
+    return out;
+}
+
 void probe_renderers(Context& c, const ValidateOptions& o) {
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const int jobs = o.jobs > 0 ? o.jobs : int(hw);
@@ -246,8 +294,9 @@ Json run_validate(const ValidateOptions& o) {
         if (r != "native" && r != "povray" && r != "blender")
             throw Error(
                 fmt::format("--renderers: expected native, povray or blender, got '{}'", r));
-    const std::vector<Item> all = suite_items(o);
+    std::vector<Item> all = suite_items(o);
     check_suite(all, o);
+    all = selected_items(std::move(all), o);
     create_output_folder(o.out, "output");
     const fs::path cache_root = o.cache_dir.empty() ? default_cache_dir(o.out) : o.cache_dir;
     Context c(o, ReferenceCache(cache_root, o.use_cache));
@@ -264,6 +313,7 @@ Json run_validate(const ValidateOptions& o) {
     auto worker = [&] {
         for (std::size_t k; (k = next++) < mine.size();) {
             const Item& item = *mine[k].second;
+            const auto started = std::chrono::steady_clock::now();
             try {
                 records[k] = run_item(c, item);
             } catch (const std::exception& e) {
@@ -281,8 +331,17 @@ Json run_validate(const ValidateOptions& o) {
             }
             records[k].kind = item.kind;
             records[k].suite_index = mine[k].first;
-            c.progress(fmt::format("[{}/{}] {} {}: {}", ++done, mine.size(), item.kind, item.name,
+            // Named as the report names it: the scene's own name, not its file's.
+            const std::string& name = records[k].name.empty() ? item.name : records[k].name;
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            c.progress(fmt::format("[{}/{}] {} {}: {}", ++done, mine.size(), item.kind, name,
                                    to_string(records[k].verdict)));
+            if (o.finished) {
+                std::lock_guard<std::mutex> lock(c.log_mutex);
+                o.finished(fmt::format("[{}/{}] {} {}: {} ({:.1f} s)", done.load(), mine.size(),
+                                       item.kind, name, to_string(records[k].verdict), seconds));
+            }
         }
     };
     std::vector<std::thread> threads;
@@ -321,6 +380,30 @@ Json run_validate(const ValidateOptions& o) {
             .push_back(std::move(r));
     write_reports(results, o.out, o.junit);
     return to_json(results);
+}
+
+std::vector<std::string> list_items(const ValidateOptions& o) {
+    std::vector<Item> all = suite_items(o);
+    check_suite(all, o);
+    all = selected_items(std::move(all), o);
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        if (int(i % std::size_t(o.shard.count)) + 1 != o.shard.index) continue;
+        const std::vector<std::string> names = names_of(all[i]);
+        out.push_back(all[i].kind == "scene"
+                          ? fmt::format("scene {} ({})", names.back(), all[i].file.string())
+                          : fmt::format("{} {}", all[i].kind, all[i].name));
+    }
+    return out;
+}
+
+std::vector<std::string> failed_items(const Json& results) {
+    const Results r = results_from_json(results);
+    std::vector<std::string> out;
+    for (const auto* items : {&r.scenes, &r.charts, &r.atlas})
+        for (const ItemRecord& item : *items)
+            if (is_problem(item.verdict)) out.push_back(item.name);
+    return out;
 }
 
 int exit_code(const Json& results) {

@@ -1,5 +1,5 @@
 #pragma once
-/// `shadecheck validate`, the main job (DESIGN.md): for every scene, the
+/// `shadecheck validate`, the main job (docs/validate.md): for every scene, the
 /// native renders it validates, the POV-Ray and Blender references (cached),
 /// comparisons whose thresholds come from the exporters' fidelity tables, and
 /// the reports (results.json, junit.xml, index.html, a summary table).
@@ -68,7 +68,24 @@ struct ValidateOptions {
         native_render;
     /// Progress lines ("[3/23] phong-m3: povray"); called from worker threads, serialised.
     std::function<void(const std::string&)> progress;
+    /// One line per finished item ("scene phong-m3: PASS (1.2 s)"), serialised.
+    std::function<void(const std::string&)> finished;
+    /// `-k`: run only the items whose name (a scene's `name` or its file's stem,
+    /// a chart study's, an atlas regime's) some pattern finds (ECMAScript regular
+    /// expressions, searched). Empty: every item.
+    std::vector<std::string> select;
+    /// `--last-failed`: run only the items with these names. Absent: every item.
+    std::optional<std::vector<std::string>> only_names;
 };
+
+/// The items a run with `options` would run, after -k, --last-failed and the
+/// shard: "scene NAME (FILE)", "chart NAME", "atlas NAME", in the suite's order.
+/// Throws Error as run_validate does for a bad suite, and when the selection
+/// leaves nothing.
+std::vector<std::string> list_items(const ValidateOptions& options);
+
+/// The names of the items that failed or errored in a results document.
+std::vector<std::string> failed_items(const Json& results);
 
 /// $XDG_CACHE_HOME/shadecheck, else ~/.cache/shadecheck, else OUT/.cache.
 std::filesystem::path default_cache_dir(const std::filesystem::path& out);
@@ -87,6 +104,10 @@ void write_reports(const Json& results, const std::filesystem::path& out,
 
 /// The one-screen summary table (also summary.txt).
 std::string summary_table(const Json& results);
+/// Its last line: the counts, junit.xml's counts, the time and the verdict.
+std::string verdict_line(const Json& results);
+/// The Markdown summary (`--summary-md`).
+std::string summary_markdown(const Json& results);
 
 /// Exit status of a results document: 0 when no comparison failed or
 /// errored, 2 otherwise.

@@ -47,6 +47,84 @@ bool healthy(const std::string& dom, const std::string& label, int min_images) {
     return ok == total && std::stoi(total) >= min_images && errors == "0" && error_text.empty();
 }
 
+/// The values of `attr` on the comparison rows of the DOM, top to bottom, and
+/// whether each row is hidden.
+std::vector<std::pair<std::string, bool>> comparison_rows(const std::string& dom) {
+    std::vector<std::pair<std::string, bool>> out;
+    const std::regex row("<tr class=\"cmp\" data-verdict=\"([A-Z]+)\"( hidden=\"\")?");
+    for (auto it = std::sregex_iterator(dom.begin(), dom.end(), row); it != std::sregex_iterator();
+         ++it)
+        out.emplace_back((*it)[1], (*it)[2].matched);
+    return out;
+}
+
+bool check(bool holds, const std::string& what) {
+    if (!holds) std::cerr << "FAILED: " << what << "\n";
+    return holds;
+}
+
+/// A failing report (native only, one scene, a rasterizer planted 0.02 too
+/// bright): laid out and filtered in the browser, every cell a number, the
+/// failure first, compare's page of the failing pair healthy, no dead anchor.
+bool failing_report(const std::string& chromium, const fs::path& dir) {
+    shadecheck::validate::ValidateOptions o;
+    o.scenes = {fs::path(SHADECHECK_SCENES) / "shadow-sphere-on-plane.json"};
+    o.renderers = {"native"};
+    o.out = dir / "failing";
+    o.max_height = 32;
+    o.chart = o.atlas = false;
+    o.native_render = [](const shadecheck::scene::Scene& s,
+                         const shadecheck::renderer::RenderOptions& ro) {
+        shadecheck::renderer::Render r = shadecheck::renderer::render(s, ro);
+        if (ro.method == shadecheck::scene::Method::raster &&
+            ro.shadows != shadecheck::scene::ShadowMode::map)
+            for (std::size_t p = 0; p < r.object_id.size(); ++p)
+                if (r.object_id[p] != 0)
+                    for (std::size_t c = 0; c < 3; ++c) r.rgb[3 * p + c] += 0.02f;
+        return r;
+    };
+    const Json results = shadecheck::validate::run_validate(o);
+    bool ok = check(shadecheck::validate::exit_code(results) == 2, "the planted fault failed");
+    const std::string dom = dump_dom(chromium, o.out / "index.html", dir / "f1");
+    ok &= healthy(dom, "failing index.html", 8);
+    const auto rows = comparison_rows(dom);
+    ok &=
+        check(rows.size() == 2 && rows[0].first == "FAILURE" && !rows[0].second && !rows[1].second,
+              "the failing row first, every row shown");
+    ok &= check(attribute(dom, "data-shown") == "2", "the filter shows both rows");
+    // Numbers in every metric cell of the compared rows.
+    const std::regex cell("<td class=\"n\">([^<]*)</td>");
+    std::size_t cells = 0, numbers = 0;
+    for (auto it = std::sregex_iterator(dom.begin(), dom.end(), cell); it != std::sregex_iterator();
+         ++it, ++cells)
+        numbers += std::regex_search((*it)[1].str(), std::regex("^[-0-9.e+]+|inf"));
+    std::cout << "failing index.html: " << numbers << " of " << cells
+              << " metric cells are numbers\n";
+    ok &= check(cells == 12 && numbers == cells, "every metric cell holds a number");
+    // Filtered by the address: only the failure shown.
+    const std::string filtered =
+        dump_dom(chromium, fs::path(o.out / "index.html").string() + "#show=FAILURE", dir / "f2");
+    const auto frows = comparison_rows(filtered);
+    ok &= check(frows.size() == 2 && !frows[0].second && frows[1].second &&
+                    attribute(filtered, "data-shown") == "1",
+                "#show=FAILURE shows the failure alone");
+    // Every in-page link has its target.
+    const std::regex link("href=\"#([^\"]+)\"");
+    for (auto it = std::sregex_iterator(dom.begin(), dom.end(), link); it != std::sregex_iterator();
+         ++it)
+        ok &= check(dom.find("id=\"" + (*it)[1].str() + "\"") != std::string::npos,
+                    "the anchor #" + (*it)[1].str() + " exists");
+    // The matrix and table link compare's page of the pair; it loads cleanly.
+    for (const Json& c : results["scenes"][0]["comparisons"])
+        if (c["verdict"] == "FAILURE") {
+            const std::string viewer = c["maps"]["viewer"].get<std::string>();
+            ok &= check(dom.find("href=\"" + viewer + "\"") != std::string::npos,
+                        "the page links " + viewer);
+            ok &= healthy(dump_dom(chromium, o.out / viewer, dir / "f3"), viewer, 4);
+        }
+    return ok;
+}
+
 bool allowed_to_skip() {
     const char* allow = std::getenv("SHADECHECK_ALLOW_SKIP");
     return allow && std::string(allow) == "1";
@@ -112,7 +190,7 @@ int main() {
     std::size_t without_metrics = 0;
     for (const Json& sc : results["scenes"])
         for (const Json& c : sc["comparisons"]) without_metrics += !c.contains("metrics");
-    const std::regex dashes("<td>–</td><td>–</td><td>–</td>");
+    const std::regex dashes("<td class=\"n\">–</td><td class=\"n\">–</td><td class=\"n\">–</td>");
     const auto dashed = std::size_t(std::distance(
         std::sregex_iterator(page.begin(), page.end(), dashes), std::sregex_iterator()));
     if (dashed != without_metrics) {
@@ -120,6 +198,19 @@ int main() {
                   << " comparisons have none\n";
         ok = false;
     }
+    // Layout: passing scenes are folded, so the page stays short (it was about
+    // 4,400 px a scene): at most 1,500 px a scene with the charts' images.
+    {
+        const std::string dom = dump_dom(chromium, o.out / "index.html", dir / "p5");
+        const std::string height = attribute(dom, "data-page-height");
+        const std::size_t scenes = results["scenes"].size();
+        std::cout << "index.html: " << height << " px tall for " << scenes << " scenes\n";
+        if (height.empty() || std::stoul(height) > 1500 * scenes) {
+            std::cerr << "FAILED: index.html is " << height << " px tall\n";
+            ok = false;
+        }
+    }
+    ok &= failing_report(chromium, dir);
     // Negative control: a missing image and a throwing script must both be seen.
     std::string broken = std::regex_replace(page, std::regex("src=\"scenes/[^\"]*povray.png\""),
                                             "src=\"missing.png\"");
