@@ -1,5 +1,5 @@
 # shadecheck::compare — metrics, masks, error maps, gates and reports. It
-# depends on no other shadecheck part (DESIGN.md): images in, verdicts out.
+# depends on no other shadecheck part (docs/design.md, "The layers"): images in, verdicts out.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # A page's JavaScript or CSS (a real file, linted by ctest web.lint) as the C++

@@ -1,5 +1,5 @@
 #pragma once
-/// The fidelity table an exporter returns (DESIGN.md, "Exporters and
+/// The fidelity table an exporter returns (docs/design.md, "Exporters and
 /// references"): for every feature a scene uses, how exactly the target
 /// renderer reproduces it. A comparison holds exact features to tight
 /// thresholds, approximate ones to their bound, and skips unsupported ones.
@@ -26,7 +26,7 @@ struct Bound {
     BoundKind kind = BoundKind::absolute;
 };
 
-/// One row: `feature` is a SCENE_FORMAT.md feature tag where one exists
+/// One row: `feature` is a docs/scene-format.md feature tag where one exists
 /// ("specular.phong") or a finer name ("output.precision"); `subject` names
 /// the scene element it is about ("lights[1]", "materials[0]"), empty for the
 /// whole scene. `why` says how the feature is mapped and, when not exact, why.

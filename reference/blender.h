@@ -6,7 +6,7 @@
 ///
 /// One Blender process renders the ambient term and each light on its own
 /// (Cycles picks one light at random per sample, so a multi-light render at
-/// one sample is not deterministic; research/cycles.md §1); the images are
+/// one sample is not deterministic; docs/blender.md, "The mapping, fact by fact"); the images are
 /// added here. Every render is one sample through each pixel centre with no
 /// bounces, denoising, adaptive sampling, clamping or light-sampling
 /// threshold: two runs give identical images.

@@ -1,6 +1,6 @@
 #pragma once
 /// Reference images: linear RGB floats, row 0 at the top, as every shadecheck
-/// image (DESIGN.md: linear, scene-referred data everywhere).
+/// image (docs/design.md: linear, scene-referred data everywhere).
 #include <cstddef>
 #include <filesystem>
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-/// The camera model shared by every method: DESIGN.md's pixel-center
+/// The camera model shared by every method: docs/design.md's pixel-centre
 /// convention, camera space with x right, y up and z the view-axis depth
 /// (positive in front of the eye).
 #include "renderer/illumination.h"

@@ -1,5 +1,5 @@
 #pragma once
-/// The classical illumination equation, in one place (DESIGN.md):
+/// The classical illumination equation, in one place (docs/design.md, "Conventions"):
 ///
 ///   I = Ia·ka·Od + Σ_lights S·f_att·Ip·[ kd·Od·max(N·L,0) + ks·Os·spec ]
 ///

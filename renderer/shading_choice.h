@@ -1,6 +1,6 @@
 #pragma once
-/// `auto` shading (DESIGN.md principle 2): the cheapest method whose error
-/// stays within tolerance for this mesh, this camera and these lights.
+/// `auto` shading (docs/design.md, "Principles": `auto` shading reports its choice): the cheapest
+/// method whose error stays within tolerance for this mesh, this camera and these lights.
 #include <string>
 
 #include "renderer/world.h"

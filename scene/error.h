@@ -13,7 +13,7 @@ struct SourceLocation {
     int column = 0;
 };
 
-/// A scene file that does not follow SCENE_FORMAT.md, or reaches a limit
+/// A scene file that does not follow docs/scene-format.md, or reaches a limit
 /// (kind limit). what() is "file:line:column: json.path: detail".
 class ParseError : public Error {
   public:

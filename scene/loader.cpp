@@ -144,7 +144,7 @@ std::vector<std::string> read_validates(const JsonNode& node) {
         const std::string tag = e.string();
         if (std::find(feature_tags.begin(), feature_tags.end(), tag) == feature_tags.end())
             e.fail(
-                fmt::format("expected a feature tag of SCENE_FORMAT.md, got {}; did you mean "
+                fmt::format("expected a feature tag of docs/scene-format.md, got {}; did you mean "
                             "\"{}\"?",
                             e.found(), nearest(tag, feature_tags)));
         if (std::find(tags.begin(), tags.end(), tag) != tags.end())

@@ -1,5 +1,5 @@
 #pragma once
-/// Loading and validating `shadecheck-scene/1` files (SCENE_FORMAT.md).
+/// Loading and validating `shadecheck-scene/1` files (docs/scene-format.md).
 #include <cstdint>
 #include <filesystem>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// Math vocabulary shared by every part. Geometry is double precision, world
-/// space right-handed with +Y up (DESIGN.md). Colours are linear RGB.
+/// space right-handed with +Y up (docs/design.md). Colours are linear RGB.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// The scene model: what a `shadecheck-scene/1` file means once loaded and
-/// validated (SCENE_FORMAT.md). Every part reads scenes through this model.
+/// validated (docs/scene-format.md). Every part reads scenes through this model.
 #include <filesystem>
 #include <optional>
 #include <string>

@@ -6,7 +6,7 @@
 namespace shadecheck::scene {
 
 /// The unit edge direction of a plane square: world X projected onto the
-/// plane, or world Z when the normal is parallel to X (SCENE_FORMAT.md).
+/// plane, or world Z when the normal is parallel to X (docs/scene-format.md).
 Vec3 plane_u_axis(const Vec3& normal);
 
 /// Two triangles, counter-clockwise about `normal`, no vertex normals (faceted).

@@ -6,7 +6,7 @@ namespace shadecheck::scene {
 
 Affine make_world_from_object(const Vec3& scale, const Vec3& rotate_deg, const Vec3& translate) {
     const Vec3 rad = rotate_deg * (std::numbers::pi / 180.0);
-    // Applied right to left: S first, then Rx, Ry, Rz, then T (SCENE_FORMAT.md).
+    // Applied right to left: S first, then Rx, Ry, Rz, then T (docs/scene-format.md).
     Affine world_from_object = Affine::Identity();
     world_from_object.translate(translate);
     world_from_object.rotate(Eigen::AngleAxisd(rad.z(), Vec3::UnitZ()));

@@ -1,4 +1,4 @@
-// The failure atlas (DESIGN.md principle 4): each regime is a scene under
+// The failure atlas (docs/design.md, "Principles"): each regime is a scene under
 // scenes/atlas/, a measurement, and the behaviour theory expects. A regime
 // passes when the method fails the way theory says (and never with a NaN);
 // the report shows its images, its error map and a sentence on why.

@@ -1,4 +1,4 @@
-// Speed against accuracy (DESIGN.md principle 3): for the tessellated sphere
+// Speed against accuracy (docs/design.md, "Principles"): for the tessellated sphere
 // and the teapot, the error against the analytic (sphere) or finest (teapot)
 // answer against render time, for flat / Gouraud / Phong × tessellation
 // levels × raster / raytrace, with POV-Ray and Blender as points, and the

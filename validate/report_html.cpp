@@ -312,7 +312,7 @@ std::string reproduce(const ItemRecord& scene, const ComparisonRecord& c) {
                                 shell_word(exact_pattern(scene.name)), renderers,
                                 shell_word("repro-" + scene.name));
     if (c.maps && c.maps->a_exr && c.maps->b_exr)
-        s += fmt::format("\nshadecheck compare {} {} -v", shell_word(*c.maps->a_exr),
+        s += fmt::format("\nshadecheck compare {} {}", shell_word(*c.maps->a_exr),
                          shell_word(*c.maps->b_exr));
     return fmt::format(
         "<p>Reproduce with (the first line in the folder of the suite; for a scene of your own, "
@@ -325,12 +325,14 @@ std::string comparison_details(const ItemRecord& scene, const ComparisonRecord& 
                                const std::string& regions) {
     std::string s = regions;
     if (c.maps) {
-        s += gate_legend() + "<p>" + gate_thumbnail(c, "big");
+        // At their own size: the gate map is drawn at least 256 pixels wide, and
+        // compare's maps carry their scale bar, legible only unscaled.
+        s += gate_legend() + "<p>" + gate_thumbnail(c, "nat");
         for (const auto& [file, alt] :
              {std::pair{&c.maps->abs, "|B−A|"}, std::pair{&c.maps->signed_map, "B−A"}})
-            s += fmt::format(" <img class=\"big\" src=\"{}\" alt=\"{}\">", url(*file), alt);
+            s += fmt::format(" <img class=\"nat\" src=\"{}\" alt=\"{}\">", url(*file), alt);
         if (c.maps->flip)
-            s += fmt::format(" <img class=\"big\" src=\"{}\" alt=\"FLIP\">", url(*c.maps->flip));
+            s += fmt::format(" <img class=\"nat\" src=\"{}\" alt=\"FLIP\">", url(*c.maps->flip));
         s += fmt::format(
             "</p><p><small>then compare's maps: |B−A| and B−A scaled to this pair's largest "
             "error ({}), FLIP 0 to 1</small></p>",

@@ -10,13 +10,13 @@
 #
 # For each DATA.json (one or more scenes in one Blender process, so start-up is
 # paid once) it builds the scene, renders the ambient term and each light on
-# its own (Cycles picks one light at random per sample, research/cycles.md §1)
-# into OUTDIR/<scene>/<term>.exr (32-bit float, scene-linear), and writes
-# OUTDIR/<scene>/result.json with the Blender version and render times.
+# its own (Cycles picks one light at random per sample: docs/blender.md, "The
+# mapping, fact by fact") into OUTDIR/<scene>/<term>.exr (32-bit float,
+# scene-linear), and writes OUTDIR/<scene>/result.json with the Blender version and render times.
 # The caller adds the term images.
 #
-# Facts the mapping rests on (research/cycles.md, DESIGN.md; the exporter
-# computes the numbers):
+# Facts the mapping rests on (docs/blender.md, "The mapping, fact by fact";
+# the exporter computes the numbers):
 #   point light, radius 0: pixel = Kd*P*C*cos/(4 pi^2 d^2)  -> energy 4 pi^2 Ip
 #   sun, angle 0:          pixel = Kd*S*C*cos/pi            -> strength pi Ip
 #   Light Falloff "Constant" = strength * d^2, "Linear" = strength * d

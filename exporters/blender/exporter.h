@@ -2,7 +2,8 @@
 /// The Blender (Cycles) exporter: a scene as *data* (JSON) for the fixed
 /// driver script shipped with shadecheck (exporters/blender/driver.py, built
 /// into the binary), and the fidelity table that says how exactly Cycles in
-/// Blender 3.4 reproduces each feature (research/cycles.md holds the facts).
+/// Blender 3.4 reproduces each feature (docs/blender.md, "The mapping, fact by fact", holds the
+/// facts).
 ///
 /// Nothing from a scene file is ever pasted into Python: the driver is the
 /// same text for every scene and reads the data with Python's json module;
@@ -31,7 +32,7 @@ inline constexpr int kExporterVersion = 1;
 
 /// Where Cycles' one sample per pixel lands, in pixels right of and above the
 /// pixel centre: its filter table maps the fixed random 0.5 to 0.5 + 0.25/511
-/// (research/cycles.md §6; measured: 4.9e-4 px). The exporter shifts the
+/// (docs/blender.md, "The mapping, fact by fact"; measured: 4.9e-4 px). The exporter shifts the
 /// camera back by it (tests/blender/facts_test.cpp pins both).
 inline constexpr double kCyclesSampleOffset = 0.25 / 511;
 

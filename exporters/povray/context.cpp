@@ -111,7 +111,7 @@ void scene_entries(Context& c) {
         c.table.add({"depth_cue", "", Fidelity::exact,
                      "top texture layer with emission 1 whose transmit is the depth-cue factor s "
                      "(a clamped planar view-depth function pigment), adc_bailout 0: t*I + "
-                     "(1-t)*I_dc (research/povray.md section 6)",
+                     "(1-t)*I_dc (docs/povray.md: layered textures)",
                      std::nullopt});
     if ((s.background > 0).any())
         c.table.add({"background", "", Fidelity::exact,

@@ -2,7 +2,8 @@
 /// The POV-Ray exporter: a scene as a `.pov` file a POV-Ray user can read and
 /// render by hand, the `.ini` with the options it needs, and the fidelity
 /// table that says how exactly POV-Ray 3.7 reproduces each feature
-/// (research/povray.md holds the facts the mapping rests on).
+/// (docs/povray.md, "The mapping, fact by fact", holds the facts the mapping
+/// rests on).
 ///
 /// The .pov keeps the scene's right-handed coordinates and writes
 /// `right -x*W/H` so that POV-Ray's left-handed camera shows them unmirrored.
@@ -18,7 +19,7 @@
 ///   unshadowed lights: 0 is the ambient term with the shadowed lights, 1 the
 ///   unshadowed lights with every object `no_shadow`. The linear images of
 ///   all passes add up to the scene (POV-Ray's `no_shadow` is per object, not
-///   per light; DESIGN.md).
+///   per light; docs/povray.md, "Per-light shadow flags: passes").
 #include <filesystem>
 #include <optional>
 #include <string>

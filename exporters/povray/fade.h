@@ -1,5 +1,5 @@
 #pragma once
-/// Attenuation through POV-Ray's light fade (research/povray.md §2):
+/// Attenuation through POV-Ray's light fade (docs/povray.md, the mapping's fade row):
 ///
 ///   colour · 2 / (1 + (d/D)^p)      (fade_distance D, fade_power p)
 ///

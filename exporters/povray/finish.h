@@ -1,5 +1,6 @@
 #pragma once
-/// The seed's material as a POV-Ray texture (research/povray.md §1):
+/// The seed's material (docs/design.md) as a POV-Ray texture (docs/povray.md, the
+/// mapping's finish rows):
 ///
 ///   pigment { rgb Od }
 ///   finish { ambient ka  diffuse kd  brilliance 1

@@ -1,6 +1,6 @@
 #pragma once
 /// How a mesh object's shading mode maps onto a POV-Ray mesh2
-/// (research/povray.md §7). POV-Ray shades every pixel: with
+/// (docs/povray.md, "The mapping, fact by fact": mesh2). POV-Ray shades every pixel: with
 /// `normal_vectors` it interpolates them barycentrically and renormalises
 /// (Phong shading); without, it uses the face normal. It has no Gouraud, and
 /// the native flat mode evaluates the equation once per face, at its centroid.

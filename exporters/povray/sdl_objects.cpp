@@ -1,6 +1,6 @@
 // The .pov objects: spheres, squares (polygon) and boxes as primitives with
 // their world_from_object matrix, every other shape as a world-space mesh2
-// (research/povray.md §7).
+// (docs/povray.md, "The mapping, fact by fact": mesh2).
 #include <fmt/format.h>
 
 #include <iterator>

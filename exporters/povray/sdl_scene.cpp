@@ -1,5 +1,5 @@
 // The .pov sections before the objects: header, global settings, camera,
-// lights and textures (research/povray.md §1, §2, §4, §5, §6).
+// lights and textures (docs/povray.md, "The mapping, fact by fact").
 #include <fmt/format.h>
 
 #include <cmath>
@@ -164,7 +164,7 @@ std::string depth_cue_layer(const Context& ctx) {
     std::string out =
         "// Depth cue: I' = s*I + (1-s)*I_dc, s linear in view depth z from s_near at near to\n"
         "// s_far at far, clamped. This top layer's transmit is s and its emission (1-s)*I_dc;\n"
-        "// the layer under it is scaled by s (research/povray.md section 6).\n";
+        "// the layer under it is scaled by s (docs/povray.md: layered textures).\n";
     out += "#declare SC_DepthCue = texture {\n  pigment {\n    function { min(max(" +
            num(dc.s_near) + " + (x*" + p(f.x()) + " + y*" + p(f.y()) + " + z*" + p(f.z()) + " - " +
            p(z0) + ")*" + p(slope) + ", " + num(std::min(dc.s_near, dc.s_far)) + "), " +

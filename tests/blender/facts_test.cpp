@@ -1,4 +1,4 @@
-// The Cycles facts the exporter rests on (DESIGN.md, research/cycles.md),
+// The Cycles facts the exporter rests on (docs/blender.md, "The mapping, fact by fact"),
 // each pinned by a real Blender render against a closed form, not against
 // the native renderer. All scenes render in one Blender process.
 #include <fmt/format.h>

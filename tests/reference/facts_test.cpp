@@ -1,4 +1,4 @@
-// The POV-Ray facts the exporter rests on (DESIGN.md, research/povray.md),
+// The POV-Ray facts the exporter rests on (docs/povray.md, "The mapping, fact by fact"),
 // each pinned by a real render against a closed form.
 #include <fmt/format.h>
 

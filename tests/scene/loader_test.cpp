@@ -68,7 +68,7 @@ struct TempDir {
 
 }  // namespace
 
-TEST_CASE("loader: the SCENE_FORMAT.md example loads with every value right") {
+TEST_CASE("loader: the docs/scene-format.md example loads with every value right") {
     const fs::path file = fs::path(SHADECHECK_TEST_DATA) / "scenes" / "phong_sphere.json";
     const Scene s = load_scene(file);
     CHECK(s.source == file);
@@ -270,8 +270,9 @@ TEST_CASE("loader: messages say what was expected and what was found") {
           R"(expected one of "raster", "raytrace", got "rastr"; did you mean "raster"?)");
     CHECK(detail(R"("lights": [{"type": "point", "position": [0, 0, 0], "intensity": [1, 1, 1],
                   "shadows": "yes"}])") == R"(expected true or false, got a string "yes")");
-    CHECK(detail(R"("validates": ["ambient", "difuse"])") ==
-          R"(expected a feature tag of SCENE_FORMAT.md, got "difuse"; did you mean "diffuse"?)");
+    CHECK(
+        detail(R"("validates": ["ambient", "difuse"])") ==
+        R"(expected a feature tag of docs/scene-format.md, got "difuse"; did you mean "diffuse"?)");
     CHECK(detail(R"("materials": {"m": {"kd": 1.5}})") == "expected a number in [0, 1], got 1.5");
     CHECK(parse_error(with_object(R"({"shape": "sphere", "center": [0, 0, 0], "radius": 1,
                                       "material": "n"})"))

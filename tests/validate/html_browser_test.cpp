@@ -63,6 +63,22 @@ bool check(bool holds, const std::string& what) {
     return holds;
 }
 
+/// With SHADECHECK_SCREENSHOTS=DIR, a PNG of `page` as DIR/NAME (how the
+/// screenshots in docs/ are made).
+void screenshot(const std::string& chromium, const fs::path& page, const std::string& name,
+                const fs::path& profile) {
+    const char* to = std::getenv("SHADECHECK_SCREENSHOTS");
+    if (!to || !*to) return;
+    fs::create_directories(profile);
+    const std::string cmd = "timeout 120 '" + chromium +
+                            "' --headless --no-sandbox --disable-gpu --hide-scrollbars "
+                            "--window-size=1200,1100 --user-data-dir='" +
+                            profile.string() + "' --screenshot='" + (fs::path(to) / name).string() +
+                            "' 'file://" + page.string() + "' >/dev/null 2>&1";
+    std::cout << "screenshot " << name << ": " << (std::system(cmd.c_str()) == 0 ? "ok" : "failed")
+              << "\n";
+}
+
 /// A failing report (native only, one scene, a rasterizer planted 0.02 too
 /// bright): laid out and filtered in the browser, every cell a number, the
 /// failure first, compare's page of the failing pair healthy, no dead anchor.
@@ -87,6 +103,7 @@ bool failing_report(const std::string& chromium, const fs::path& dir) {
     bool ok = check(shadecheck::validate::exit_code(results) == 2, "the planted fault failed");
     const std::string dom = dump_dom(chromium, o.out / "index.html", dir / "f1");
     ok &= healthy(dom, "failing index.html", 8);
+    screenshot(chromium, o.out / "index.html", "validate-report-failing.png", dir / "f4");
     const auto rows = comparison_rows(dom);
     ok &=
         check(rows.size() == 2 && rows[0].first == "FAILURE" && !rows[0].second && !rows[1].second,
@@ -199,17 +216,18 @@ int main() {
         ok = false;
     }
     // Layout: passing scenes are folded, so the page stays short (it was about
-    // 4,400 px a scene): at most 1,500 px a scene with the charts' images.
+    // 4,400 px a scene): at most 1,200 px a scene with the charts' images.
     {
         const std::string dom = dump_dom(chromium, o.out / "index.html", dir / "p5");
         const std::string height = attribute(dom, "data-page-height");
         const std::size_t scenes = results["scenes"].size();
         std::cout << "index.html: " << height << " px tall for " << scenes << " scenes\n";
-        if (height.empty() || std::stoul(height) > 1500 * scenes) {
+        if (height.empty() || std::stoul(height) > 1200 * scenes) {
             std::cerr << "FAILED: index.html is " << height << " px tall\n";
             ok = false;
         }
     }
+    screenshot(chromium, o.out / "index.html", "validate-report-passing.png", dir / "p6");
     ok &= failing_report(chromium, dir);
     // Negative control: a missing image and a throwing script must both be seen.
     std::string broken = std::regex_replace(page, std::regex("src=\"scenes/[^\"]*povray.png\""),

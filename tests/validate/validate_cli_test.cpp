@@ -64,8 +64,8 @@ TEST_CASE(
                Catch::Contains("junit: 2 tests, 0 failures") && Catch::EndsWith("-> PASS\n"));
     // Appended, not replaced: both runs' summaries are there.
     const std::string md = slurp(dir / "s.md");
-    CHECK(std::distance(std::sregex_iterator(md.begin(), md.end(),
-                                             std::regex("## shadecheck validate: PASS")),
+    const std::regex heading("## shadecheck validate: PASS");
+    CHECK(std::distance(std::sregex_iterator(md.begin(), md.end(), heading),
                         std::sregex_iterator()) == 2);
 }
 
