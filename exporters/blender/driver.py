@@ -12,8 +12,8 @@
 # paid once) it builds the scene, renders the ambient term and each light on
 # its own (Cycles picks one light at random per sample: docs/blender.md, "The
 # mapping, fact by fact") into OUTDIR/<scene>/<term>.exr (32-bit float,
-# scene-linear), and writes OUTDIR/<scene>/result.json with the Blender version and render times.
-# The caller adds the term images.
+# scene-linear), and writes OUTDIR/<scene>/result.json with the Blender
+# version and render times. The caller adds the term images.
 #
 # Facts the mapping rests on (docs/blender.md, "The mapping, fact by fact";
 # the exporter computes the numbers):
