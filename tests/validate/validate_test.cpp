@@ -121,6 +121,11 @@ TEST_CASE(
         CHECK(suite.name == "testsuite");
         std::size_t n = 0, sk = 0, f = 0;
         for (const test::XmlNode& tc : suite.children) {
+            // The render times (and any informational comparison) are <properties>.
+            if (tc.name == "properties") {
+                for (const test::XmlNode& p : tc.children) CHECK(p.name == "property");
+                continue;
+            }
             CHECK(tc.name == "testcase");
             CHECK(tc.attributes.count("classname"));
             CHECK(tc.attributes.count("name"));
