@@ -42,7 +42,7 @@ std::size_t lines(const std::string& s) {
 }  // namespace
 
 TEST_CASE(
-    "validate cli: piped, one line per finished scene; -q prints only the verdict line; "
+    "validate cli: piped, one line per finished scene, -q prints only the verdict line, "
     "--summary-md appends") {
     const fs::path dir = scratch("progress");
     const std::string common = scene("ambient-only") + " " + scene("phong-m3") +
