@@ -8,7 +8,18 @@ add_executable(shadecheck
   compare_command.cpp
   compare_fidelity.cpp
   merge_command.cpp
+  version.cpp
 )
+# The commit, for --version: generated at every build (cmake/commit.cmake),
+# rewritten only when it changes.
+set(SHADECHECK_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/shadecheck_commit.h)
+add_custom_target(shadecheck_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${SHADECHECK_COMMIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/commit.cmake
+  BYPRODUCTS ${SHADECHECK_COMMIT_HEADER}
+  COMMENT "shadecheck: the commit for --version")
+add_dependencies(shadecheck shadecheck_commit)
+target_include_directories(shadecheck PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(shadecheck PRIVATE shadecheck::validate shadecheck::reference shadecheck::exporters
   shadecheck::renderer shadecheck::scene shadecheck::compare CLI11::CLI11
   fmt::fmt nlohmann_json::nlohmann_json shadecheck::warnings

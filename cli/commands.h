@@ -26,6 +26,10 @@ Run add_compare_command(CLI::App& app);
 /// commands' arguments are returned as they are.
 std::vector<std::string> idiff_spellings(int argc, char** argv);
 Run add_merge_command(CLI::App& app);
+Run add_version_command(CLI::App& app);
+
+/// What `--version` prints: version, commit, the libraries built with.
+std::string version_text();
 
 /// --shading: the shading of meshes, one of the scene format's modes.
 inline void add_shading_option(CLI::App* cmd, std::string& shading) {
@@ -67,6 +71,13 @@ inline void add_limit_options(CLI::App* cmd, scene::Limits& limits) {
                     "Most lights x pixels of one render (default 1e9)")
         ->check(CLI::PositiveNumber)
         ->group("Limits");
+}
+
+/// The positional SCENE argument (required) and the scene limits: what every
+/// command that reads one scene takes.
+inline void add_scene_input(CLI::App* cmd, std::string& scene, scene::Limits& limits) {
+    cmd->add_option("scene", scene, "Scene file (shadecheck-scene/1 JSON)")->required();
+    add_limit_options(cmd, limits);
 }
 
 /// Prints one line to stderr for each warning, prefixed "warning: ".

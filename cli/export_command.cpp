@@ -86,8 +86,7 @@ Run add_export_command(CLI::App& app) {
     cmd->require_subcommand(1);
     CLI::App* pov = cmd->add_subcommand(
         "povray", "Write NAME.pov, NAME.ini and NAME.fidelity.json for POV-Ray 3.7");
-    pov->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
-    add_limit_options(pov, args->limits);
+    add_scene_input(pov, args->scene, args->limits);
     pov->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
     add_shading_option(pov, args->shading);
     add_shadows_option(pov, args->shadows, "Shadows (none: no object casts any)");
@@ -96,8 +95,7 @@ Run add_export_command(CLI::App& app) {
         "blender",
         "Write NAME.json (scene data), driver.py (the fixed Blender driver) and "
         "NAME.fidelity.json for Blender 3.4+ Cycles");
-    bl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
-    add_limit_options(bl, args->limits);
+    add_scene_input(bl, args->scene, args->limits);
     bl->add_option("-o,--output", args->out, "Folder to write into (created)")->required();
     bl->add_flag("--blend", args->blend, "Also run Blender to save NAME.blend (opens in Blender)");
     bl->add_option("--blender", args->blender, "Blender executable for --blend (default: PATH)");

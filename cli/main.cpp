@@ -17,7 +17,10 @@ int main(int argc, char** argv) {
     arg_pointers.push_back(nullptr);
     argv = arg_pointers.data();
     CLI::App app{"shadecheck: is this illumination and shading right?"};
-    app.set_version_flag("--version", std::string("shadecheck ") + SHADECHECK_VERSION);
+    app.set_version_flag("--version", [] {
+        std::string text = shadecheck::cli::version_text();
+        return text.substr(0, text.size() - 1);  // CLI11 adds the last newline
+    });
     app.require_subcommand(1);
     std::vector<std::pair<CLI::App*, shadecheck::cli::Run>> commands;
     auto add = [&](auto adder) {
@@ -30,6 +33,7 @@ int main(int argc, char** argv) {
     add(shadecheck::cli::add_reference_command);
     add(shadecheck::cli::add_compare_command);
     add(shadecheck::cli::add_merge_command);
+    add(shadecheck::cli::add_version_command);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -118,8 +118,7 @@ Run add_reference_command(CLI::App& app) {
     cmd->require_subcommand(1);
     CLI::App* pov = cmd->add_subcommand(
         "povray", "Export to POV-Ray 3.7, render it in a sandbox, write linear float OpenEXR");
-    pov->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
-    add_limit_options(pov, args->limits);
+    add_scene_input(pov, args->scene, args->limits);
     pov->add_option("-o,--output", args->output, "Output OpenEXR (32-bit float, linear RGB)")
         ->required();
     pov->add_option("--povray", args->povray, "POV-Ray executable (default: povray on PATH)");
@@ -141,8 +140,7 @@ Run add_reference_command(CLI::App& app) {
         "blender",
         "Export to Blender 3.4+, render with Cycles (one process, one term at a time), write "
         "linear float OpenEXR");
-    bl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
-    add_limit_options(bl, args->limits);
+    add_scene_input(bl, args->scene, args->limits);
     bl->add_option("-o,--output", args->output, "Output OpenEXR (32-bit float, linear RGB)")
         ->required();
     bl->add_option("--blender", args->blender, "Blender executable (default: blender on PATH)");
@@ -159,8 +157,7 @@ Run add_reference_command(CLI::App& app) {
         "gl",
         "Draw with OpenGL fixed-function lighting (Mesa llvmpipe, headless EGL, float "
         "framebuffer), write linear float OpenEXR with object ids");
-    gl->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
-    add_limit_options(gl, args->limits);
+    add_scene_input(gl, args->scene, args->limits);
     gl->add_option("-o,--output", args->output,
                    "Output OpenEXR (32-bit float, linear RGB and objectId)")
         ->required();

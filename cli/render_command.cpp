@@ -68,8 +68,7 @@ void print_warnings(const std::vector<std::string>& warnings) {
 Run add_render_command(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
     CLI::App* cmd = app.add_subcommand("render", "Render a scene with the native renderer");
-    cmd->add_option("scene", args->scene, "Scene file (shadecheck-scene/1 JSON)")->required();
-    add_limit_options(cmd, args->limits);
+    add_scene_input(cmd, args->scene, args->limits);
     cmd->add_option("-o,--output", args->output, "Output OpenEXR (linear float, with AOVs)")
         ->required();
     cmd->add_option("--method", args->method, "Visible-surface method")

@@ -30,10 +30,31 @@ std::string scene_path(const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("cli: --version prints the version and exits 0") {
+TEST_CASE("cli: --version prints the version, the commit built from and the libraries") {
     const Result r = run("--version");
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::StartsWith("shadecheck 0."));
+    // The commit of the source tree (the build regenerates it at every build).
+    const fs::path source = fs::path(SHADECHECK_SCENES).parent_path();
+    const Result head = shadecheck::test::run_program(
+        "git", "-C '" + source.string() + "' rev-parse --short=12 HEAD", scratch());
+    REQUIRE(head.exit_code == 0);
+    const std::string commit = head.out.substr(0, head.out.find_last_not_of("\n") + 1);
+    REQUIRE(commit.size() == 12);
+    CHECK_THAT(r.out, Catch::Contains("(commit " + commit));
+    for (const char* lib : {"OpenEXR 3.", "libpng 1.6", "OpenImageIO 2.4", "Eigen 3.4", "oneTBB ",
+                            "fmt 9.", "nlohmann-json 3.", "CLI11 2."})
+        CHECK_THAT(r.out, Catch::Contains(lib));
+}
+
+TEST_CASE("cli: version --renderers names each reference renderer's version") {
+    const Result r = run("version --renderers");
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("POV-Ray: 3.7"));
+    CHECK_THAT(r.out, Catch::Contains("Blender: 3.4"));
+    CHECK_THAT(r.out, Catch::Contains("llvmpipe"));
+    CHECK_THAT(r.out, !Catch::Contains("not usable"));
 }
 
 TEST_CASE("cli: --help works for the command and every subcommand") {
