@@ -61,7 +61,19 @@ void check_builtin_scene(const fs::path& file) {
     scene::Scene s = scene::load_scene(file);
     test::shrink(s, kTestHeight);
     const bool shadowed = any_shadowed_light(s);
-    const exporters::povray::Export e = exporters::povray::export_scene(s);
+    exporters::povray::Export e = exporters::povray::export_scene(s);
+    const auto unsupported = e.fidelity.with(Fidelity::unsupported);
+    if (!unsupported.empty() && std::all_of(unsupported.begin(), unsupported.end(), [](auto* row) {
+            return row->feature == "shading.gouraud";
+        })) {
+        // POV-Ray has no Gouraud: as validate does, its Phong export of the
+        // meshes is checked against native's Phong render of them.
+        for (scene::Object& o : s.objects)
+            if (!scene::is_analytic(o.shape) &&
+                o.shading.value_or(s.render.shading) == scene::Shading::gouraud)
+                o.shading = scene::Shading::phong;
+        e = exporters::povray::export_scene(s);
+    }
     if (e.fidelity.overall() == Fidelity::unsupported) {
         std::string why;
         for (const auto* row : e.fidelity.with(Fidelity::unsupported))
