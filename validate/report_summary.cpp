@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <set>
 
 #include "validate/records.h"
 #include "validate/report_writers.h"
@@ -52,22 +53,28 @@ int rank(Verdict v) {
 /// The verdict of a renderer on a scene: its comparison against native
 /// raytrace (for native: the worst of its method comparisons and of the
 /// closed-form Gouraud check). "pass*": passed, but a feature of the scene
-/// was not checked by this renderer (Gouraud compared as Phong).
-std::string renderer_cell(const ItemRecord& scene, const std::string& renderer) {
+/// was not checked by this renderer (Gouraud compared as Phong, R·V through
+/// the Blinn twin); those features are added to `unchecked`.
+std::string renderer_cell(const ItemRecord& scene, const std::string& renderer,
+                          std::set<std::string>& unchecked) {
+    const auto mine = [&](const ComparisonRecord& c) {
+        return renderer == "native" ? c.id.rfind("native.raytrace--native", 0) == 0 ||
+                                          c.id.rfind("native.raytrace--closed-form.", 0) == 0
+                                    : c.id == "native.raytrace--" + renderer;
+    };
     std::optional<Verdict> worst;
     bool partial = false;
     for (const ComparisonRecord& c : scene.comparisons) {
-        const bool mine = renderer == "native"
-                              ? c.id.rfind("native.raytrace--native", 0) == 0 ||
-                                    c.id.rfind("native.raytrace--closed-form.", 0) == 0
-                              : c.id == "native.raytrace--" + renderer;
-        if (!mine) continue;
+        if (!mine(c)) continue;
         if (!worst || rank(c.verdict) > rank(*worst)) worst = c.verdict;
         partial |= !c.not_checked.empty();
     }
     if (!worst) return "-";
     const std::string cell = short_verdict(*worst);
-    return partial && (*worst == Verdict::pass || *worst == Verdict::warning) ? cell + "*" : cell;
+    if (!partial || (*worst != Verdict::pass && *worst != Verdict::warning)) return cell;
+    for (const ComparisonRecord& c : scene.comparisons)
+        if (mine(c)) unchecked.insert(c.not_checked.begin(), c.not_checked.end());
+    return cell + "*";
 }
 
 /// The last line: the items' verdicts, then the comparisons' as junit.xml counts
@@ -103,13 +110,11 @@ std::string summary_table(const Results& results) {
     for (const auto& r : refs) s += fmt::format(" {:>8}", r);
     s += "  verdict\n";
     std::map<Verdict, int> counts;
-    bool starred = false;
+    std::set<std::string> unchecked;  // the features behind the starred cells
     for (const ItemRecord& scene : results.scenes) {
         s += fmt::format("{:<34}", scene.name.substr(0, 34));
         for (const auto& r : refs) {
-            const std::string cell = renderer_cell(scene, r);
-            starred |= cell.back() == '*';
-            s += fmt::format(" {:>8}", cell);
+            s += fmt::format(" {:>8}", renderer_cell(scene, r, unchecked));
         }
         counts[scene.verdict]++;
         s += "  " + short_verdict(scene.verdict);
@@ -130,10 +135,17 @@ std::string summary_table(const Results& results) {
             s += "  " + short_verdict(item.verdict) + "\n";
         }
     s += header_notes;
-    if (starred)
-        s += "pass*: passed, but Gouraud was not checked by that renderer (it has none: compared "
-             "as Phong;\n"
-             "       the native column's closed-form Gouraud check covers it)\n";
+    if (!unchecked.empty()) {
+        s += "pass*: passed, but a feature of the scene was not checked by that renderer:\n";
+        for (const std::string& f : unchecked)
+            s += f == "shading.gouraud"
+                     ? "       Gouraud (it has none: compared as Phong; the native column's "
+                       "closed-form Gouraud check covers it)\n"
+                 : f == "specular.phong"
+                     ? "       Phong's R·V highlight (it has only Blinn's N·H: compared with "
+                       "native's render of the scene's Blinn twin)\n"
+                     : "       " + f + "\n";
+    }
     std::string times;  // the one line on time per renderer (RendererRecord::seconds)
     for (const RendererRecord& r : results.renderers)
         if (r.seconds)

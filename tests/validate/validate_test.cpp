@@ -98,7 +98,8 @@ TEST_CASE(
     CHECK_THAT(summary, Catch::Contains("-> PASS"));
     // The Gouraud row against POV-Ray is never a plain pass.
     CHECK_THAT(summary, Catch::Contains("pass*") &&
-                            Catch::Contains("Gouraud was not checked by that renderer"));
+                            Catch::Contains("a feature of the scene was not checked by that "
+                                            "renderer:\n       Gouraud (it has none"));
 }
 
 TEST_CASE(
