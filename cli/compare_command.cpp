@@ -470,6 +470,16 @@ void add_refused_idiff_options(CLI::App* cmd) {
         cmd->add_option(name, "")->group("")->check(
             CLI::Validator([message](std::string&) { return message; }, "", ""));
     }
+    // idiff's -p takes no value: refused when met.
+    cmd->add_flag_callback(
+           "--idiff-p",
+           [] {
+               throw CLI::ValidationError(
+                   "-p",
+                   "idiff's -p (Yee's perceptual test) is not implemented; for a perceptual "
+                   "gate use --fail-flip (FLIP, docs/compare.md)");
+           })
+        ->group("");
 }
 
 void add_output_options(CLI::App* cmd, CompareArgs& a) {
@@ -563,6 +573,7 @@ std::vector<std::string> idiff_spellings(int argc, char** argv) {
         {"-allowfailures", "--allow-failures"},
         {"-failrelative", "--idiff-failrelative"},
         {"-warnrelative", "--idiff-warnrelative"},
+        {"-p", "--idiff-p"},
         {"-abs", "--diff-abs"},
         {"-scale", "--diff-scale"},
         {"-od", "--diff-nonzero"},

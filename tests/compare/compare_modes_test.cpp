@@ -90,6 +90,12 @@ TEST_CASE("compare modes: idiff's -failrelative is refused, saying how it differ
     CHECK_THAT(r.err, Catch::Contains("mean of |A| and |B|") && Catch::Contains("--fail-relative"));
 }
 
+TEST_CASE("compare modes: idiff's -p is refused, naming FLIP as the perceptual gate") {
+    const Result r = run(pair("yee", 0, 0) + " -p");
+    CHECK(r.exit_code >= 100);
+    CHECK_THAT(r.err, Catch::Contains("Yee") && Catch::Contains("--fail-flip"));
+}
+
 TEST_CASE("compare modes: -o writes A-B, -abs |A-B|, -scale multiplies, -od only if it differs") {
     const std::string ab = pair("diff", 10, 0.01f);
     const fs::path d = scratch() / "d.exr";
