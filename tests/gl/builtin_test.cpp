@@ -117,5 +117,23 @@ TEST_CASE(
     }
 }
 
+TEST_CASE("gl builtin: a planted Gouraud bug (two barycentric weights swapped) fails against GL") {
+    for (const char* name : {"tessellated-sphere-gouraud", "teapot-gouraud"}) {
+        const scene::Scene s = builtin(name);
+        const auto gl = render_gl(s);
+        const renderer::Render good = render_native(s, std::nullopt, scene::Method::raytrace);
+        const renderer::Render bad =
+            render_native(swapped_barycentrics(s), std::nullopt, scene::Method::raytrace);
+        const std::vector<bool> mask = object_mask(good, -1);
+        const Error2 ok = measure(good, gl.image, mask), wrong = measure(bad, gl.image, mask);
+        std::cout << fmt::format(
+            "gl planted bug: {}: correct Gouraud {:.3g}, swapped barycentrics {:.3g} (max "
+            "relative on interior pixels; the row's bound is {:.3g})\n",
+            name, ok.relative, wrong.relative, exporters::gl::kMeshResidual);
+        CHECK(ok.relative <= exporters::gl::kMeshResidual);
+        CHECK(wrong.relative > 100 * exporters::gl::kMeshResidual);
+    }
+}
+
 }  // namespace
 }  // namespace shadecheck::test

@@ -75,6 +75,32 @@ inline scene::Scene neighbour_normals(scene::Scene s) {
     return s;
 }
 
+/// The scene as a Gouraud that swaps two barycentric weights would shade it:
+/// interpolating with (b0, b2, b1) instead of (b0, b1, b2) gives each
+/// triangle's second vertex the third one's normal and the reverse, so every
+/// triangle gets vertices of its own with those two normals exchanged
+/// (positions, and so visibility, unchanged).
+inline scene::Scene swapped_barycentrics(scene::Scene s) {
+    for (scene::Object& o : s.objects) {
+        auto& m = o.mesh;
+        if (!m.has_vertex_normals()) continue;
+        std::vector<Vec3> positions, normals;
+        decltype(m.triangles) triangles;
+        for (const auto& t : m.triangles) {
+            const std::uint32_t first = std::uint32_t(positions.size());
+            for (std::size_t k = 0; k < 3; ++k) positions.push_back(m.positions[t[k]]);
+            normals.push_back(m.normals[t[0]]);
+            normals.push_back(m.normals[t[2]]);
+            normals.push_back(m.normals[t[1]]);
+            triangles.push_back({first, first + 1, first + 2});
+        }
+        m.positions = std::move(positions);
+        m.normals = std::move(normals);
+        m.triangles = std::move(triangles);
+    }
+    return s;
+}
+
 /// The largest |gl − native| over masked pixels, absolute and relative to
 /// max(|native|, floor).
 struct Error2 {
