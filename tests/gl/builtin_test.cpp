@@ -97,42 +97,33 @@ TEST_CASE("gl builtin: the Phong scenes say what GL cannot draw") {
     CHECK(sphere);
 }
 
-TEST_CASE(
-    "gl builtin: a planted Gouraud bug (each vertex lit with a neighbour's normal) fails "
-    "against GL") {
+/// A Gouraud mistake, planted as the scene it shades like (`plant`), must be
+/// far outside GL's bound on both Gouraud scenes, where the correct one is in.
+void check_planted(const char* mistake, scene::Scene (*plant)(scene::Scene)) {
     for (const char* name : {"tessellated-sphere-gouraud", "teapot-gouraud"}) {
         const scene::Scene s = builtin(name);
         const auto gl = render_gl(s);
         const renderer::Render good = render_native(s, std::nullopt, scene::Method::raytrace);
-        const renderer::Render bad =
-            render_native(neighbour_normals(s), std::nullopt, scene::Method::raytrace);
+        const renderer::Render bad = render_native(plant(s), std::nullopt, scene::Method::raytrace);
         const std::vector<bool> mask = object_mask(good, -1);
         const Error2 ok = measure(good, gl.image, mask), wrong = measure(bad, gl.image, mask);
         std::cout << fmt::format(
-            "gl planted bug: {}: correct Gouraud {:.3g}, neighbour's normal {:.3g} (max relative "
-            "on interior pixels; the row's bound is {:.3g})\n",
-            name, ok.relative, wrong.relative, exporters::gl::kMeshResidual);
+            "gl planted bug: {}: correct Gouraud {:.3g}, {} {:.3g} (max relative on interior "
+            "pixels; the row's bound is {:.3g})\n",
+            name, ok.relative, mistake, wrong.relative, exporters::gl::kMeshResidual);
         CHECK(ok.relative <= exporters::gl::kMeshResidual);
         CHECK(wrong.relative > 100 * exporters::gl::kMeshResidual);
     }
 }
 
+TEST_CASE(
+    "gl builtin: a planted Gouraud bug (each vertex lit with a neighbour's normal) fails "
+    "against GL") {
+    check_planted("neighbour's normal", neighbour_normals);
+}
+
 TEST_CASE("gl builtin: a planted Gouraud bug (two barycentric weights swapped) fails against GL") {
-    for (const char* name : {"tessellated-sphere-gouraud", "teapot-gouraud"}) {
-        const scene::Scene s = builtin(name);
-        const auto gl = render_gl(s);
-        const renderer::Render good = render_native(s, std::nullopt, scene::Method::raytrace);
-        const renderer::Render bad =
-            render_native(swapped_barycentrics(s), std::nullopt, scene::Method::raytrace);
-        const std::vector<bool> mask = object_mask(good, -1);
-        const Error2 ok = measure(good, gl.image, mask), wrong = measure(bad, gl.image, mask);
-        std::cout << fmt::format(
-            "gl planted bug: {}: correct Gouraud {:.3g}, swapped barycentrics {:.3g} (max "
-            "relative on interior pixels; the row's bound is {:.3g})\n",
-            name, ok.relative, wrong.relative, exporters::gl::kMeshResidual);
-        CHECK(ok.relative <= exporters::gl::kMeshResidual);
-        CHECK(wrong.relative > 100 * exporters::gl::kMeshResidual);
-    }
+    check_planted("swapped barycentrics", swapped_barycentrics);
 }
 
 }  // namespace
