@@ -30,6 +30,7 @@
 #include "util/atomic_write.h"
 #include "util/error.h"
 #include "util/oiio_plugin.h"
+#include "util/read_file.h"
 
 namespace shadecheck::image_file {
 
@@ -606,13 +607,13 @@ std::unique_ptr<Reader> open(const std::filesystem::path& file) {
             case Kind::exr:
                 r = ExrReader::open(file, {}, false);
                 break;
-            case Kind::png: {
-                std::ifstream in(file, std::ios::binary);
-                std::string bytes((std::istreambuf_iterator<char>(in)),
-                                  std::istreambuf_iterator<char>());
-                r = PngReader::open(std::move(bytes), {}, file.string());
+            case Kind::png:
+                // The checked reader: a failed read is an error naming the file,
+                // not a truncated PNG (the caller has bounded the size).
+                r = PngReader::open(read_regular_file(file, "PNG image",
+                                                      std::numeric_limits<std::uintmax_t>::max()),
+                                    {}, file.string());
                 break;
-            }
             case Kind::other:
                 break;
         }
