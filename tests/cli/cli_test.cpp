@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "tests/support/command.h"
@@ -34,14 +35,20 @@ TEST_CASE("cli: --version prints the version, the commit built from and the libr
     const Result r = run("--version");
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::StartsWith("shadecheck 0."));
-    // The commit of the source tree (the build regenerates it at every build).
+    // The commit the build was made from (regenerated at every build): twelve
+    // hex digits, "-dirty" when the tree had changes, and a commit of this
+    // repository (HEAD itself after a fresh build; the test may run after a
+    // later commit without a rebuild, hence "of this repository").
+    const std::smatch m = [&] {
+        std::smatch found;
+        std::regex_search(r.out, found, std::regex(R"(\(commit ([0-9a-f]{12})(-dirty)?\))"));
+        return found;
+    }();
+    REQUIRE(m.size() == 3);
     const fs::path source = fs::path(SHADECHECK_SCENES).parent_path();
-    const Result head = shadecheck::test::run_program(
-        "git", "-C '" + source.string() + "' rev-parse --short=12 HEAD", scratch());
-    REQUIRE(head.exit_code == 0);
-    const std::string commit = head.out.substr(0, head.out.find_last_not_of("\n") + 1);
-    REQUIRE(commit.size() == 12);
-    CHECK_THAT(r.out, Catch::Contains("(commit " + commit));
+    const Result known = shadecheck::test::run_program(
+        "git", "-C '" + source.string() + "' cat-file -e " + m[1].str() + "^{commit}", scratch());
+    CHECK(known.exit_code == 0);
     for (const char* lib : {"OpenEXR 3.", "libpng 1.6", "OpenImageIO 2.4", "Eigen 3.4", "oneTBB ",
                             "fmt 9.", "nlohmann-json 3.", "CLI11 2."})
         CHECK_THAT(r.out, Catch::Contains(lib));
