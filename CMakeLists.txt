@@ -49,6 +49,9 @@ add_subdirectory(exporters)
 add_subdirectory(reference)
 add_subdirectory(validate)
 add_subdirectory(cli)
+# The example renderer a user starts from (docs/your-renderer.md): its own
+# project, built from the docs alone, no shadecheck target linked.
+add_subdirectory(examples)
 
 if(SHADECHECK_TESTS)
   find_package(Catch2 2 REQUIRED)

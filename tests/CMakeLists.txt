@@ -248,3 +248,21 @@ add_test(NAME "fuzz: the scene loader and the OBJ/MTL importer run clean for 45 
   COMMAND sh ${PROJECT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR}/fuzz 45)
 set_tests_properties("fuzz: the scene loader and the OBJ/MTL importer run clean for 45 s each"
   PROPERTIES TIMEOUT 1200)
+
+# The example renderer (examples/minimal-renderer): against native raytrace on
+# the built-in scenes, its planted mistakes, and its independence from
+# shadecheck's code (docs/your-renderer.md, "The example renderer").
+add_executable(examples_tests examples/minimal_renderer_test.cpp)
+target_link_libraries(examples_tests PRIVATE shadecheck::renderer shadecheck::exporters
+  shadecheck::util shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
+target_include_directories(examples_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(examples_tests minimal-renderer)
+target_compile_definitions(examples_tests PRIVATE
+  MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
+  MINIMAL_RENDERER_FIDELITY="${PROJECT_SOURCE_DIR}/examples/minimal-renderer/fidelity.json"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(examples_tests)
+add_test(NAME examples.independent_of_shadecheck
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_independent.py ${PROJECT_SOURCE_DIR})
+add_test(NAME examples.independence_check_finds_planted_offences
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_independent.py --self-test)
