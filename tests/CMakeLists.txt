@@ -266,3 +266,7 @@ add_test(NAME examples.independent_of_shadecheck
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_independent.py ${PROJECT_SOURCE_DIR})
 add_test(NAME examples.independence_check_finds_planted_offences
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_independent.py --self-test)
+add_test(NAME examples.build_standalone
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+    -DBINARY=${CMAKE_CURRENT_BINARY_DIR}/examples-standalone
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/build_standalone.cmake)

@@ -86,33 +86,22 @@ bool planted(Plant p) {
 
 struct Vec3 {
     double x = 0, y = 0, z = 0;
+
+    friend Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+    friend Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+    friend Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
+    friend Vec3 operator*(double s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
+    /// Component by component: colours.
+    friend Vec3 mul(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+    friend double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+    friend Vec3 cross(Vec3 a, Vec3 b) {
+        return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+    }
+    friend double length(Vec3 a) { return std::sqrt(dot(a, a)); }
+    friend bool is_zero(Vec3 a) { return a.x == 0 && a.y == 0 && a.z == 0; }
 };
 using Color = Vec3;  // linear RGB
 
-Vec3 operator+(Vec3 a, Vec3 b) {
-    return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-Vec3 operator-(Vec3 a, Vec3 b) {
-    return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-Vec3 operator-(Vec3 a) {
-    return {-a.x, -a.y, -a.z};
-}
-Vec3 operator*(double s, Vec3 a) {
-    return {s * a.x, s * a.y, s * a.z};
-}
-Vec3 mul(Vec3 a, Vec3 b) {  // component by component: colours
-    return {a.x * b.x, a.y * b.y, a.z * b.z};
-}
-double dot(Vec3 a, Vec3 b) {
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-Vec3 cross(Vec3 a, Vec3 b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double length(Vec3 a) {
-    return std::sqrt(dot(a, a));
-}
 /// a/|a|, or a itself when |a| = 0.
 Vec3 normalized(Vec3 a) {
     const double len = length(a);
@@ -126,9 +115,6 @@ bool usable_length(double len) {
 Vec3 unit_or_zero(Vec3 a) {
     const double len = length(a);
     return usable_length(len) ? Vec3{a.x / len, a.y / len, a.z / len} : Vec3{};
-}
-bool is_zero(Vec3 a) {
-    return a.x == 0 && a.y == 0 && a.z == 0;
 }
 
 struct Mat3 {
@@ -580,9 +566,8 @@ Scene read_scene(const std::string& path) {
     for (const Sphere& sp : s.spheres) {
         const Vec3 c = sp.world_from_object.point(sp.center);
         const auto& A = sp.world_from_object.A.m;
-        const Vec3 e = sp.radius * Vec3{length({A[0][0], A[0][1], A[0][2]}),
-                                        length({A[1][0], A[1][1], A[1][2]}),
-                                        length({A[2][0], A[2][1], A[2][2]})};
+        const auto row = [&](int r) { return length(Vec3{A[r][0], A[r][1], A[r][2]}); };
+        const Vec3 e = sp.radius * Vec3{row(0), row(1), row(2)};
         extend(c - e);
         extend(c + e);
     }
@@ -748,8 +733,7 @@ double highlight_cosine(const Material& m, Vec3 N, Vec3 L, Vec3 V, double n_dot_
 
 /// One light's unshadowed term f_att·Ip·[kd·Od·(N·L) + ks·Os·spec] at P with
 /// the unit normal N (facing the viewer) and V; zero where N·L ≤ 0.
-Color direct_term(const Scene& s, const Light& light, const Material& m, Vec3 P, Vec3 N, Vec3 V) {
-    (void)s;
+Color direct_term(const Light& light, const Material& m, Vec3 P, Vec3 N, Vec3 V) {
     const LightVector lv = light_vector(light, P);
     const double n_dot_l = dot(N, lv.L);
     if (n_dot_l <= 0) return {};
@@ -811,7 +795,7 @@ std::vector<Color> terms_at(const Scene& s, const Material& m, Vec3 P, Vec3 N) {
     const bool lit = usable_length(length(N));
     const Vec3 n = unit_or_zero(N), V = to_viewer(s, P);
     for (std::size_t l = 0; l < s.lights.size(); ++l)
-        out[1 + l] = lit ? direct_term(s, s.lights[l], m, P, n, V) : Color{};
+        out[1 + l] = lit ? direct_term(s.lights[l], m, P, n, V) : Color{};
     return out;
 }
 
@@ -843,8 +827,8 @@ Color shade_sphere(const Scene& s, const Sphere& sp, const Ray& r, double t, dou
     if (dot(N, V) < 0) N = -N;  // two-sided lighting: N faces the viewer
     const Material& m = s.materials[std::size_t(sp.material)];
     const Color I = sum_lights(
-        s, ambient_term(s, m),
-        [&](std::size_t l) { return direct_term(s, s.lights[l], m, P, N, V); }, P, N, -1, -1);
+        s, ambient_term(s, m), [&](std::size_t l) { return direct_term(s.lights[l], m, P, N, V); },
+        P, N, -1, -1);
     depth = dot(P - s.camera.position, s.camera.forward);
     return depth_cued(s, I, depth);
 }
@@ -906,8 +890,8 @@ Color shade_triangle(const Scene& s, const Hit& h, int i, int j, double& depth) 
         const bool lit = usable_length(length(N));
         I = sum_lights(
             s, ambient_term(s, m),
-            [&](std::size_t l) { return lit ? direct_term(s, s.lights[l], m, P, N, V) : Color{}; },
-            P, Ng, h.mesh, h.triangle);
+            [&](std::size_t l) { return lit ? direct_term(s.lights[l], m, P, N, V) : Color{}; }, P,
+            Ng, h.mesh, h.triangle);
     }
     depth = dot(P - s.camera.position, s.camera.forward);
     return depth_cued(s, I, depth);

@@ -230,10 +230,19 @@ TEST_CASE("examples: each planted mistake changes a scene that exercises it and 
             run_minimal(scene_file(c.untouched), std::string(c.untouched) + "." + c.id, c.id);
         const double changed = max_difference(good, bad);
         const double unchanged = max_difference(same, same_planted);
-        std::cout << fmt::format("examples: --plant {}: {} changes by up to {:.3g}; {} by {:.3g}\n",
-                                 c.id, c.exercised, changed, c.untouched, unchanged);
+        // What validate would see: the planted image against native raytrace
+        // on the interior pixels, past the protocol's bound.
+        const Agreement against_native =
+            measure(render_native(scene::load_scene(scene_file(c.exercised))), bad);
+        std::cout << fmt::format(
+            "examples: --plant {}: {} changes by up to {:.3g} (against native raytrace on "
+            "interior pixels: {:.3g} absolute, {:.3g} relative); {} by {:.3g}\n",
+            c.id, c.exercised, changed, against_native.absolute, against_native.relative,
+            c.untouched, unchanged);
         INFO("--plant " << c.id);
         CHECK(changed > 1e-3);
+        CHECK(against_native.absolute > kBound);
+        CHECK(against_native.relative > kBound);
         CHECK(unchanged == 0);
         CHECK(good.ids == bad.ids);
     }
