@@ -260,6 +260,7 @@ add_dependencies(examples_tests minimal-renderer)
 target_compile_definitions(examples_tests PRIVATE
   MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
   MINIMAL_RENDERER_FIDELITY="${PROJECT_SOURCE_DIR}/examples/minimal-renderer/fidelity.json"
+  EXAMPLES_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/examples/scenes"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(examples_tests)
 add_test(NAME examples.independent_of_shadecheck

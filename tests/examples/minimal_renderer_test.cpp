@@ -152,43 +152,96 @@ renderer::Render render_native(const scene::Scene& s) {
     return renderer::render(s, o);
 }
 
-TEST_CASE("examples: minimal-renderer equals native raytrace on every built-in scene it supports") {
-    const auto unsupported = unsupported_shapes();
+/// Renders `file` with both, prints the measures and checks them.
+void check_agrees(const fs::path& file) {
+    const scene::Scene s = scene::load_scene(file);
+    const renderer::Render native = render_native(s);
+    const Image img = run_minimal(file, s.name);
+    const Agreement a = measure(native, img);
+    std::cout << fmt::format(
+        "examples: {}: {} interior pixels, max absolute {:.3g}, max relative {:.3g} "
+        "(to max(|native|, 0.01)); edge band {} pixels, {} past 2e-5; {} object ids differ off "
+        "the edge band\n",
+        s.name, a.interior, a.absolute, a.relative, a.edge, a.edge_over, a.id_mismatch);
+    INFO(s.name << ": worst at (" << a.worst_i << ", " << a.worst_j << ") native "
+                << a.native_at_worst << " minimal " << a.minimal_at_worst << "; first id mismatch "
+                << a.first_id_mismatch);
+    CHECK(a.interior > 1000);
+    CHECK(a.absolute <= kBound);
+    CHECK(a.relative <= kBound);
+    CHECK(a.id_mismatch == 0);
+}
+
+/// Why fidelity.json excludes a scene (a row of a shape it uses), or "".
+std::string excluded(const fs::path& file) {
+    const scene::Scene s = scene::load_scene(file);
+    for (const auto& o : s.objects)
+        for (const auto& [shape, why] : unsupported_shapes())
+            if (scene::shape_name(o.shape) == shape)
+                return fmt::format("shape.{} unsupported: {}", shape, why);
+    return "";
+}
+
+std::vector<fs::path> builtin_scenes() {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(SHADECHECK_SCENES))
         if (e.path().extension() == ".json") files.push_back(e.path());
     std::sort(files.begin(), files.end());
+    return files;
+}
+
+TEST_CASE("examples: minimal-renderer equals native raytrace on every built-in scene it supports") {
+    const std::vector<fs::path> files = builtin_scenes();
     REQUIRE(files.size() >= 20);
     int compared = 0;
     for (const fs::path& file : files) {
-        const scene::Scene s = scene::load_scene(file);
-        std::string excluded;
-        for (const auto& o : s.objects)
-            for (const auto& [shape, why] : unsupported)
-                if (excluded.empty() && scene::shape_name(o.shape) == shape)
-                    excluded = fmt::format("shape.{} unsupported: {}", shape, why);
-        if (!excluded.empty()) {
-            std::cout << fmt::format("examples: {}: SKIPPED ({})\n", s.name, excluded);
+        const std::string why = excluded(file);
+        if (!why.empty()) {
+            std::cout << fmt::format("examples: {}: SKIPPED ({})\n", file.stem().string(), why);
             continue;
         }
-        const renderer::Render native = render_native(s);
-        const Image img = run_minimal(file, s.name);
-        const Agreement a = measure(native, img);
-        std::cout << fmt::format(
-            "examples: {}: {} interior pixels, max absolute {:.3g}, max relative {:.3g} "
-            "(to max(|native|, 0.01)); edge band {} pixels, {} past 2e-5; {} object ids differ off "
-            "the edge band\n",
-            s.name, a.interior, a.absolute, a.relative, a.edge, a.edge_over, a.id_mismatch);
-        INFO(s.name << ": worst at (" << a.worst_i << ", " << a.worst_j << ") native "
-                    << a.native_at_worst << " minimal " << a.minimal_at_worst
-                    << "; first id mismatch " << a.first_id_mismatch);
-        CHECK(a.interior > 1000);
-        CHECK(a.absolute <= kBound);
-        CHECK(a.relative <= kBound);
-        CHECK(a.id_mismatch == 0);
+        check_agrees(file);
         ++compared;
     }
     CHECK(compared >= 20);
+}
+
+TEST_CASE(
+    "examples: minimal-renderer equals native raytrace on every transform and on the excluded "
+    "scenes less their unsupported objects") {
+    // Uneven scales, rotations and a mirror on every shape kind, perspective
+    // and orthographic (the built-in scenes rotate only the teapot).
+    for (const char* name : {"example-transforms", "example-transforms-ortho"})
+        check_agrees(fs::path(EXAMPLES_TEST_SCENES) / (std::string(name) + ".json"));
+    // The excluded scenes without their teapots and meshes (so the classroom
+    // is compared: boxes, planes, spheres, a Gouraud sphere, three lights).
+    const auto unsupported = unsupported_shapes();
+    int compared = 0;
+    for (const fs::path& file : builtin_scenes()) {
+        if (excluded(file).empty()) continue;
+        nlohmann::json doc = nlohmann::json::parse(slurp(file));
+        nlohmann::json kept = nlohmann::json::array();
+        for (const auto& o : doc.at("objects"))
+            if (std::none_of(unsupported.begin(), unsupported.end(),
+                             [&](const auto& row) { return o.at("shape") == row.first; }))
+                kept.push_back(o);
+        if (kept.empty()) {
+            std::cout << fmt::format("examples: {}: nothing left without its unsupported shapes\n",
+                                     file.stem().string());
+            continue;
+        }
+        doc["objects"] = kept;
+        doc["name"] = doc.at("name").get<std::string>() + "-supported";
+        const fs::path variant =
+            scratch_dir("examples") / (doc["name"].get<std::string>() + ".json");
+        {
+            std::ofstream f(variant);
+            f << doc.dump(2);
+        }
+        check_agrees(variant);
+        ++compared;
+    }
+    CHECK(compared >= 1);
 }
 
 /// The largest |a − b| over every pixel and channel.
