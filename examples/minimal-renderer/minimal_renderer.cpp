@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -915,14 +916,18 @@ void write_exr(const std::string& path, int width, int height, const std::vector
                          sizeof(float), sizeof(float) * std::size_t(width)));
     // Written under a temporary name, then renamed: no half-written OUT.exr.
     const std::string tmp = path + ".tmp.exr";
-    {
+    try {
         Imf::OutputFile file(tmp.c_str(), header);
         file.setFrameBuffer(fb);
         file.writePixels(height);
+    } catch (const std::exception& e) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error(path + ": cannot write the image: " + e.what());
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        const std::string why = std::strerror(errno);
         std::remove(tmp.c_str());
-        throw std::runtime_error(path + ": cannot write the image: " + std::strerror(errno));
+        throw std::runtime_error(path + ": cannot write the image: " + why);
     }
 }
 

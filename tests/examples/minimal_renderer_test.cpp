@@ -301,7 +301,9 @@ TEST_CASE("examples: each planted mistake changes a scene that exercises it and 
     }
 }
 
-TEST_CASE("examples: minimal-renderer refuses an unknown plant and a bad scene with exit 1") {
+TEST_CASE(
+    "examples: minimal-renderer refuses an unknown plant or option, a bad or missing scene and an "
+    "unwritable output with exit 1") {
     const fs::path dir = scratch_dir("examples");
     const CommandResult plant = run_program(
         MINIMAL_RENDERER,
@@ -321,6 +323,29 @@ TEST_CASE("examples: minimal-renderer refuses an unknown plant and a bad scene w
     const CommandResult args = run_program(MINIMAL_RENDERER, "only-one-argument", dir);
     CHECK(args.exit_code == 1);
     CHECK(args.err.find("usage: minimal-renderer") != std::string::npos);
+    const CommandResult option = run_program(MINIMAL_RENDERER, "--fast a.json b.exr", dir);
+    CHECK(option.exit_code == 1);
+    CHECK(option.err.find("unknown option '--fast'") != std::string::npos);
+    const CommandResult missing =
+        run_program(MINIMAL_RENDERER, fmt::format("'{}' x.exr", (dir / "none.json").string()), dir);
+    CHECK(missing.exit_code == 1);
+    CHECK(missing.err.find("cannot open the scene file") != std::string::npos);
+    const fs::path broken = dir / "broken.json";
+    {
+        std::ofstream f(broken);
+        f << R"({"format": "shadecheck-scene/1", "name": )";
+    }
+    const CommandResult syntax =
+        run_program(MINIMAL_RENDERER, fmt::format("'{}' x.exr", broken.string()), dir);
+    CHECK(syntax.exit_code == 1);
+    CHECK(syntax.err.find("parse error") != std::string::npos);
+    const fs::path nowhere = dir / "no-such-folder" / "x.exr";
+    const CommandResult unwritable = run_program(
+        MINIMAL_RENDERER,
+        fmt::format("'{}' '{}'", scene_file("phong-m11").string(), nowhere.string()), dir);
+    CHECK(unwritable.exit_code == 1);
+    CHECK(unwritable.err.find("no-such-folder") != std::string::npos);
+    CHECK(!fs::exists(nowhere));
 }
 
 }  // namespace
