@@ -59,6 +59,7 @@ Image run_minimal(const fs::path& scene, const std::string& tag, const std::stri
     REQUIRE(channel("R") == 0);
     REQUIRE(channel("G") == 1);
     REQUIRE(channel("B") == 2);
+    CHECK(h.pixel_type == "float");
     Image img{h.width, h.height, reader->read(0, 3), reader->read(channel("objectId"), 1)};
     return img;
 }
