@@ -9,6 +9,7 @@ add_library(shadecheck_reference STATIC
   blender.cpp
   runner_identity.cpp
   gl.cpp
+  command.cpp
 )
 add_library(shadecheck::reference ALIAS shadecheck_reference)
 target_link_libraries(shadecheck_reference
