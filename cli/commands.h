@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "scene/loader.h"
@@ -12,6 +13,14 @@
 namespace shadecheck::cli {
 
 using Run = std::function<int()>;
+
+/// A usage error found once the arguments are parsed (a bad `--renderer
+/// NAME=COMMAND`): main prints "shadecheck: usage error: WHAT" and exits 64
+/// (EX_USAGE).
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+inline constexpr int kUsageExit = 64;
 
 Run add_render_command(CLI::App& app);
 Run add_validate_command(CLI::App& app);

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
     try {
         for (auto& [sub, run] : commands)
             if (sub->parsed()) return run();
+    } catch (const shadecheck::cli::UsageError& e) {
+        std::cerr << "shadecheck: usage error: " << e.what() << "\n";
+        return shadecheck::cli::kUsageExit;
     } catch (const shadecheck::Error& e) {
         std::cerr << "shadecheck: error: " << e.what() << "\n";
         return 1;

@@ -5,6 +5,8 @@
 //   [--threads N] [--blend FILE] [--shading] [--shadows] [--keep-scratch] [-q]
 // shadecheck reference gl SCENE -o OUT.exr [--gl-worker PATH] [--timeout S]
 //   [--threads N] [--shading] [--shadows] [--keep-scratch] [-q]
+// shadecheck reference cmd --renderer 'COMMAND' [--fidelity FILE] SCENE -o OUT.exr
+//   [--timeout S] [--keep-scratch] [-q]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -12,12 +14,19 @@
 #include "cli/commands.h"
 #include "exporters/povray/exporter.h"
 #include "reference/blender.h"
+#include "reference/command.h"
 #include "reference/gl.h"
 #include "reference/povray.h"
 #include "scene/error.h"
 #include "scene/loader.h"
+#include "util/atomic_write.h"
+#include "util/escape.h"
+#include "validate/coverage.h"
+#include "validate/renderers.h"
 
 namespace shadecheck::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -31,8 +40,8 @@ exporters::povray::ExportOptions export_options(const std::string& shading,
 
 struct ReferenceArgs {
     scene::Limits limits;
-    std::string scene, output, povray, blender, blend, gl_worker, shading, shadows,
-        precision = "png16";
+    std::string scene, output, povray, blender, blend, gl_worker, command, fidelity, shading,
+        shadows, precision = "png16";
     double timeout = 600;
     int threads = 0;
     double exposure = 0;
@@ -110,6 +119,49 @@ int run_reference_gl(const ReferenceArgs& a) {
     return 0;
 }
 
+/// `reference cmd`: a user's renderer through the renderer protocol, one
+/// scene; OUT.exr is linear float RGB (plus objectId when the renderer gave
+/// it) and, with --fidelity, OUT.fidelity.json the rows that apply to the scene.
+int run_reference_command(const ReferenceArgs& a) {
+    reference::RenderCommand command;
+    try {
+        command = reference::parse_render_command(a.command);
+    } catch (const Error& e) {
+        throw UsageError(fmt::format("--renderer '{}': {}", a.command, e.what()));
+    }
+    exporters::FidelityTable rows{"cmd", {}};
+    if (!a.fidelity.empty()) rows = validate::read_subject_fidelity(a.fidelity, "cmd");
+    const scene::Scene s = scene::load_scene(a.scene, a.limits);
+    print_warnings(s.warnings);
+    reference::CommandOptions o;
+    o.name = "cmd";
+    o.timeout_seconds = a.timeout;
+    o.keep_scratch = a.keep;
+    const reference::CommandResult r = reference::render_command(command, s, o);
+    const reference::Metadata meta = {{"shadecheck:scene", s.name},
+                                      {"shadecheck:renderer", "command " + r.program.string()},
+                                      {"shadecheck:command", a.command},
+                                      {"shadecheck:seconds", fmt::format("{:.6f}", r.seconds)}};
+    if (!a.fidelity.empty()) {
+        fs::path json = a.output;
+        json.replace_extension(".fidelity.json");
+        write_text_atomically(json, exporters::to_json(validate::subject_fidelity_for(
+                                                           rows, s, validate::scene_features(s)),
+                                                       s.name));
+    }
+    if (r.object_id)
+        reference::write_linear_exr(r.image, *r.object_id, a.output, meta);
+    else
+        reference::write_linear_exr(r.image, a.output, meta);
+    if (a.keep) std::cerr << fmt::format("scratch folder kept: {}\n", r.scratch.string());
+    if (!a.quiet)
+        std::cout << fmt::format("{}: {} {}x{}{}; {:.3f} s -> {}\n", s.name,
+                                 escape_control_bytes(r.program.string()), s.image.width,
+                                 s.image.height, r.object_id ? ", with objectId" : ", no objectId",
+                                 r.seconds, a.output);
+    return 0;
+}
+
 }  // namespace
 
 Run add_reference_command(CLI::App& app) {
@@ -171,7 +223,27 @@ Run add_reference_command(CLI::App& app) {
     add_shadows_option(gl, args->shadows, "Shadows (GL has none: only none is exact)");
     gl->add_flag("--keep-scratch", args->keep, "Keep the worker's scratch folder (for debugging)");
     gl->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
-    return [args, pov, bl, gl] {
+    CLI::App* cm = cmd->add_subcommand(
+        "cmd",
+        "Run your renderer COMMAND on a scene through the renderer protocol "
+        "(docs/your-renderer.md), check its OpenEXR, write linear float OpenEXR");
+    add_scene_input(cm, args->scene, args->limits);
+    cm->add_option("--renderer", args->command,
+                   "The command: words split as a shell splits them (never run through one), "
+                   "with {scene} {out} {width} {height} {dir}")
+        ->required();
+    cm->add_option("--fidelity", args->fidelity,
+                   "What the renderer reproduces (shadecheck-fidelity/1); also writes "
+                   "OUT.fidelity.json with the rows that apply to the scene");
+    cm->add_option("-o,--output", args->output,
+                   "Output OpenEXR (32-bit float, linear RGB, objectId when given)")
+        ->required();
+    cm->add_option("--timeout", args->timeout, "Seconds allowed for the renderer")
+        ->check(CLI::PositiveNumber);
+    cm->add_flag("--keep-scratch", args->keep, "Keep the renderer's scratch folder {dir}");
+    cm->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
+    return [args, pov, bl, gl, cm] {
+        if (cm->parsed()) return run_reference_command(*args);
         if (pov->parsed()) return run_reference_povray(*args);
         if (bl->parsed()) return run_reference_blender(*args);
         if (gl->parsed()) return run_reference_gl(*args);

@@ -1,4 +1,5 @@
 // shadecheck validate [SCENE...] [--renderers native,povray,blender,gl] [--allow-missing]
+//   [--renderer NAME=COMMAND]... [--renderer-fidelity NAME=FILE]...
 //   [--out DIR] [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
 //   [-k PATTERN]... [--list] [--last-failed] [--summary-md FILE]
 // Parse, run the suite (validate/validate.h), print the summary, exit 0 when
@@ -8,10 +9,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
 #include "cli/commands.h"
+#include "reference/command.h"
 #include "scene/error.h"
 #include "util/atomic_write.h"
 #include "util/read_file.h"
@@ -24,7 +27,7 @@ namespace {
 struct ValidateArgs {
     scene::Limits limits;
     std::optional<double> time_limit;
-    std::vector<std::string> scenes, select;
+    std::vector<std::string> scenes, select, subjects, subject_fidelity;
     std::string out = "report", junit, summary_md, shard = "1/1",
                 renderers = "native,povray,blender,gl";
     std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
@@ -80,8 +83,59 @@ void write_summary_md(const std::string& file, const validate::Json& results) {
     write_text_atomically(file, before + validate::summary_markdown(results));
 }
 
+/// `--renderer NAME=COMMAND` and `--renderer-fidelity NAME=FILE`, each
+/// checked as a usage error (exit 64) naming the flag and the value.
+std::vector<validate::SubjectRenderer> subject_renderers(const ValidateArgs& a) {
+    std::vector<validate::SubjectRenderer> out;
+    for (const std::string& spec : a.subjects) {
+        const auto eq = spec.find('=');
+        if (eq == std::string::npos)
+            throw UsageError(
+                fmt::format("--renderer '{}': expected NAME=COMMAND (for example "
+                            "mine='./my-renderer {{scene}} {{out}}'), found no '='",
+                            spec));
+        validate::SubjectRenderer r{spec.substr(0, eq), spec.substr(eq + 1), {}};
+        if (const std::string why = validate::subject_name_problem(r.name); !why.empty())
+            throw UsageError(fmt::format("--renderer '{}': {}", spec, why));
+        for (const auto& other : out)
+            if (other.name == r.name)
+                throw UsageError(fmt::format(
+                    "--renderer '{}': the name '{}' is given twice; expected each renderer's "
+                    "name once",
+                    spec, r.name));
+        if (r.command.find_first_not_of(" \t\n") == std::string::npos)
+            throw UsageError(
+                fmt::format("--renderer '{}': expected a COMMAND after '=', got none", spec));
+        try {
+            reference::parse_render_command(r.command);
+        } catch (const Error& e) {
+            throw UsageError(fmt::format("--renderer '{}': {}", spec, e.what()));
+        }
+        out.push_back(std::move(r));
+    }
+    for (const std::string& spec : a.subject_fidelity) {
+        const auto eq = spec.find('=');
+        if (eq == std::string::npos || eq + 1 == spec.size())
+            throw UsageError(fmt::format(
+                "--renderer-fidelity '{}': expected NAME=FILE (a shadecheck-fidelity/1 file)",
+                spec));
+        const std::string name = spec.substr(0, eq);
+        const auto it =
+            std::find_if(out.begin(), out.end(), [&](const auto& r) { return r.name == name; });
+        if (it == out.end())
+            throw UsageError(fmt::format(
+                "--renderer-fidelity '{}': no --renderer {}=COMMAND is given", spec, name));
+        if (!it->fidelity.empty())
+            throw UsageError(fmt::format(
+                "--renderer-fidelity '{}': renderer '{}' has a fidelity file already", spec, name));
+        it->fidelity = spec.substr(eq + 1);
+    }
+    return out;
+}
+
 int run_validate(const ValidateArgs& a) {
     validate::ValidateOptions o;
+    o.subjects = subject_renderers(a);
     for (const auto& s : a.scenes) o.scenes.emplace_back(s);
     o.scenes_dir = a.scenes_dir;
     o.renderers = split(a.renderers);
@@ -147,6 +201,14 @@ Run add_validate_command(CLI::App& app) {
     cmd->add_option("scenes", args->scenes, "Scene files (default: the built-in suite)");
     cmd->add_option("--renderers", args->renderers, "Comma-separated: native, povray, blender, gl")
         ->capture_default_str();
+    cmd->add_option("--renderer", args->subjects,
+                    "Your renderer, NAME=COMMAND (repeatable): run for each scene and "
+                    "compared with native raytrace (docs/your-renderer.md)")
+        ->allow_extra_args(false);
+    cmd->add_option("--renderer-fidelity", args->subject_fidelity,
+                    "NAME=FILE: what your renderer NAME reproduces (shadecheck-fidelity/1; "
+                    "default: every feature exact)")
+        ->allow_extra_args(false);
     cmd->add_flag(
         "--allow-missing", args->allow_missing,
         "A renderer in --renderers that cannot be used is SKIPPED, not an ERROR (exit 2)");

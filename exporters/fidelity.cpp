@@ -79,7 +79,8 @@ FidelityTable fidelity_from_json(const std::string& text, const std::string& lab
         for (const auto& row : doc.at("entries")) {
             FidelityEntry e;
             e.feature = row.at("feature").get<std::string>();
-            e.subject = row.at("subject").get<std::string>();
+            // Optional: a user's fidelity file may leave it out (the whole scene).
+            e.subject = row.contains("subject") ? row.at("subject").get<std::string>() : "";
             e.status = fidelity_from_string(row.at("status").get<std::string>(), label);
             e.why = row.at("why").get<std::string>();
             if (row.contains("bound"))

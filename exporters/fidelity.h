@@ -72,7 +72,8 @@ struct ShapesUsed {
 };
 ShapesUsed shapes_used(const scene::Scene& s);
 
-/// Reads what to_json wrote. Throws Error naming `label` on malformed input.
+/// Reads what to_json wrote (a row's `subject` may be left out: the whole scene).
+/// Throws Error naming `label` on malformed input.
 FidelityTable fidelity_from_json(const std::string& text, const std::string& label);
 
 }  // namespace shadecheck::exporters

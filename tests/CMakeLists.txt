@@ -152,6 +152,24 @@ target_compile_definitions(reference_tests PRIVATE
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(reference_tests PROPERTIES SKIP_RETURN_CODE 77)
 
+# A user's renderer through the renderer protocol (reference/command.h,
+# docs/your-renderer.md): the command's words and placeholders, runs of
+# `shadecheck render` and of small scripts as the user's renderer, and
+# validate with one (no POV-Ray needed).
+add_executable(command_tests
+  reference/command_test.cpp
+  validate/subject_test.cpp
+)
+target_link_libraries(command_tests PRIVATE shadecheck::validate shadecheck::reference
+  shadecheck::renderer fmt::fmt nlohmann_json::nlohmann_json shadecheck_catch_main
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+add_dependencies(command_tests shadecheck)
+target_compile_definitions(command_tests PRIVATE
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(command_tests)
+
 # validate, the main job: results.json, junit.xml, shards and merge, exit
 # codes, the reference cache, the failure atlas (small suites at 32 rows;
 # POV-Ray needed, as for reference_tests; exit 77 only with SHADECHECK_ALLOW_SKIP=1).

@@ -65,7 +65,8 @@ void run_batch(Context& c, Batch& b) {
 void start_reference_batches(Context& c, const std::vector<fs::path>& scene_files) {
     std::vector<std::shared_ptr<Batch>> batches;
     for (ReferenceState& r : c.references)
-        if (r.available) batches.push_back(std::make_shared<Batch>()), batches.back()->ref = &r;
+        if (r.available && !r.ref->subject())
+            batches.push_back(std::make_shared<Batch>()), batches.back()->ref = &r;
     for (const fs::path& file : scene_files) {
         const std::optional<scene::Scene> s = loaded(c, file);
         if (!s) continue;

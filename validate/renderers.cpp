@@ -5,11 +5,20 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <regex>
+#include <set>
+
 #include "exporters/gl/exporter.h"
 #include "exporters/povray/exporter.h"
+#include "reference/command.h"
 #include "reference/gl.h"
 #include "reference/povray.h"
 #include "scene/error.h"
+#include "util/read_file.h"
+#include "util/suggest.h"
+#include "validate/coverage.h"
+#include "validate/validate.h"
 
 #if SHADECHECK_HAVE_BLENDER
 #include "exporters/blender/exporter.h"
@@ -243,7 +252,146 @@ class Gl final : public Reference {
     ReferenceConfig m_config;
 };
 
+/// A user's renderer (the subject): the scene itself is what it reads, so
+/// prepare() keeps the scene (with validate's changes) and the rows of its
+/// fidelity file that apply to it; render() runs the command.
+class Command final : public Reference {
+  public:
+    explicit Command(CommandConfig c)
+        : m_config(std::move(c)), m_command(reference::parse_render_command(m_config.command)) {}
+    std::string name() const override { return m_config.name; }
+    std::string label() const override { return m_config.name; }
+    bool subject() const override { return true; }
+    std::string probe() override {
+        return "command " + reference::resolve_program(m_command).string();
+    }
+    int exporter_version() const override { return 0; }
+    std::string settings() const override { return m_config.command; }
+    Prepared prepare(const scene::Scene& s) const override {
+        auto scene = std::make_shared<scene::Scene>(s);
+        Prepared p;
+        p.fidelity = subject_fidelity_for(m_config.fidelity, s, scene_features(s));
+        p.handle = scene;
+        return p;
+    }
+    ReferenceRender render(const Prepared& p) const override {
+        const auto& s = *static_cast<const scene::Scene*>(p.handle.get());
+        reference::CommandOptions o;
+        o.name = m_config.name;
+        o.timeout_seconds = m_config.timeout_seconds;
+        reference::CommandResult r = reference::render_command(m_command, s, o);
+        ReferenceRender out;
+        out.image = std::move(r.image);
+        out.object_id = std::move(r.object_id);
+        out.fidelity = p.fidelity;
+        out.version = "command " + r.program.string();
+        out.seconds = r.seconds;
+        out.render_seconds = r.seconds;
+        return out;
+    }
+
+  private:
+    CommandConfig m_config;
+    reference::RenderCommand m_command;
+};
+
 }  // namespace
+
+std::unique_ptr<Reference> make_command_renderer(const CommandConfig& config) {
+    return std::make_unique<Command>(config);
+}
+
+namespace {
+
+/// Every tag a row of a user's fidelity file may name.
+std::set<std::string> subject_tags() {
+    std::set<std::string> tags = {"ambient",
+                                  "diffuse",
+                                  "specular.phong",
+                                  "specular.blinn",
+                                  "attenuation.none",
+                                  "attenuation.inverse_square",
+                                  "attenuation.quadratic",
+                                  "light.directional",
+                                  "lights.multiple",
+                                  "shadows",
+                                  "depth_cue",
+                                  "shading.flat",
+                                  "shading.gouraud",
+                                  "shading.phong",
+                                  "camera.orthographic",
+                                  "mesh",
+                                  "transform",
+                                  "image"};
+    for (const FeatureInfo& f : feature_vocabulary())
+        for (const std::string& t : fidelity_tags_of(f.name)) tags.insert(t);
+    for (const char* shape : {"sphere", "plane", "box", "tessellated_sphere", "teapot", "mesh"})
+        tags.insert(std::string("shape.") + shape);
+    return tags;
+}
+
+}  // namespace
+
+exporters::FidelityTable read_subject_fidelity(const std::filesystem::path& file,
+                                               const std::string& name) {
+    const std::string label = fmt::format("--renderer-fidelity {}={}", name, file.string());
+    const std::string text = read_regular_file(file, "fidelity file", 64u << 20);
+    exporters::FidelityTable t = exporters::fidelity_from_json(text, label);
+    t.renderer = name;
+    const std::set<std::string> tags = subject_tags();
+    const std::vector<std::string> known(tags.begin(), tags.end());
+    for (std::size_t k = 0; k < t.entries.size(); ++k) {
+        const std::string& f = t.entries[k].feature;
+        if (tags.count(f)) continue;
+        const std::string near = nearest(f, known);
+        const std::string hint =
+            !near.empty() && edit_distance(f, near) <= std::max<std::size_t>(2, f.size() / 3) ? near
+                                                                                              : "";
+        throw Error(fmt::format(
+            "{}: entries[{}]: feature '{}' is not a feature tag of docs/scene-format.md nor "
+            "shape.NAME{}",
+            label, k, f, hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+    }
+    return t;
+}
+
+exporters::FidelityTable subject_fidelity_for(const exporters::FidelityTable& table,
+                                              const scene::Scene& s,
+                                              const std::vector<std::string>& features) {
+    std::set<std::string> exercised = {"image"};
+    for (const std::string& f : features) {
+        // A shape.NAME row applies by the objects' shapes alone (below): the
+        // tags of vsd.raytrace and shape.mesh name shapes the scene may not have.
+        for (const std::string& t : fidelity_tags_of(f))
+            if (t.rfind("shape.", 0) != 0) exercised.insert(t);
+        if (f == "shape.mesh") exercised.insert("mesh");
+        if (f == "depth_cue.before_near" || f == "depth_cue.inside" || f == "depth_cue.beyond_far")
+            exercised.insert("depth_cue");
+    }
+    for (const scene::Object& o : s.objects)
+        exercised.insert(std::string("shape.") + scene::shape_name(o.shape));
+    exporters::FidelityTable out;
+    out.renderer = table.renderer;
+    for (const exporters::FidelityEntry& e : table.entries)
+        if (exercised.count(e.feature)) out.add(e);
+    return out;
+}
+
+std::string subject_name_problem(const std::string& name) {
+    static const std::regex pattern("[a-z0-9][a-z0-9_-]*");
+    if (name.empty()) return "expected a name before '=', got none";
+    if (name.size() > 32)
+        return fmt::format("expected a name of at most 32 characters, got {}", name.size());
+    if (!std::regex_match(name, pattern))
+        return fmt::format(
+            "expected a name of [a-z0-9][a-z0-9_-]* (lower-case letters, digits, '_' and '-', "
+            "not first), got '{}'",
+            name);
+    for (const char* taken : {"native", "povray", "blender", "gl", "closed-form"})
+        if (name == taken)
+            return fmt::format("'{}' is a built-in renderer's name; choose another", name);
+    return "";
+}
 
 std::unique_ptr<Reference> make_gl(const ReferenceConfig& config) {
     return std::make_unique<Gl>(config);

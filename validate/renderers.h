@@ -25,6 +25,9 @@ struct ReferenceRender {
     std::vector<Term> terms;            ///< per-term images where the renderer gives them
     exporters::FidelityTable fidelity;  ///< the export's table plus the output-precision row
     std::string version;
+    /// Per pixel, object index + 1 (0: background), when the renderer gave it
+    /// (a user's renderer's optional objectId channel).
+    std::optional<std::vector<float>> object_id;
     double seconds = 0;         ///< every process, wall (a batch's: this scene's share)
     double render_seconds = 0;  ///< the renderer's own render time
     int processes = 1;          ///< the processes render() started (a batch counts its own)
@@ -54,7 +57,10 @@ struct Prepared {
 class Reference {
   public:
     virtual ~Reference() = default;
-    virtual std::string name() const = 0;   ///< "povray", "blender"
+    virtual std::string name() const = 0;  ///< "povray", "blender"
+    /// True for a user's renderer (the subject of the run: never cached,
+    /// diagnosed when it fails, not in the reference pairs).
+    virtual bool subject() const { return false; }
     virtual std::string label() const = 0;  ///< "POV-Ray", "Blender"
     /// Finds the renderer and returns its version. Throws Error with the reason
     /// it cannot be used (missing, wrong version, support not built).
@@ -86,6 +92,30 @@ std::unique_ptr<Reference> make_blender(const ReferenceConfig& config);
 /// OpenGL fixed-function lighting through Mesa's llvmpipe (exporters/gl,
 /// reference/gl); `executable` is the GL worker (empty: beside shadecheck).
 std::unique_ptr<Reference> make_gl(const ReferenceConfig& config);
+
+/// A user's renderer through the renderer protocol (reference/command.h,
+/// docs/your-renderer.md): `command` run for each scene; `fidelity` its
+/// rows (read_subject_fidelity), empty for every feature exact.
+struct CommandConfig {
+    std::string name, command;
+    exporters::FidelityTable fidelity;
+    double timeout_seconds = 600;
+};
+std::unique_ptr<Reference> make_command_renderer(const CommandConfig& config);
+
+/// Reads a user's fidelity file (`shadecheck-fidelity/1`) for renderer
+/// `name`. Throws Error naming the file and the row when a row's feature is
+/// neither a feature tag (docs/scene-format.md, or a tag fidelity rows use:
+/// coverage.h fidelity_tags_of) nor shape.NAME of a shape.
+exporters::FidelityTable read_subject_fidelity(const std::filesystem::path& file,
+                                               const std::string& name);
+
+/// The rows of `table` that apply to scene `s`: a `shape.NAME` row when an
+/// object has that shape, any other when the scene exercises the feature
+/// (`features`: scene_features(s), through fidelity_tags_of).
+exporters::FidelityTable subject_fidelity_for(const exporters::FidelityTable& table,
+                                              const scene::Scene& s,
+                                              const std::vector<std::string>& features);
 
 /// True when this build includes the Blender exporter and runner.
 bool blender_support_built();

@@ -164,6 +164,9 @@ std::string summary_rows(const Results& results) {
                      (!v || *v == Verdict::pass)) ||
                     c.id == "native.raytrace--" + r.name)
                     v = c.verdict;
+                else if (c.id == "native.raytrace--" + r.name + ".objectId" &&
+                         (!v || *v == Verdict::pass || *v == Verdict::warning))
+                    v = c.verdict;  // a user's renderer: its object ids too
             s += "<td>" + (v ? verdict_span(*v) : verdict_span(std::string())) + "</td>";
         }
         s += fmt::format("<td>{}</td><td><small>{}</small></td></tr>\n",
@@ -305,11 +308,16 @@ std::string renderer_of(const std::string& id) {
 }
 
 std::string reproduce(const ItemRecord& scene, const ComparisonRecord& c) {
-    std::string renderers = "native";
-    for (const std::string& r : {renderer_of(c.a), renderer_of(c.b)})
-        if (r != "native" && renderers.find(r) == std::string::npos) renderers += "," + r;
-    std::string s = fmt::format("shadecheck validate -k {} --renderers {} --keep-exr --out {}",
-                                shell_word(exact_pattern(scene.name)), renderers,
+    std::string renderers = "native", subject;
+    for (const std::string& r : {renderer_of(c.a), renderer_of(c.b)}) {
+        if (r == "native" || renderers.find(r) != std::string::npos) continue;
+        if (r == "povray" || r == "blender" || r == "gl")
+            renderers += "," + r;
+        else  // a user's renderer: its own flag, with the command of the run
+            subject = fmt::format(" --renderer {}='COMMAND' (COMMAND as in the run)", r);
+    }
+    std::string s = fmt::format("shadecheck validate -k {} --renderers {}{} --keep-exr --out {}",
+                                shell_word(exact_pattern(scene.name)), renderers, subject,
                                 shell_word("repro-" + scene.name));
     if (c.maps && c.maps->a_exr && c.maps->b_exr)
         s += fmt::format("\nshadecheck compare {} {}", shell_word(*c.maps->a_exr),

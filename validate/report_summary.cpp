@@ -2,6 +2,7 @@
 // results' records.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -60,7 +61,8 @@ std::string renderer_cell(const ItemRecord& scene, const std::string& renderer,
     const auto mine = [&](const ComparisonRecord& c) {
         return renderer == "native" ? c.id.rfind("native.raytrace--native", 0) == 0 ||
                                           c.id.rfind("native.raytrace--closed-form.", 0) == 0
-                                    : c.id == "native.raytrace--" + renderer;
+                                    : c.id == "native.raytrace--" + renderer ||
+                                          c.id == "native.raytrace--" + renderer + ".objectId";
     };
     std::optional<Verdict> worst;
     bool partial = false;
@@ -107,14 +109,16 @@ std::string summary_table(const Results& results) {
                 r.name, r.reason.value_or(""));
     }
     std::string s = fmt::format("{:<34}", "scene");
-    for (const auto& r : refs) s += fmt::format(" {:>8}", r);
+    // A user's renderer may have a longer name than the built-in ones: its column widens.
+    const auto width = [](const std::string& r) { return std::max<std::size_t>(8, r.size()); };
+    for (const auto& r : refs) s += fmt::format(" {:>{}}", r, width(r));
     s += "  verdict\n";
     std::map<Verdict, int> counts;
     std::set<std::string> unchecked;  // the features behind the starred cells
     for (const ItemRecord& scene : results.scenes) {
         s += fmt::format("{:<34}", scene.name.substr(0, 34));
         for (const auto& r : refs) {
-            s += fmt::format(" {:>8}", renderer_cell(scene, r, unchecked));
+            s += fmt::format(" {:>{}}", renderer_cell(scene, r, unchecked), width(r));
         }
         counts[scene.verdict]++;
         s += "  " + short_verdict(scene.verdict);
@@ -131,7 +135,7 @@ std::string summary_table(const Results& results) {
         for (const ItemRecord& item : *items) {
             counts[item.verdict]++;
             s += fmt::format("{:<34}", fmt::format("{} {}", part, item.name).substr(0, 34));
-            for (std::size_t k = 0; k < refs.size(); ++k) s += fmt::format(" {:>8}", "");
+            for (const auto& r : refs) s += fmt::format(" {:>{}}", "", width(r));
             s += "  " + short_verdict(item.verdict) + "\n";
         }
     s += header_notes;

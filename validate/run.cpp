@@ -14,6 +14,7 @@
 #include <set>
 #include <thread>
 
+#include "reference/command.h"
 #include "scene/error.h"
 #include "util/atomic_write.h"
 #include "validate/run_context.h"
@@ -188,7 +189,8 @@ std::vector<Item> selected_items(std::vector<Item> items, const ValidateOptions&
     return out;
 }
 
-void probe_renderers(Context& c, const ValidateOptions& o) {
+void probe_renderers(Context& c, const ValidateOptions& o,
+                     const std::vector<exporters::FidelityTable>& subject_tables) {
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const int jobs = o.jobs > 0 ? o.jobs : int(hw);
     ReferenceConfig pov{o.povray, o.timeout_seconds, std::max(1, int(hw) / jobs)};
@@ -197,9 +199,14 @@ void probe_renderers(Context& c, const ValidateOptions& o) {
     refs.push_back(make_povray(pov));
     refs.push_back(make_blender(bl));
     refs.push_back(make_gl({{}, o.timeout_seconds, std::max(1, int(hw) / jobs)}));
+    // Users' renderers, after the references (their fidelity files read before the run).
+    for (std::size_t k = 0; k < o.subjects.size(); ++k)
+        refs.push_back(make_command_renderer(
+            {o.subjects[k].name, o.subjects[k].command, subject_tables[k], o.timeout_seconds}));
     c.native = std::find(o.renderers.begin(), o.renderers.end(), "native") != o.renderers.end();
     for (auto& r : refs) {
-        if (std::find(o.renderers.begin(), o.renderers.end(), r->name()) == o.renderers.end())
+        if (!r->subject() &&
+            std::find(o.renderers.begin(), o.renderers.end(), r->name()) == o.renderers.end())
             continue;
         ReferenceState st;
         try {
@@ -211,6 +218,30 @@ void probe_renderers(Context& c, const ValidateOptions& o) {
         st.ref = std::move(r);
         c.references.push_back(std::move(st));
     }
+}
+
+/// The users' renderers checked before anything runs: each name, unique, a
+/// command that splits (reference/command.h), and each fidelity file read.
+std::vector<exporters::FidelityTable> check_subjects(const ValidateOptions& o) {
+    std::vector<exporters::FidelityTable> tables;
+    std::set<std::string> names;
+    for (const SubjectRenderer& r : o.subjects) {
+        if (const std::string why = subject_name_problem(r.name); !why.empty())
+            throw Error(fmt::format("--renderer {}={}: {}", r.name, r.command, why));
+        if (!names.insert(r.name).second)
+            throw Error(
+                fmt::format("--renderer {}=...: the name '{}' is given twice; expected "
+                            "each renderer's name once",
+                            r.name, r.name));
+        try {
+            reference::parse_render_command(r.command);
+        } catch (const Error& e) {
+            throw Error(fmt::format("--renderer {}={}: {}", r.name, r.command, e.what()));
+        }
+        tables.push_back(r.fidelity.empty() ? exporters::FidelityTable{r.name, {}}
+                                            : read_subject_fidelity(r.fidelity, r.name));
+    }
+    return tables;
 }
 
 const char* const kRequired =
@@ -295,13 +326,14 @@ Json run_validate(const ValidateOptions& o) {
         if (r != "native" && r != "povray" && r != "blender" && r != "gl")
             throw Error(
                 fmt::format("--renderers: expected native, povray, blender or gl, got '{}'", r));
+    const std::vector<exporters::FidelityTable> subject_tables = check_subjects(o);
     std::vector<Item> all = suite_items(o);
     check_suite(all, o);
     all = selected_items(std::move(all), o);
     create_output_folder(o.out, "output");
     const fs::path cache_root = o.cache_dir.empty() ? default_cache_dir(o.out) : o.cache_dir;
     Context c(o, ReferenceCache(cache_root, o.use_cache));
-    probe_renderers(c, o);
+    probe_renderers(c, o, subject_tables);
 
     std::vector<std::pair<std::size_t, const Item*>> mine;
     for (std::size_t i = 0; i < all.size(); ++i)
@@ -372,7 +404,8 @@ Json run_validate(const ValidateOptions& o) {
                                      : RendererStatus::missing;
         j.required = !o.allow_missing;
         if (r.available) {
-            j.version = r.version, j.exporter_version = r.ref->exporter_version();
+            j.version = r.version;
+            if (!r.ref->subject()) j.exporter_version = r.ref->exporter_version();
             const RendererTime spent = c.renderer_time[j.name];
             j.seconds = spent.seconds, j.processes = spent.processes;
         } else

@@ -204,6 +204,17 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
         ReferencePlan plan = plan_reference(r, s);
         out = std::move(plan.out);
         if (!plan.prepared) return out;
+        if (r.ref->subject()) {
+            // The user's renderer is what is under test: never cached, never
+            // batched; rendered every run.
+            c.progress(fmt::format("{}: rendering with {}", s.name, r.ref->label()));
+            out.render = r.ref->render(*plan.prepared);
+            c.spent(r.ref->name(), out.render->processes, out.render->seconds);
+            out.fidelity = out.render->fidelity;
+            out.status = RenderStatus::ok;
+            out.seconds = since(t0);
+            return out;
+        }
         const CacheKeyInputs& key = plan.key;
         CacheLookup hit = c.cache.find(key);
         out.cache = hit.state;
@@ -301,6 +312,9 @@ struct SceneRun {
                                 const std::string& a_id);
     RenderRecord reference_record(const std::string& id, const ReferenceOutcome& o) const;
     void reference_comparison(ReferenceState& r);
+    /// A user's objectId against native raytrace's, off the edge band (gating).
+    ComparisonRecord object_id_comparison(const std::string& id,
+                                          const std::vector<float>& theirs) const;
     /// Each pair of references that rendered (informational, not gated).
     void reference_pairs();
     const SubjectMaps& subjects_for(const std::vector<const exporters::FidelityTable*>& tables);
@@ -584,8 +598,59 @@ void SceneRun::reference_comparison(ReferenceState& r) {
         rec.not_checked = {o.phong_as_blinn ? "specular.phong" : "shading.gouraud"};
     }
     rec.features_checked = comparison_coverage(features, id, &o.fidelity, o.gouraud_as_phong);
+    if (r.ref->subject()) {
+        // A user's renderer is held exact on every feature its fidelity rows do not name.
+        for (auto& [feature, how] : rec.features_checked.items())
+            if (how.get<std::string>().rfind("not checked: no fidelity row of ", 0) == 0)
+                how = "exact";
+        // diag: a failing subject comparison gets its per-term diagnosis here.
+        if (!o.render->object_id)
+            rec.reason += "; object ids not checked: the image has no objectId channel";
+        comparisons.push_back(std::move(rec));
+        if (o.render->object_id)
+            comparisons.push_back(object_id_comparison(id, *o.render->object_id));
+        return;  // the user's renderer is not one of the informational reference pairs
+    }
     comparisons.push_back(std::move(rec));
     refs.emplace_back(id, std::move(*o.render));
+}
+
+ComparisonRecord SceneRun::object_id_comparison(const std::string& id,
+                                                const std::vector<float>& theirs) const {
+    const std::string rt = native_id(NativeMethod::raytrace);
+    ComparisonRecord rec;
+    rec.id = rt + "--" + id + ".objectId";
+    rec.a = rt, rec.b = id, rec.gating = true;
+    const std::size_t w = std::size_t(s.image.width), n = w * std::size_t(s.image.height);
+    std::size_t off = 0, checked = 0, first = 0;
+    for (std::size_t p = 0; p < n && p < theirs.size(); ++p) {
+        if (!subjects.band.empty() && subjects.band[p]) continue;
+        ++checked;
+        if (theirs[p] == float(raytrace->object_id[p])) continue;
+        if (off++ == 0) first = p;
+    }
+    if (off == 0) {
+        rec.verdict = Verdict::pass;
+        rec.reason = fmt::format(
+            "objectId equals native's on all {} pixels off the edge band (object index + 1, 0 "
+            "for the background)",
+            checked);
+    } else {
+        rec.verdict = Verdict::failure;
+        rec.reason = fmt::format(
+            "objectId differs from native's on {} of {} pixels off the edge band; first at pixel "
+            "({}, {}): {} has {:g}, native {:g} (object index + 1, 0 for the background)",
+            off, checked, first % w, first / w, id, double(theirs[first]),
+            double(raytrace->object_id[first]));
+    }
+    // Object ids check visibility: which object each pixel shows.
+    Json f = Json::object();
+    for (const std::string& x : features)
+        if (x == "vsd.raytrace" || x.rfind("shape.", 0) == 0 || x.rfind("camera.", 0) == 0 ||
+            x == "transform")
+            f[x] = "exact";
+    rec.features_checked = f;
+    return rec;
 }
 
 void SceneRun::reference_pairs() {

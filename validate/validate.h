@@ -31,6 +31,19 @@ struct Shard {
 /// Parses "K/N" (1 ≤ K ≤ N). Throws Error naming what was found.
 Shard parse_shard(const std::string& text);
 
+/// A user's renderer, the subject (docs/your-renderer.md): `--renderer
+/// NAME=COMMAND` and its `--renderer-fidelity NAME=FILE`.
+struct SubjectRenderer {
+    std::string name;                ///< [a-z0-9][a-z0-9_-]*, at most 32 characters
+    std::string command;             ///< split as reference/command.h splits it
+    std::filesystem::path fidelity;  ///< a shadecheck-fidelity/1 file; empty: every feature exact
+};
+
+/// Why `name` cannot name a user's renderer, "" when it can: the pattern,
+/// the length, and the built-in names (native, povray, blender, gl,
+/// closed-form).
+std::string subject_name_problem(const std::string& name);
+
 struct ValidateOptions {
     std::vector<std::filesystem::path> scenes;  ///< empty: the built-in suite
     std::filesystem::path scenes_dir;           ///< the built-in suite's folder
@@ -47,7 +60,10 @@ struct ValidateOptions {
     bool use_cache = true;
     std::filesystem::path cache_dir;        ///< empty: default_cache_dir()
     std::filesystem::path povray, blender;  ///< executables; empty: PATH
-    double timeout_seconds = 600;           ///< per reference process
+    /// Users' renderers, each compared against native raytrace (gating,
+    /// never cached), in this order after the references.
+    std::vector<SubjectRenderer> subjects;
+    double timeout_seconds = 600;  ///< per reference process
     /// Limits on each scene (docs/scene-format.md#limits); a scene over one is an ERROR.
     scene::Limits limits;
     /// Seconds each native render may take (`--time-limit`); over it, an ERROR.

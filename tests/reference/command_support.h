@@ -1,7 +1,10 @@
 #pragma once
 // Shared by the renderer-protocol tests: scratch folders, small copies of
 // built-in scenes, and OpenEXR files a "renderer" can copy to {out}.
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 #include <filesystem>
 #include <fstream>
@@ -48,6 +51,27 @@ fs::path small_scene(const fs::path& dir, const std::string& name, int width, in
 
 inline fs::path small_scene(const fs::path& dir, const std::string& name, int width, int height) {
     return small_scene(dir, name, width, height, [](auto&) {});
+}
+
+struct CliResult {
+    int exit_code;  ///< -1 when it did not exit normally
+    std::string out, err;
+};
+
+/// Runs `command` through /bin/sh (a test's own command line, not the
+/// protocol's), stderr through a file in `dir`.
+inline CliResult run_cli(const std::string& command, const fs::path& dir) {
+    const fs::path err = dir / "stderr.txt";
+    FILE* pipe = popen((command + " 2>'" + err.string() + "'").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (pipe) {
+        const std::size_t n = fread(buf, 1, sizeof buf, pipe);
+        if (n == 0) break;
+        out.append(buf, n);
+    }
+    const int status = pipe ? pclose(pipe) : -1;
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
 }
 
 enum class Ids { none, native, shifted };

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "reference/command.h"
+#include "reference/process.h"
 #include "renderer/render.h"
 #include "scene/error.h"
 #include "scene/loader.h"
@@ -162,8 +163,9 @@ TEST_CASE("command: a command without {out} or without a word is refused") {
 }
 
 TEST_CASE("command: the program is a path with a slash, else searched on PATH") {
-    CHECK(reference::resolve_program(reference::parse_render_command("sh {out}")) == "/bin/sh" ||
-          reference::resolve_program(reference::parse_render_command("sh {out}")) == "/usr/bin/sh");
+    const fs::path sh = reference::resolve_program(reference::parse_render_command("sh {out}"));
+    CHECK(sh == reference::find_on_path("sh"));
+    CHECK(sh.is_absolute());
     CHECK(reference::resolve_program(reference::parse_render_command("/bin/sh {out}")) ==
           "/bin/sh");
     const std::string missing = error_of([] {
@@ -370,4 +372,87 @@ TEST_CASE("command run: a program that is missing is named before anything runs"
     const scene::Scene s = scene::load_scene(small_scene(dir, "phong-m3", 8, 8));
     CHECK_THAT(run_error("no-such-renderer-xyz {scene} {out}", s),
                Catch::Contains("renderer program no-such-renderer-xyz: not found on PATH"));
+}
+
+// ---- the command line ------------------------------------------------------------------
+
+namespace {
+
+test::CliResult cli(const std::string& args, const fs::path& dir) {
+    return test::run_cli(std::string("'") + SHADECHECK_BINARY + "' " + args, dir);
+}
+
+}  // namespace
+
+TEST_CASE("command cli: a bad --renderer is a usage error, exit 64, naming the flag and value") {
+    const fs::path dir = test::scratch("cli-usage");
+    const std::string scene = test::small_scene(dir, "phong-m3", 8, 8).string();
+    const std::string v = "validate --renderers native --no-chart --no-atlas --out '" +
+                          (dir / "out").string() + "' '" + scene + "' ";
+    struct Case {
+        std::string args, expected;
+    };
+    const std::vector<Case> cases = {
+        {"--renderer 'Mine=r {out}'", "--renderer 'Mine=r {out}': expected a name of"},
+        {"--renderer 'r {out}'", "--renderer 'r {out}': expected NAME=COMMAND"},
+        {"--renderer 'mine='", "expected a COMMAND after '='"},
+        {"--renderer 'povray=r {out}'", "built-in renderer's name"},
+        {"--renderer '" + std::string(33, 'a') + "=r {out}'", "at most 32 characters, got 33"},
+        {"--renderer 'mine=r {scene} {out} | tee log'", "unquoted '|'"},
+        {"--renderer \"mine=r 'x {out}\"", "unterminated single quote"},
+        {"--renderer 'mine=r {scene} {output}'", "unknown placeholder {output}"},
+        {"--renderer 'mine=r {scene}'", "expected {out}"},
+        {"--renderer 'mine=r {out}' --renderer 'mine=s {out}'", "given twice"},
+        {"--renderer 'mine=r {out}' --renderer-fidelity 'other=f.json'",
+         "no --renderer other=COMMAND"},
+        {"--renderer 'mine=r {out}' --renderer-fidelity 'mine'", "expected NAME=FILE"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args);
+        const test::CliResult r = cli(v + c.args, dir);
+        CHECK(r.exit_code == 64);
+        CHECK_THAT(r.err, Catch::Contains("shadecheck: usage error: "));
+        CHECK_THAT(r.err, Catch::Contains(c.expected));
+    }
+    CHECK_FALSE(fs::exists(dir / "out"));  // refused before anything runs
+    const test::CliResult r = cli("reference cmd --renderer 'r {scene}' '" + scene + "' -o '" +
+                                      (dir / "x.exr").string() + "'",
+                                  dir);
+    CHECK(r.exit_code == 64);
+    CHECK_THAT(r.err, Catch::Contains("--renderer 'r {scene}': renderer command: expected {out}"));
+}
+
+TEST_CASE(
+    "command cli: reference cmd writes linear float RGB with objectId and the fidelity rows") {
+    const fs::path dir = test::scratch("cli-reference");
+    const std::string scene = test::small_scene(dir, "phong-m3", 16, 12).string();
+    std::ofstream(dir / "fidelity.json") << R"({"format": "shadecheck-fidelity/1", "renderer": "x",
+      "entries": [{"feature": "specular.phong", "status": "approximate", "why": "float",
+                   "bound": {"value": 1e-4, "kind": "relative"}},
+                  {"feature": "shape.teapot", "status": "unsupported", "why": "no teapot"}]})";
+    const fs::path out = dir / "mine.exr";
+    const test::CliResult r =
+        cli(fmt::format("reference cmd --renderer \"'{}' render --method raytrace {{scene}} -o "
+                        "{{out}} -q\" --fidelity '{}' '{}' -o '{}'",
+                        SHADECHECK_BINARY, (dir / "fidelity.json").string(), scene, out.string()),
+            dir);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("phong-m3:"));
+    CHECK_THAT(r.out, Catch::Contains("16x12, with objectId"));
+    const auto in = image_file::open(out);
+    CHECK(in->header().channels == std::vector<std::string>{"R", "G", "B", "objectId"});
+    CHECK(in->header().pixel_type == "float");
+    const auto rows = nlohmann::json::parse(test::slurp(dir / "mine.fidelity.json"));
+    REQUIRE(rows["entries"].size() == 1);  // the teapot row does not apply to this scene
+    CHECK(rows["entries"][0]["feature"] == "specular.phong");
+    // A failing renderer: exit 1, the reason, nothing written.
+    const fs::path none = dir / "none.exr";
+    const test::CliResult bad =
+        cli(fmt::format("reference cmd --renderer \"sh -c 'exit 3' sh {{out}}\" '{}' -o '{}'",
+                        scene, none.string()),
+            dir);
+    CHECK(bad.exit_code == 1);
+    CHECK_THAT(bad.err, Catch::Contains("exited with status 3"));
+    CHECK_FALSE(fs::exists(none));
 }
