@@ -159,13 +159,16 @@ catch_discover_tests(reference_tests PROPERTIES SKIP_RETURN_CODE 77)
 add_executable(command_tests
   reference/command_test.cpp
   validate/subject_test.cpp
+  validate/subject_example_test.cpp
 )
 target_link_libraries(command_tests PRIVATE shadecheck::validate shadecheck::reference
   shadecheck::renderer fmt::fmt nlohmann_json::nlohmann_json shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
-add_dependencies(command_tests shadecheck)
+add_dependencies(command_tests shadecheck minimal-renderer)
 target_compile_definitions(command_tests PRIVATE
   SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>"
+  MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
+  MINIMAL_RENDERER_FIDELITY="${PROJECT_SOURCE_DIR}/examples/minimal-renderer/fidelity.json"
   SHADECHECK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(command_tests)
