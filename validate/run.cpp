@@ -322,10 +322,17 @@ ItemRecord run_item(Context& c, const Item& item) {
 }  // namespace
 
 Json run_validate(const ValidateOptions& o) {
-    for (const std::string& r : o.renderers)
-        if (r != "native" && r != "povray" && r != "blender" && r != "gl")
-            throw Error(
-                fmt::format("--renderers: expected native, povray, blender or gl, got '{}'", r));
+    for (const std::string& r : o.renderers) {
+        if (r == "native" || r == "povray" || r == "blender" || r == "gl") continue;
+        // A user's renderer runs because --renderer names it; naming it here too is harmless.
+        if (std::any_of(o.subjects.begin(), o.subjects.end(),
+                        [&](const SubjectRenderer& x) { return x.name == r; }))
+            continue;
+        throw Error(fmt::format(
+            "--renderers: expected native, povray, blender, gl or the NAME of a --renderer, got "
+            "'{}'",
+            r));
+    }
     const std::vector<exporters::FidelityTable> subject_tables = check_subjects(o);
     std::vector<Item> all = suite_items(o);
     check_suite(all, o);

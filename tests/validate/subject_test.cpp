@@ -121,6 +121,7 @@ TEST_CASE("validate subject: a renderer with ks doubled fails, naming the compar
                                    SHADECHECK_BINARY, wrong.string()),
                        {}}});
     o.scenes = {scene};
+    o.renderers = {"native", "wrong"};  // naming it in --renderers too is allowed
     const Json results = validate::run_validate(o);
     const Json c = comparison(results, "phong-m3", "native.raytrace--wrong");
     REQUIRE(c.is_object());
