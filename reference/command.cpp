@@ -243,7 +243,9 @@ std::optional<std::string> changed_scene_text(const scene::Scene& s) {
         for (std::size_t i = 0; i < j["objects"].size() && i < s.objects.size(); ++i) {
             Json& o = j["objects"][i];
             const scene::Object& so = s.objects[i];
+            // An object's shading is one of flat, gouraud, phong ("auto" is the scene's only).
             if (o.is_object() && !scene::is_analytic(so.shape) && so.shading &&
+                *so.shading != scene::Shading::automatic &&
                 o.value("shading", std::string()) != scene::to_string(*so.shading))
                 o["shading"] = scene::to_string(*so.shading);
         }
