@@ -268,3 +268,29 @@ TEST_CASE("validate subject: fidelity rows apply only to scenes that exercise th
     const V shadow = applying("shadow-sphere-on-plane");
     CHECK(std::find(shadow.begin(), shadow.end(), "shadows") != shadow.end());
 }
+
+TEST_CASE("validate subject: Gouraud or R·V alone unsupported is compared through the twins") {
+    const fs::path dir = test::scratch("validate-twins");
+    const auto rows = [&](const char* file, const char* feature) {
+        std::ofstream(dir / file) << fmt::format(
+            R"({{"format": "shadecheck-fidelity/1", "renderer": "x",
+               "entries": [{{"feature": "{}", "status": "unsupported", "why": "not yet"}}]}})",
+            feature);
+        return dir / file;
+    };
+    validate::ValidateOptions o = subject_options(
+        dir / "out", {{"nogouraud", native_command(), rows("gouraud.json", "shading.gouraud")},
+                      {"norv", native_command(), rows("rv.json", "specular.phong")}});
+    // The renderer is given the twin's scene file: a copy with the meshes shaded Phong, or
+    // with every highlight Blinn; rendered as it is, it would not match native's twin.
+    o.scenes = {fs::path(SHADECHECK_SCENES) / "tessellated-sphere-gouraud.json"};
+    const Json results = validate::run_validate(o);
+    const Json g = comparison(results, "tessellated-sphere-gouraud", "native.raytrace--nogouraud");
+    CHECK(g["verdict"] == "PASS");
+    CHECK(g["a"] == "native.raytrace-as-phong");
+    CHECK_THAT(g["reason"].get<std::string>(), Catch::Contains("Gouraud not checked by nogouraud"));
+    const Json b = comparison(results, "tessellated-sphere-gouraud", "native.raytrace--norv");
+    CHECK(b["verdict"] == "PASS");
+    CHECK(b["a"] == "native.raytrace-as-blinn");
+    CHECK_THAT(b["reason"].get<std::string>(), Catch::Contains("R·V not checked by norv"));
+}
