@@ -49,6 +49,7 @@ add_subdirectory(exporters)
 add_subdirectory(reference)
 add_subdirectory(validate)
 add_subdirectory(cli)
+include(cmake/package.cmake)
 
 if(SHADECHECK_TESTS)
   find_package(Catch2 2 REQUIRED)

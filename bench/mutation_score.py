@@ -225,7 +225,7 @@ def validate(binary, src, out, jobs, cache_dir, keep_exr, suite_only):
     if os.path.isdir(out):
         shutil.rmtree(out)
     cmd = [binary, "validate", "--out", out, "--jobs", str(jobs), "-q",
-           "--scenes-dir", os.path.join(src, "scenes")]
+           "--builtin-dir", os.path.join(src, "scenes")]
     if cache_dir:
         cmd += ["--cache-dir", cache_dir]
     if keep_exr:

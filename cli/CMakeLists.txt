@@ -24,11 +24,20 @@ target_link_libraries(shadecheck PRIVATE shadecheck::validate shadecheck::refere
   shadecheck::renderer shadecheck::scene shadecheck::compare CLI11::CLI11
   fmt::fmt nlohmann_json::nlohmann_json shadecheck::warnings
   shadecheck::sanitizers shadecheck::allocator)
+# The built-in suite is found from the running executable, never from a path
+# compiled in (cli/validate_command.cpp): installed, BINDIR/../DATADIR/
+# shadecheck/scenes (this relative path); in the build tree, share/shadecheck/
+# scenes beside build/shadecheck (the top CMakeLists.txt copies scenes/ there).
+file(RELATIVE_PATH SHADECHECK_SCENES_FROM_BINDIR "/prefix/${CMAKE_INSTALL_BINDIR}"
+  "/prefix/${CMAKE_INSTALL_DATADIR}/shadecheck/scenes")
 target_compile_definitions(shadecheck PRIVATE
   SHADECHECK_VERSION="${PROJECT_VERSION}"
-  SHADECHECK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+  SHADECHECK_SCENES_FROM_BINDIR="${SHADECHECK_SCENES_FROM_BINDIR}")
+add_dependencies(shadecheck shadecheck_scenes)
 # The front door builds build/shadecheck.
 set_target_properties(shadecheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-# cmake --install: the command in bin/, the OpenImageIO plugin in
-# lib/shadecheck/ (util/CMakeLists.txt), where the command looks for it.
-install(TARGETS shadecheck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# cmake --install: the command in bin/ (exported as shadecheck::shadecheck for
+# find_package(shadecheck), cmake/shadecheckConfig.cmake.in), the OpenImageIO
+# plugin in lib/shadecheck/ (util/CMakeLists.txt) and the GL worker in bin/
+# (reference/CMakeLists.txt), where the command looks for them.
+install(TARGETS shadecheck EXPORT shadecheckTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

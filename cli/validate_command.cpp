@@ -1,4 +1,5 @@
-// shadecheck validate [SCENE...] [--renderers native,povray,blender,gl] [--allow-missing]
+// shadecheck validate [SCENE...] [--scenes-dir DIR] [--suite builtin] [--builtin-dir DIR]
+//   [--renderers native,povray,blender,gl] [--allow-missing]
 //   [--out DIR] [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
 //   [-k PATTERN]... [--list] [--last-failed] [--summary-md FILE]
 // Parse, run the suite (validate/validate.h), print the summary, exit 0 when
@@ -27,7 +28,7 @@ struct ValidateArgs {
     std::vector<std::string> scenes, select;
     std::string out = "report", junit, summary_md, shard = "1/1",
                 renderers = "native,povray,blender,gl";
-    std::string scenes_dir = SHADECHECK_SCENES_DIR, cache_dir, povray, blender;
+    std::string scenes_dir, suite, builtin_dir, cache_dir, povray, blender;
     int jobs = 0, max_height = 0;
     double timeout = 600;
     bool no_cache = false, no_chart = false, no_atlas = false, allow_missing = false, quiet = false,
@@ -80,10 +81,43 @@ void write_summary_md(const std::string& file, const validate::Json& results) {
     write_text_atomically(file, before + validate::summary_markdown(results));
 }
 
+/// The built-in suite's folder: --builtin-dir, else found from the running
+/// executable (never a path compiled in, so that a copied or installed tree
+/// runs its own scenes): PREFIX/share/shadecheck/scenes for PREFIX/bin/shadecheck,
+/// or share/shadecheck/scenes beside it in the build tree (build/shadecheck,
+/// build/share/shadecheck/scenes, copied there at build time).
+std::filesystem::path builtin_scenes_dir(const std::string& given) {
+    namespace fs = std::filesystem;
+    if (!given.empty()) return given;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec)
+        throw Error(fmt::format(
+            "the built-in suite: cannot find the running executable (/proc/self/exe: {}); "
+            "--builtin-dir DIR names the suite's folder, --scenes-dir DIR runs your own scenes",
+            ec.message()));
+    const fs::path bin = exe.parent_path();
+    const fs::path candidates[] = {
+        (bin / SHADECHECK_SCENES_FROM_BINDIR).lexically_normal(),  // installed
+        bin / "share" / "shadecheck" / "scenes",                   // the build tree
+    };
+    for (const fs::path& c : candidates)
+        if (fs::is_directory(c, ec)) return c;
+    throw Error(
+        fmt::format("the built-in suite: no folder {} nor {} (looked there, beside the running "
+                    "executable {}); reinstall shadecheck, pass --builtin-dir DIR for the suite's "
+                    "folder, or --scenes-dir DIR to validate your own scenes",
+                    candidates[0].string(), candidates[1].string(), exe.string()));
+}
+
 int run_validate(const ValidateArgs& a) {
     validate::ValidateOptions o;
     for (const auto& s : a.scenes) o.scenes.emplace_back(s);
-    o.scenes_dir = a.scenes_dir;
+    o.user_scenes_dir = a.scenes_dir;
+    o.builtin = a.suite == "builtin";
+    // Looked for only when the run includes the built-in suite.
+    if (o.builtin || (o.scenes.empty() && o.user_scenes_dir.empty()))
+        o.scenes_dir = builtin_scenes_dir(a.builtin_dir);
     o.renderers = split(a.renderers);
     if (o.renderers.empty())
         throw Error("--renderers: expected a comma-separated list, got nothing");
@@ -136,8 +170,10 @@ int finish_validation(const validate::Json& results, const std::string& out, boo
     std::cout << (quiet ? validate::verdict_line(results) : validate::summary_table(results));
     for (const auto& w : results["run"].value("warnings", validate::Json::array()))
         std::cerr << "warning: " << w.get<std::string>() << "\n";
-    if (!quiet) std::cout << fmt::format("report: {}/index.html\n", out);
-    return validate::exit_code(results);
+    // A failed run names its report even with -q: where to look is the next step.
+    const int code = validate::exit_code(results);
+    if (!quiet || code != 0) std::cout << fmt::format("report: {}/index.html\n", out);
+    return code;
 }
 
 Run add_validate_command(CLI::App& app) {
@@ -171,8 +207,16 @@ Run add_validate_command(CLI::App& app) {
     cmd->add_flag("--no-atlas", args->no_atlas, "Skip the failure atlas");
     cmd->add_flag("--keep-exr", args->keep_exr,
                   "Also write every render as 32-bit float EXR (OUT/scenes/NAME/RENDER.exr)");
-    cmd->add_option("--scenes-dir", args->scenes_dir, "Folder of the built-in suite")
-        ->capture_default_str();
+    cmd->add_option("--scenes-dir", args->scenes_dir,
+                    "Validate your own scenes: every *.json in DIR (no chart, no atlas); with "
+                    "--suite builtin, the built-in suite too");
+    cmd->add_option("--suite", args->suite,
+                    "builtin: the built-in suite (the default when no scene and no --scenes-dir "
+                    "is given), with its chart and atlas")
+        ->check(CLI::IsMember({"builtin"}));
+    cmd->add_option("--builtin-dir", args->builtin_dir,
+                    "The built-in suite's folder (default: ../share/shadecheck/scenes beside the "
+                    "executable, share/shadecheck/scenes beside it in a build tree)");
     cmd->add_flag("-q,--quiet", args->quiet, "Print only the verdict line, warnings and errors");
     cmd->add_option("-k", args->select,
                     "Run only the scenes, chart studies and atlas regimes whose name this "

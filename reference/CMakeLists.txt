@@ -25,3 +25,5 @@ set_target_properties(shadecheck-gl-worker PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 add_dependencies(shadecheck_reference shadecheck-gl-worker)
 target_compile_definitions(shadecheck_reference PRIVATE
   SHADECHECK_GL_WORKER="$<TARGET_FILE:shadecheck-gl-worker>")
+# Installed beside the command, where locate_gl_worker looks first (reference/gl.cpp).
+install(TARGETS shadecheck-gl-worker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -225,6 +225,17 @@ target_compile_definitions(gl_tests PRIVATE
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(gl_tests PROPERTIES SKIP_RETURN_CODE 77)
 
+# shadecheck installed (cmake --install to a temporary prefix) and used from a
+# scratch project through find_package(shadecheck) and
+# shadecheck_add_validation (tests/package/package_test.py; docs/ci.md). It
+# installs what `all` builds: the command, the GL worker and the plugin.
+add_test(NAME package.install_find_package_and_validate
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.py
+          --build ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR}
+          --cmake ${CMAKE_COMMAND} --ctest ${CMAKE_CTEST_COMMAND} --generator ${CMAKE_GENERATOR})
+set_tests_properties(package.install_find_package_and_validate
+  PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
 # The mutation bench's snippets still occur exactly once each (bench/mutation_score.py --check).
 add_test(NAME bench.mutants_apply COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/mutation_score.py --check --source ${PROJECT_SOURCE_DIR})
 

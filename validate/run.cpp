@@ -68,24 +68,47 @@ std::vector<std::string> chart_studies() {
 
 namespace {
 
-std::vector<fs::path> scenes_in(const fs::path& dir) {
+/// Every *.json in `dir` (not its subfolders), sorted. `what` says which
+/// folder it is, for the errors (a missing folder, a folder with no scene),
+/// and `hint` what else to do.
+std::vector<fs::path> scenes_in(const fs::path& dir, const std::string& what,
+                                const std::string& hint) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
-        throw Error(
-            fmt::format("{}: built-in scene folder not found (use --scenes-dir)", dir.string()));
+        throw Error(fmt::format("{}: {} not found (expected a folder of scene files{})",
+                                dir.string(), what, hint));
     std::vector<fs::path> out;
     for (const auto& e : fs::directory_iterator(dir))
         if (e.is_regular_file() && e.path().extension() == ".json") out.push_back(e.path());
     std::sort(out.begin(), out.end());
+    if (out.empty())
+        throw Error(fmt::format(
+            "{}: expected at least one scene file (*.json) in the {}, found none: nothing to "
+            "validate{}",
+            dir.string(), what, hint));
     return out;
 }
 
-/// The suite's items in their fixed order: scenes (sorted by file name), the
-/// chart studies, the atlas regimes.
+/// Whether a run includes the built-in suite: asked for, or nothing else given.
+bool runs_builtin(const ValidateOptions& o) {
+    return o.builtin || (o.scenes.empty() && o.user_scenes_dir.empty());
+}
+
+/// The suite's items in their fixed order: the built-in suite's scenes, the
+/// --scenes-dir scenes (each sorted by file name), the scenes given one by
+/// one, then (built-in suite only) the chart studies and the atlas regimes.
 std::vector<Item> suite_items(const ValidateOptions& o) {
     std::vector<Item> items;
-    const bool builtin = o.scenes.empty();
-    for (const fs::path& f : builtin ? scenes_in(o.scenes_dir) : o.scenes) {
+    const bool builtin = runs_builtin(o);
+    std::vector<fs::path> files;
+    if (builtin)
+        files = scenes_in(o.scenes_dir, "built-in scene folder",
+                          "; --scenes-dir DIR runs your own scenes instead");
+    if (!o.user_scenes_dir.empty())
+        for (fs::path& f : scenes_in(o.user_scenes_dir, "--scenes-dir folder", ""))
+            files.push_back(std::move(f));
+    files.insert(files.end(), o.scenes.begin(), o.scenes.end());
+    for (const fs::path& f : files) {
         std::error_code ec;
         if (!fs::is_regular_file(f, ec))
             throw Error(fmt::format("{}: no such scene file", f.string()));
@@ -117,11 +140,8 @@ std::optional<std::string> declared_name(const fs::path& file) {
 void check_suite(const std::vector<Item>& items, const ValidateOptions& o) {
     const std::size_t scenes = std::size_t(
         std::count_if(items.begin(), items.end(), [](const Item& i) { return i.kind == "scene"; }));
-    if (scenes == 0)
-        throw Error(
-            fmt::format("{}: expected at least one scene file (*.json) in the built-in scene "
-                        "folder, found none: nothing to validate (--scenes-dir chooses the folder)",
-                        o.scenes_dir.string()));
+    if (scenes == 0)  // scenes_in refuses an empty folder: a guard
+        throw Error("expected at least one scene to validate, found none");
     if (std::size_t(o.shard.count) > items.size())
         throw Error(fmt::format(
             "--shard {}/{}: expected N <= {} (the suite's items), got N = {}: shards {} "

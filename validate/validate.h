@@ -32,8 +32,16 @@ struct Shard {
 Shard parse_shard(const std::string& text);
 
 struct ValidateOptions {
-    std::vector<std::filesystem::path> scenes;  ///< empty: the built-in suite
-    std::filesystem::path scenes_dir;           ///< the built-in suite's folder
+    /// Scene files given one by one (`validate SCENE...`).
+    std::vector<std::filesystem::path> scenes;
+    /// `--scenes-dir`: a folder of the user's scenes, every *.json in it (not
+    /// its subfolders); empty: none. Its scenes get no chart and no atlas.
+    std::filesystem::path user_scenes_dir;
+    /// `--suite builtin`: run the built-in suite too. It runs anyway when
+    /// neither `scenes` nor `user_scenes_dir` is given.
+    bool builtin = false;
+    /// The built-in suite's folder (its scenes, the chart's scenes, atlas/).
+    std::filesystem::path scenes_dir;
     std::vector<std::string> renderers = {"native", "povray", "blender", "gl"};
     /// Every renderer in `renderers` is required: one that cannot be used (not
     /// installed, wrong version, no Blender support in this build) makes each

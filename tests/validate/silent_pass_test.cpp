@@ -110,7 +110,7 @@ TEST_CASE("validate: an empty --scenes-dir is bad input (exit 1), not a pass ove
     fs::create_directories(dir / "suite" / "atlas");
     std::ofstream(dir / "suite" / "README.txt") << "not a scene\n";
     const fs::path out = dir / "out";
-    // Even with the chart and atlas on: they are not scenes.
+    // Even with the chart and atlas on (they come only with the built-in suite).
     const Result r = run("validate --scenes-dir " + quoted(dir / "suite") +
                              " --renderers native --no-cache --out " + quoted(out),
                          dir);
@@ -226,13 +226,15 @@ TEST_CASE(
     copy_scene("tessellated-sphere-phong", dir / "suite" / "tessellated-sphere-phong.json");
     // Items: the scene, then the charts tessellated-sphere and teapot; shard 2/3 is the first
     // chart.
-    const std::string base = "validate --scenes-dir " + quoted(dir / "suite") +
+    const std::string base = "validate --builtin-dir " + quoted(dir / "suite") +
                              " --renderers native,povray --povray " +
                              quoted(dir / "no-such-povray") +
                              " --no-cache --no-atlas --max-height 16 --jobs 2 -q --shard 2/3";
     const Result r = run(base + " --out " + quoted(dir / "required"), dir);
     INFO(r.out << r.err);
     CHECK(r.exit_code == 2);
+    // -q still names the report of a failed run.
+    CHECK_THAT(r.out, Catch::Contains("report: " + (dir / "required").string() + "/index.html\n"));
     const Json doc = results(dir / "required");
     CHECK(doc["scenes"].empty());
     REQUIRE(doc["charts"].size() == 1);
@@ -246,6 +248,7 @@ TEST_CASE(
     const Result allowed = run(base + " --allow-missing --out " + quoted(dir / "allowed"), dir);
     INFO(allowed.err);
     CHECK(allowed.exit_code == 0);
+    CHECK_THAT(allowed.out, !Catch::Contains("report: "));  // -q and a pass: the verdict only
     const Json allowed_doc = results(dir / "allowed");
     REQUIRE(allowed_doc["charts"].size() == 1);
     const Json& kept = allowed_doc["charts"][0];
