@@ -16,7 +16,10 @@
    shadecheck_add_validation() twice, with a renderer that renders the scene
    it is given (its test passes) and one that renders a modified scene (its
    test fails, exit 2, printing "report: .../index.html", a report that
-   exists and says FAILURE).
+   exists and says FAILURE); with examples/minimal-renderer in the tree, it
+   also builds that renderer and validates it as it is (passes) and with a
+   planted mistake (fails). Bad arguments to shadecheck_add_validation are
+   refused at configure time, saying why.
 
 Exit 0: all of it holds; 1: something does not (every problem is printed);
 77 (ctest's SKIP_RETURN_CODE): step 3's tests cannot run because this build's
@@ -195,22 +198,100 @@ shadecheck_add_validation(NAME wrong
 """
 
 
+# With examples/minimal-renderer in the source tree (a renderer that links no
+# shadecheck library), the scratch project also builds it as a subproject and
+# validates it: as it is (passes) and with a planted mistake (fails).
+MINIMAL_RENDERER = """enable_language(CXX)
+add_subdirectory("{example}" minimal-renderer)
+shadecheck_add_validation(NAME minimal-right
+  RENDERER "$<TARGET_FILE:minimal-renderer> {{scene}} {{out}}"
+  FIDELITY "{example}/fidelity.json"
+  SCENES_DIR scenes)
+shadecheck_add_validation(NAME minimal-planted
+  RENDERER "$<TARGET_FILE:minimal-renderer> --plant specular-double {{scene}} {{out}}"
+  RENDERER_NAME minimal
+  FIDELITY "{example}/fidelity.json"
+  SCENES_DIR scenes)
+"""
+
+
+def small_scene(source, stem, name, path):
+    with open(os.path.join(source, "scenes", stem + ".json"), encoding="utf-8") as f:
+        scene = json.load(f)
+    scene["name"] = name
+    scene["image"] = {"width": 40, "height": 32}
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(scene, f, indent=2)
+    return scene
+
+
 def write_scratch_project(project, source):
+    """The scratch project; whether it builds the minimal renderer too."""
     os.makedirs(project)
+    example = os.path.join(source, "examples", "minimal-renderer")
+    minimal = os.path.isfile(os.path.join(example, "CMakeLists.txt"))
     with open(os.path.join(project, "CMakeLists.txt"), "w", encoding="utf-8") as f:
         f.write(SCRATCH_PROJECT)
-    with open(os.path.join(source, "scenes", "lambert-sphere.json"), encoding="utf-8") as f:
-        scene = json.load(f)
-    scene["name"] = "scratch-sphere"
-    scene["image"] = {"width": 40, "height": 32}
-    with open(os.path.join(project, "scene.json"), "w", encoding="utf-8") as f:
-        json.dump(scene, f, indent=2)
+        if minimal:
+            f.write(MINIMAL_RENDERER.format(example=example))
+    scene = small_scene(source, "lambert-sphere", "scratch-sphere",
+                        os.path.join(project, "scene.json"))
     scene["materials"]["matte"]["diffuse_color"] = [0.9, 0.6, 0.9]
     with open(os.path.join(project, "modified.json"), "w", encoding="utf-8") as f:
         json.dump(scene, f, indent=2)
+    # SCENES_DIR: two scenes with highlights (the planted mistake doubles them).
+    for stem in ("phong-m3", "specular-coloured"):
+        small_scene(source, stem, "scratch-" + stem,
+                    os.path.join(project, "scenes", stem + ".json"))
+    return minimal
 
 
-def check_scratch_project(prefix, project, build, args):
+REFUSED = [
+    ('shadecheck_add_validation(NAME x RENDERER "r {out}" REFERENCES native cycles)',
+     "REFERENCES cycles: expected native, povray, blender or gl"),
+    ("shadecheck_add_validation(NAME x)", "expected RENDERER"),
+    ('shadecheck_add_validation(RENDERER "r {out}")', "expected NAME"),
+    ('shadecheck_add_validation(NAME x RENDERER "r {out}" SCENE a.json)',
+     "unexpected arguments: SCENE"),
+]
+
+
+def check_refusals(prefix, tmp, args):
+    """shadecheck_add_validation refuses bad arguments at configure time."""
+    for k, (call, expected) in enumerate(REFUSED):
+        project = os.path.join(tmp, f"refused-{k}")
+        os.makedirs(project)
+        with open(os.path.join(project, "CMakeLists.txt"), "w", encoding="utf-8") as f:
+            f.write("cmake_minimum_required(VERSION 3.25)\nproject(refused NONE)\n"
+                    f"enable_testing()\nfind_package(shadecheck REQUIRED)\n{call}\n")
+        r = run([args.cmake, "-S", project, "-B", os.path.join(project, "build"),
+                 f"-DCMAKE_PREFIX_PATH={prefix}"])
+        text = " ".join((r.stdout + r.stderr).split())
+        check(r.returncode != 0 and expected in text,
+              f"{call}: expected configure to fail saying '{expected}', got exit "
+              f"{r.returncode}: {tail(r.stderr, 8)}")
+
+
+def check_failed_test(build, name, args):
+    """ctest -R NAME fails, prints the report's path, and the report says FAILURE."""
+    report = os.path.join(build, "shadecheck", name, "index.html")
+    r = run([args.ctest, "--output-on-failure", "-R", f"^{name}$"], cwd=build)
+    print(tail(r.stdout, 12))
+    check(r.returncode != 0, f"scratch project: the test {name} passed")
+    check(f"report: {report}" in r.stdout,
+          f"scratch project: {name}: expected 'report: {report}' in ctest's output")
+    check(os.path.isfile(report), f"scratch project: expected the report {report}")
+    results = os.path.join(build, "shadecheck", name, "results.json")
+    if check(os.path.isfile(results), f"scratch project: expected {results}"):
+        with open(results, encoding="utf-8") as f:
+            doc = json.load(f)
+        verdicts = [s.get("verdict") for s in doc.get("scenes", [])]
+        check(verdicts and "FAILURE" in verdicts and "ERROR" not in verdicts,
+              f"scratch project: {name}: expected FAILURE (no ERROR), found {verdicts}")
+
+
+def check_scratch_project(prefix, project, build, args, minimal):
     r = run([args.cmake, "-S", project, "-B", build, "-G", args.generator,
              f"-DCMAKE_PREFIX_PATH={prefix}"])
     if not check(r.returncode == 0, f"scratch project: configure: {tail(r.stdout + r.stderr)}"):
@@ -226,25 +307,17 @@ def check_scratch_project(prefix, project, build, args):
               "--renderer option yet (the renderer protocol); install, relocation "
               "and find_package were checked", flush=True)
         return "skip"
-    r = run([args.ctest, "--output-on-failure", "-R", "^right$"], cwd=build)
-    check(r.returncode == 0,
-          f"scratch project: the right renderer's test: expected a pass, got exit "
-          f"{r.returncode}: {tail(r.stdout)}")
-    report = os.path.join(build, "shadecheck", "wrong", "index.html")
-    r = run([args.ctest, "--output-on-failure", "-R", "^wrong$"], cwd=build)
-    print(tail(r.stdout, 15))
-    check(r.returncode != 0, "scratch project: the wrong renderer's test passed")
-    check(f"report: {report}" in r.stdout,
-          f"scratch project: the wrong renderer's test: expected 'report: {report}' in ctest's "
-          f"output")
-    check(os.path.isfile(report), f"scratch project: expected the report {report}")
-    results = os.path.join(build, "shadecheck", "wrong", "results.json")
-    if check(os.path.isfile(results), f"scratch project: expected {results}"):
-        with open(results, encoding="utf-8") as f:
-            doc = json.load(f)
-        verdicts = [s.get("verdict") for s in doc.get("scenes", [])]
-        check(verdicts == ["FAILURE"],
-              f"scratch project: the wrong renderer: expected one scene, FAILURE, found {verdicts}")
+    passing = ["right"] + (["minimal-right"] if minimal else [])
+    for name in passing:
+        r = run([args.ctest, "--output-on-failure", "-R", f"^{name}$"], cwd=build)
+        check(r.returncode == 0,
+              f"scratch project: the test {name}: expected a pass, got exit {r.returncode}: "
+              f"{tail(r.stdout)}")
+    for name in ["wrong"] + (["minimal-planted"] if minimal else []):
+        check_failed_test(build, name, args)
+    if not minimal:
+        print("package_test: (no examples/minimal-renderer in this tree: the scratch project "
+              "validates `shadecheck render` as its renderer only)")
     return None
 
 
@@ -272,10 +345,11 @@ def main():
         if not PROBLEMS:
             check_installed_tree(prefix, os.path.join(tmp, "moved"), build, source, tmp)
             check_build_tree_copy(build, source, os.path.join(tmp, "build-copy"))
+            check_refusals(prefix, tmp, args)
             project = os.path.join(tmp, "project")
-            write_scratch_project(project, source)
+            minimal = write_scratch_project(project, source)
             outcome = check_scratch_project(prefix, project, os.path.join(tmp, "project-build"),
-                                            args)
+                                            args, minimal)
     finally:
         if PROBLEMS or args.keep:
             print(f"package_test: kept {tmp}")
