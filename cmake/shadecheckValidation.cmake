@@ -1,5 +1,5 @@
 # shadecheck_add_validation(): a CTest test that runs `shadecheck validate`
-# with your renderer as the subject (docs/ci.md). Installed beside
+# with your renderer as the subject (docs/your-renderer.md, "In your own CI"). Installed beside
 # shadecheckConfig.cmake; find_package(shadecheck) includes it.
 #
 #   shadecheck_add_validation(NAME <test name>
