@@ -273,8 +273,9 @@ def check_refusals(prefix, tmp, args):
               f"{r.returncode}: {tail(r.stderr, 8)}")
 
 
-def check_failed_test(build, name, args):
-    """ctest -R NAME fails, prints the report's path, and the report says FAILURE."""
+def check_failed_test(build, name, renderer, args):
+    """ctest -R NAME fails, prints the report's path, and the report says
+    FAILURE for the comparison of `renderer` with native raytrace."""
     report = os.path.join(build, "shadecheck", name, "index.html")
     r = run([args.ctest, "--output-on-failure", "-R", f"^{name}$"], cwd=build)
     print(tail(r.stdout, 12))
@@ -289,6 +290,11 @@ def check_failed_test(build, name, args):
         verdicts = [s.get("verdict") for s in doc.get("scenes", [])]
         check(verdicts and "FAILURE" in verdicts and "ERROR" not in verdicts,
               f"scratch project: {name}: expected FAILURE (no ERROR), found {verdicts}")
+        subject = [c.get("verdict") for s in doc.get("scenes", [])
+                   for c in s.get("comparisons", []) if c.get("id") == f"native.raytrace--{renderer}"]
+        check(subject and all(v == "FAILURE" for v in subject),
+              f"scratch project: {name}: expected native.raytrace--{renderer} to be FAILURE in "
+              f"every scene, found {subject}")
 
 
 def check_scratch_project(prefix, project, build, args, minimal):
@@ -313,8 +319,8 @@ def check_scratch_project(prefix, project, build, args, minimal):
         check(r.returncode == 0,
               f"scratch project: the test {name}: expected a pass, got exit {r.returncode}: "
               f"{tail(r.stdout)}")
-    for name in ["wrong"] + (["minimal-planted"] if minimal else []):
-        check_failed_test(build, name, args)
+    for name, renderer in [("wrong", "mine")] + ([("minimal-planted", "minimal")] if minimal else []):
+        check_failed_test(build, name, renderer, args)
     if not minimal:
         print("package_test: (no examples/minimal-renderer in this tree: the scratch project "
               "validates `shadecheck render` as its renderer only)")
