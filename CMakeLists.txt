@@ -49,6 +49,7 @@ add_subdirectory(exporters)
 add_subdirectory(reference)
 add_subdirectory(validate)
 add_subdirectory(cli)
+include(cmake/package.cmake)
 # The example renderer a user starts from (docs/your-renderer.md): its own
 # project, built from the docs alone, no shadecheck target linked.
 add_subdirectory(examples)
