@@ -1,4 +1,5 @@
 // shadecheck render SCENE -o OUT.exr [--method] [--shading] [--display] [--png] [--time-limit]
+// [--terms]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -16,7 +17,7 @@ namespace {
 
 struct RenderArgs {
     std::string scene, output, png, method, shading, shadows, display = "clamp";
-    bool quiet = false;
+    bool quiet = false, terms = false;
     renderer::raster::ShadowMapSettings shadow_map;
     std::optional<double> time_limit;  ///< seconds
     scene::Limits limits;
@@ -39,7 +40,9 @@ int run_render(const RenderArgs& a) {
     scene::check_render_limits(s, options.shadows.value_or(s.render.shadows), a.limits);
     const renderer::Render r = renderer::render(s, options);
     print_warnings(r.warnings);
-    renderer::write_exr(r, s.name, a.output);
+    renderer::write_exr(
+        r, s.name, a.output,
+        a.terms ? renderer::render_terms(s, options, &r) : std::vector<renderer::TermImage>{});
     if (!a.png.empty()) renderer::write_png(r, *renderer::display_from_string(a.display), a.png);
     if (!a.quiet) {
         for (const auto& c : r.choices) {
@@ -92,6 +95,10 @@ Run add_render_command(CLI::App& app) {
     cmd->add_option("--display", args->display, "Display transform for --png")
         ->check(CLI::IsMember({"clamp", "normalize", "log"}));
     cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG of the display transform");
+    cmd->add_flag("--terms", args->terms,
+                  "Also write each term of the illumination equation as channels NAME.R, NAME.G, "
+                  "NAME.B (ambient, lights[k].diffuse, lights[k].specular, lights[k].shadowed, "
+                  "depth_cue, background)");
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
     return [args] { return run_render(*args); };
 }

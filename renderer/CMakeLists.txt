@@ -20,6 +20,7 @@ add_library(shadecheck_renderer STATIC
   raytrace/raytracer.cpp
   raytrace/ray_shadows.cpp
   render.cpp
+  terms.cpp
   display.cpp
   image_io.cpp
 )

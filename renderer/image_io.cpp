@@ -19,8 +19,10 @@ std::string lower_extension(const std::filesystem::path& file) {
 
 }  // namespace
 
-void write_exr(const Render& r, const std::string& scene_name, const std::filesystem::path& file) {
-    constexpr int kCount = 8;
+void write_exr(const Render& r, const std::string& scene_name, const std::filesystem::path& file,
+               const std::vector<TermImage>& terms) {
+    constexpr int kOwn = 8;
+    const std::size_t count = kOwn + 3 * terms.size();
     const std::string ext = lower_extension(file);
     // Formats of at most four channels cannot hold the AOVs: say what to do
     // instead of the format library's complaint.
@@ -34,6 +36,8 @@ void write_exr(const Render& r, const std::string& scene_name, const std::filesy
     spec.width = r.width;
     spec.height = r.height;
     spec.channels.assign(std::begin(kChannels), std::end(kChannels));
+    for (const TermImage& t : terms)
+        for (const char* c : {".R", ".G", ".B"}) spec.channels.push_back(t.name + c);
     spec.type = image_file::PixelType::float32;
     spec.compression = "zip";
     spec.attributes = {{"shadecheck:scene", scene_name},
@@ -41,15 +45,17 @@ void write_exr(const Render& r, const std::string& scene_name, const std::filesy
                        {"shadecheck:shading", std::string(scene::to_string(r.shading))},
                        {"shadecheck:render_seconds", float(r.seconds)}};
     const std::size_t n = std::size_t(r.width) * std::size_t(r.height);
-    std::vector<float> data(n * kCount);
+    std::vector<float> data(n * count);
     for (std::size_t p = 0; p < n; ++p) {
-        float* d = &data[p * kCount];
+        float* d = &data[p * count];
         for (int c = 0; c < 3; ++c) {
             d[c] = r.rgb[3 * p + std::size_t(c)];
             d[4 + c] = r.normal[3 * p + std::size_t(c)];
         }
         d[3] = r.depth[p];
         d[7] = r.object_id[p];
+        for (std::size_t t = 0; t < terms.size(); ++t)
+            for (std::size_t c = 0; c < 3; ++c) d[kOwn + 3 * t + c] = terms[t].rgb[3 * p + c];
     }
     image_file::write(file, spec, data.data());
 }

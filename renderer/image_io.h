@@ -9,14 +9,17 @@
 
 #include "renderer/display.h"
 #include "renderer/render.h"
+#include "renderer/terms.h"
 
 namespace shadecheck::renderer {
 
 /// Channels R, G, B (linear), Z (view depth), N.X, N.Y, N.Z (shading normal),
 /// objectId (object index + 1, 0 = background). Metadata: render time,
-/// method, shading, scene name.
+/// method, shading, scene name. Each of `terms` (renderer/terms.h) adds
+/// three channels after them, NAME.R, NAME.G, NAME.B ("ambient.R",
+/// "lights[0].diffuse.R", ...).
 void write_exr(const Render& render, const std::string& scene_name,
-               const std::filesystem::path& file);
+               const std::filesystem::path& file, const std::vector<TermImage>& terms = {});
 
 void write_png(const Render& render, Display display, const std::filesystem::path& file);
 

@@ -143,7 +143,8 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
         bvh.emplace(world);
     std::unique_ptr<ShadowOracle> shadows;
     if (shadowed && out.shadows == scene::ShadowMode::ray)
-        shadows = std::make_unique<raytrace::RayShadows>(world, *bvh);
+        shadows =
+            std::make_unique<raytrace::RayShadows>(world, *bvh, options.shadow_rays_past_lights);
     if (shadowed && out.shadows == scene::ShadowMode::map)
         shadows = std::make_unique<raster::ShadowMaps>(world, options.shadow_map);
     deadline.check();

@@ -24,6 +24,10 @@ struct RenderOptions {
     /// after each set-up step and at each block of rows or tile that is
     /// shaded; past it render() throws Error naming the limit. None: no limit.
     std::optional<double> time_limit;
+    /// A diagnostic (validate/diagnose.h), never set by a render command:
+    /// shadow rays to point lights are not stopped at the light, so that
+    /// occluders beyond it shadow too (the `shadow-past-light` mistake).
+    bool shadow_rays_past_lights = false;
 };
 
 /// std::allocator, except that resize() leaves new elements uninitialised

@@ -170,6 +170,14 @@ target_compile_definitions(validate_tests PRIVATE SHADECHECK_SCENES="${PROJECT_S
   SHADECHECK_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 catch_discover_tests(validate_tests PROPERTIES SKIP_RETURN_CODE 77)
 
+# The per-term diagnosis of a failing user renderer (validate/diagnose.h).
+add_executable(diagnose_tests validate/diagnose_test.cpp)
+target_link_libraries(diagnose_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_include_directories(diagnose_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(diagnose_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(diagnose_tests)
+
 # The validate report in headless Chromium.
 add_executable(validate_html_browser_test validate/html_browser_test.cpp)
 target_link_libraries(validate_html_browser_test PRIVATE shadecheck::validate

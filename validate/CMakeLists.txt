@@ -10,6 +10,7 @@ add_library(shadecheck_validate STATIC
   gate_map.cpp
   closed_form_shading.cpp
   scene_job.cpp
+  diagnose.cpp
   reference_batch.cpp
   coverage.cpp
   chart.cpp

@@ -133,6 +133,7 @@ Json to_json(const ComparisonRecord& c) {
     put(j, "metrics", c.metrics);
     if (!c.not_checked.empty()) j["not_checked"] = c.not_checked;
     put(j, "features_checked", c.features_checked);
+    put(j, "diagnosis", c.diagnosis);
     return j;
 }
 
@@ -172,6 +173,7 @@ ComparisonRecord comparison_from_json(const Json& j) {
     if (j.contains("not_checked"))
         c.not_checked = need<std::vector<std::string>>(j, "not_checked", where);
     get(j, "features_checked", c.features_checked);
+    get(j, "diagnosis", c.diagnosis);
     return c;
 }
 

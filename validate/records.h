@@ -70,6 +70,8 @@ struct ComparisonRecord {
     Json metrics;                          ///< compare's result document; null: none
     std::vector<std::string> not_checked;  ///< features this comparison could not check
     Json features_checked;                 ///< feature → how (coverage.h); null: none
+    /// What is wrong with a failing subject renderer (diagnose.h); null: none.
+    Json diagnosis;
 };
 
 struct RenderTerm {

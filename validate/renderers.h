@@ -70,6 +70,7 @@ class Reference {
     /// render() for each.
     virtual std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
                                                 BatchStats& stats) const;
+    virtual bool subject() const { return false; }
 };
 
 struct ReferenceConfig {

@@ -321,9 +321,30 @@ std::string reproduce(const ItemRecord& scene, const ComparisonRecord& c) {
         html_escape(s));
 }
 
+/// A failing subject renderer's diagnosis (diagnose.h): the fit's terms and
+/// share, the cause, and each catalogue entry considered with its share.
+std::string diagnosis_block(const ComparisonRecord& c) {
+    const Json& d = c.diagnosis;
+    if (!d.is_object()) return "";
+    std::string s = fmt::format("<div class=\"diagnosis\"><p><b>Diagnosis</b>: {}</p>",
+                                html_escape(d.value("summary", "")));
+    if (d.contains("hypotheses") && d["hypotheses"].is_array() && !d["hypotheses"].empty()) {
+        s += "<table><tr><th>mistake</th><th>what it is</th><th>the residual's shape</th>"
+             "<th>share of the error explained</th></tr>";
+        for (const Json& h : d["hypotheses"])
+            s += fmt::format(
+                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td "
+                "class=\"n\">{:.1f}%</td></tr>",
+                html_escape(h.value("id", "")), html_escape(h.value("title", "")),
+                html_escape(h.value("shape", "")), 100 * std::max(0.0, h.value("share", 0.0)));
+        s += "</table>";
+    }
+    return s + "</div>\n";
+}
+
 std::string comparison_details(const ItemRecord& scene, const ComparisonRecord& c,
                                const std::string& regions) {
-    std::string s = regions;
+    std::string s = diagnosis_block(c) + regions;
     if (c.maps) {
         // At their own size: the gate map is drawn at least 256 pixels wide, and
         // compare's maps carry their scale bar, legible only unscaled.

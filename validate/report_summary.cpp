@@ -125,6 +125,10 @@ std::string summary_table(const Results& results) {
                     break;
                 }
         s += "\n";
+        // One line under the scene per diagnosed comparison (a failing subject renderer).
+        for (const ComparisonRecord& c : scene.comparisons)
+            if (c.diagnosis.is_object())
+                s += fmt::format("    {}: {}\n", c.id, c.diagnosis.value("summary", ""));
     }
     for (const auto& [part, items] :
          {std::pair{"chart", &results.charts}, std::pair{"atlas", &results.atlas}})

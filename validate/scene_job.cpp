@@ -15,6 +15,7 @@
 #include "scene/loader.h"
 #include "validate/closed_form_shading.h"
 #include "validate/coverage.h"
+#include "validate/diagnose.h"
 #include "validate/records.h"
 #include "validate/run_context.h"
 
@@ -301,6 +302,10 @@ struct SceneRun {
                                 const std::string& a_id);
     RenderRecord reference_record(const std::string& id, const ReferenceOutcome& o) const;
     void reference_comparison(ReferenceState& r);
+    /// The diagnosis (diagnose.h) of a failing subject renderer's image `b` against
+    /// native's `a`, rendered from `scene`; an error is recorded in it.
+    Json diagnosis(const renderer::Render& a, const scene::Scene& scene,
+                   const std::vector<float>& b);
     /// Each pair of references that rendered (informational, not gated).
     void reference_pairs();
     const SubjectMaps& subjects_for(const std::vector<const exporters::FidelityTable*>& tables);
@@ -584,8 +589,34 @@ void SceneRun::reference_comparison(ReferenceState& r) {
         rec.not_checked = {o.phong_as_blinn ? "specular.phong" : "shading.gouraud"};
     }
     rec.features_checked = comparison_coverage(features, id, &o.fidelity, o.gouraud_as_phong);
+    if (r.ref->subject() && rec.verdict == Verdict::failure)
+        rec.diagnosis = diagnosis(*a,
+                                  o.gouraud_as_phong ? gouraud_as_phong(s)
+                                  : o.phong_as_blinn ? phong_as_blinn(s)
+                                                     : s,
+                                  o.render->image.rgb);
     comparisons.push_back(std::move(rec));
     refs.emplace_back(id, std::move(*o.render));
+}
+
+Json SceneRun::diagnosis(const renderer::Render& a, const scene::Scene& scene,
+                         const std::vector<float>& b) {
+    c.progress(fmt::format("{}: diagnosing the failing comparison", s.name));
+    try {
+        DiagnosisInput in;
+        in.scene = &scene;
+        in.options.method = scene::Method::raytrace;
+        in.options.shadows = a.shadows;
+        in.a = &a;
+        in.b = &b;
+        in.interior.resize(a.object_id.size());
+        for (std::size_t p = 0; p < in.interior.size(); ++p)
+            in.interior[p] = a.object_id[p] > 0 && !(p < subjects.band.size() && subjects.band[p]);
+        return to_json(diagnose(in));
+    } catch (const std::exception& e) {
+        return Json{{"error", e.what()},
+                    {"summary", fmt::format("diagnosis failed: {}", e.what())}};
+    }
 }
 
 void SceneRun::reference_pairs() {

@@ -16,8 +16,8 @@ double world_radius(const World& world) {
 
 }  // namespace
 
-RayShadows::RayShadows(const World& world, const Bvh& bvh)
-    : m_world(world), m_bvh(bvh), m_scene_radius(world_radius(world)) {}
+RayShadows::RayShadows(const World& world, const Bvh& bvh, bool past_lights)
+    : m_world(world), m_bvh(bvh), m_scene_radius(world_radius(world)), m_past_lights(past_lights) {}
 
 double RayShadows::visibility(std::size_t light_index, const Vec3& P, const Vec3& Ng,
                               std::uint32_t primitive) const {
@@ -36,7 +36,8 @@ double RayShadows::visibility(std::size_t light_index, const Vec3& P, const Vec3
     if (!(d > 0)) return 1.0;
     // Stop short of the light by the same relative offset: a light on a surface is not occluded by
     // it.
-    const double t_max = d - kShadowOffset * scale;
+    const double t_max =
+        m_past_lights ? std::numeric_limits<double>::infinity() : d - kShadowOffset * scale;
     return m_bvh.any_hit({origin, to_light / d}, 0.0, t_max, skip) ? 0.0 : 1.0;
 }
 

@@ -18,7 +18,9 @@ inline constexpr double kShadowOffset = 1e-9;
 
 class RayShadows : public ShadowOracle {
   public:
-    RayShadows(const World& world, const Bvh& bvh);
+    /// `past_lights`: a diagnostic (RenderOptions::shadow_rays_past_lights):
+    /// rays to point lights go on past the light.
+    RayShadows(const World& world, const Bvh& bvh, bool past_lights = false);
     double visibility(std::size_t light, const Vec3& P, const Vec3& Ng,
                       std::uint32_t primitive) const override;
 
@@ -26,6 +28,7 @@ class RayShadows : public ShadowOracle {
     const World& m_world;
     const Bvh& m_bvh;
     double m_scene_radius;
+    bool m_past_lights;
 };
 
 }  // namespace shadecheck::renderer::raytrace
