@@ -1,4 +1,5 @@
 // shadecheck render SCENE -o OUT.exr [--method] [--shading] [--display] [--png] [--time-limit]
+// [--gouraud-interpolation]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -16,6 +17,7 @@ namespace {
 
 struct RenderArgs {
     std::string scene, output, png, method, shading, shadows, display = "clamp";
+    std::string gouraud_interpolation = "perspective";
     bool quiet = false;
     renderer::raster::ShadowMapSettings shadow_map;
     std::optional<double> time_limit;  ///< seconds
@@ -29,6 +31,9 @@ renderer::RenderOptions to_options(const RenderArgs& a) {
     if (!a.shadows.empty()) o.shadows = scene::shadow_mode_from_string(a.shadows);
     o.shadow_map = a.shadow_map;
     o.time_limit = a.time_limit;
+    o.gouraud_interpolation = a.gouraud_interpolation == "screen"
+                                  ? renderer::GouraudInterpolation::screen
+                                  : renderer::GouraudInterpolation::perspective;
     return o;
 }
 
@@ -89,6 +94,11 @@ Run add_render_command(CLI::App& app) {
            "Seconds the render may take (set-up, visibility, shading); past it the command "
            "fails (exit 1) and writes nothing. Default: no limit")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--gouraud-interpolation", args->gouraud_interpolation,
+                    "How Gouraud meshes interpolate vertex colours: perspective-correct, or "
+                    "in screen space (the classic scan-line Gouraud)")
+        ->check(CLI::IsMember({"perspective", "screen"}))
+        ->capture_default_str();
     cmd->add_option("--display", args->display, "Display transform for --png")
         ->check(CLI::IsMember({"clamp", "normalize", "log"}));
     cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG of the display transform");

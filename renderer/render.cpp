@@ -131,7 +131,7 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
     out.depth.resize(n);
     out.object_id.resize(n);
 
-    const World world(scene, out.shading);
+    const World world(scene, out.shading, options.gouraud_interpolation);
     deadline.check();
     out.choices = world.choices();
     out.warnings.insert(out.warnings.end(), world.warnings().begin(), world.warnings().end());

@@ -20,6 +20,10 @@ struct RenderOptions {
     std::optional<scene::Shading> shading;
     std::optional<scene::ShadowMode> shadows;
     raster::ShadowMapSettings shadow_map;  ///< for --shadows map
+    /// How Gouraud meshes interpolate their vertex colours
+    /// (--gouraud-interpolation): perspective-correct (the default, as
+    /// OpenGL) or in screen space (the classic scan-line Gouraud).
+    GouraudInterpolation gouraud_interpolation = GouraudInterpolation::perspective;
     /// Seconds the render may take (set-up, visibility and shading): checked
     /// after each set-up step and at each block of rows or tile that is
     /// shaded; past it render() throws Error naming the limit. None: no limit.

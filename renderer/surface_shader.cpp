@@ -197,13 +197,20 @@ PixelSample SurfaceShader::shade_triangle(const MeshInstance& inst, const MeshTe
                                           std::uint32_t t, double b1, double b2) const {
     const scene::TriangleMesh& mesh = inst.mesh;
     const auto& tri = mesh.triangles[t];
-    const TrianglePoint tp = triangle_point(m_world, inst, t, b1, b2);
+    // (b1, b2) weigh the vertex colours; (p1, p2), perspective-correct, place
+    // P. They differ only for screen-space Gouraud, where visibility handed
+    // over the screen-space weights (World::screen_weights).
+    double p1 = b1, p2 = b2;
+    if (m_world.gouraud_interpolation() == GouraudInterpolation::screen &&
+        m_world.screen_weights(inst, t))
+        m_world.perspective_from_screen(inst, t, b1, b2, p1, p2);
+    const TrianglePoint tp = triangle_point(m_world, inst, t, p1, p2);
     const Vec3 &P = tp.P, &V = tp.V;
     const double side = tp.side;
     const Vec3 Ng = side * tp.Ng_front;
     const Vec3 N = inst.shading != scene::Shading::flat && mesh.has_vertex_normals()
                        ? mesh_shading_normal(interpolate(mesh.normals[tri[0]], mesh.normals[tri[1]],
-                                                         mesh.normals[tri[2]], b1, b2),
+                                                         mesh.normals[tri[2]], p1, p2),
                                              side, Ng)
                        : Ng;
     const std::uint32_t prim = inst.first_primitive + t;

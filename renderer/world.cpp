@@ -58,8 +58,10 @@ void repair(scene::TriangleMesh& mesh, const std::string& label,
 
 }  // namespace
 
-World::World(const scene::Scene& scene, scene::Shading shading)
-    : m_scene(scene), m_camera(scene.camera, scene.image.width, scene.image.height) {
+World::World(const scene::Scene& scene, scene::Shading shading, GouraudInterpolation gouraud)
+    : m_scene(scene),
+      m_camera(scene.camera, scene.image.width, scene.image.height),
+      m_gouraud(gouraud) {
     std::uint64_t triangles = 0;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const scene::Object& object = scene.objects[i];
@@ -118,6 +120,26 @@ World::World(const scene::Scene& scene, scene::Shading shading)
     }
     std::sort(m_choices.begin(), m_choices.end(),
               [](const ShadingChoice& a, const ShadingChoice& b) { return a.object < b.object; });
+}
+
+bool World::vertices_beyond_near(const MeshInstance& mesh, std::uint32_t t) const {
+    const auto& tri = mesh.mesh.triangles[t];
+    for (int k = 0; k < 3; ++k)
+        if (!(m_camera.camera_from_world(mesh.mesh.positions[tri[k]]).z() >= m_camera.near()))
+            return false;
+    return true;
+}
+
+void World::perspective_from_screen(const MeshInstance& mesh, std::uint32_t t, double s1, double s2,
+                                    double& b1, double& b2) const {
+    const auto& tri = mesh.mesh.triangles[t];
+    const auto z = [&](int k) {
+        return m_camera.camera_from_world(mesh.mesh.positions[tri[k]]).z();
+    };
+    const double q0 = (1.0 - s1 - s2) / z(0), q1 = s1 / z(1), q2 = s2 / z(2);
+    const double sum = q0 + q1 + q2;
+    b1 = q1 / sum;
+    b2 = q2 / sum;
 }
 
 PrimitiveRef World::resolve(std::uint32_t primitive) const {

@@ -13,6 +13,16 @@
 
 namespace shadecheck::renderer {
 
+/// How Gouraud colours are interpolated across a triangle (docs/renderer.md,
+/// "Screen-space Gouraud"). `perspective`: with the perspective-correct
+/// weights λ of the point seen (linear in 1/z on screen), as OpenGL does.
+/// `screen`: with the weights λ' of the pixel centre's 2D position in the
+/// triangle's projected vertices, affine on screen: the classic incremental
+/// scan-line Gouraud of the lecture notes. They are related by
+/// λ_i = (λ'_i/z_i) / Σ_j λ'_j/z_j, z_i the vertices' view depths, so they are
+/// the same for an orthographic camera, where every w is 1.
+enum class GouraudInterpolation { perspective, screen };
+
 /// A mesh object's triangles in world space, with the shading mode it uses.
 struct MeshInstance {
     int object = 0;  ///< index into Scene::objects
@@ -50,7 +60,8 @@ struct PrimitiveRef {
 class World {
   public:
     /// `shading` is the requested mode for meshes (objects' own `shading` wins).
-    World(const scene::Scene& scene, scene::Shading shading);
+    World(const scene::Scene& scene, scene::Shading shading,
+          GouraudInterpolation gouraud = GouraudInterpolation::perspective);
 
     const scene::Scene& scene() const { return m_scene; }
     const CameraModel& camera() const { return m_camera; }
@@ -69,12 +80,33 @@ class World {
     /// Empty (isEmpty()) for a world with no finite geometry.
     const Eigen::AlignedBox3d& bounds() const { return m_bounds; }
 
+    GouraudInterpolation gouraud_interpolation() const { return m_gouraud; }
+    /// Whether visibility hands shading the screen-space weights λ' of
+    /// triangle `t` of `mesh` (SurfaceHit::b1, b2) rather than the
+    /// perspective-correct ones: for `screen` interpolation, a perspective
+    /// camera, a Gouraud mesh, and all three vertices at view depth ≥ near
+    /// (a triangle reaching before the near plane has no projected triangle
+    /// to take affine weights in: it keeps the perspective-correct ones).
+    /// The rasterizer, the ray tracer and the shader all ask this.
+    bool screen_weights(const MeshInstance& mesh, std::uint32_t t) const {
+        return m_gouraud == GouraudInterpolation::screen &&
+               mesh.shading == scene::Shading::gouraud && !m_camera.orthographic() &&
+               vertices_beyond_near(mesh, t);
+    }
+    /// The perspective-correct weights (b1, b2) of the point whose
+    /// screen-space weights on triangle `t` are (s1, s2):
+    /// λ_i = (λ'_i/z_i) / Σ_j λ'_j/z_j.
+    void perspective_from_screen(const MeshInstance& mesh, std::uint32_t t, double s1, double s2,
+                                 double& b1, double& b2) const;
+
     PrimitiveRef resolve(std::uint32_t primitive) const;
     /// The material of a triangle (OBJ/MTL per-face materials) or of an object.
     const scene::Material& material(const MeshInstance& mesh, std::uint32_t triangle) const;
     const scene::Material& material_of_object(int object) const;
 
   private:
+    bool vertices_beyond_near(const MeshInstance& mesh, std::uint32_t t) const;
+
     const scene::Scene& m_scene;
     CameraModel m_camera;
     std::vector<MeshInstance> m_meshes;
@@ -83,6 +115,7 @@ class World {
     std::vector<std::string> m_warnings;
     std::uint32_t m_triangle_count = 0;
     Eigen::AlignedBox3d m_bounds;
+    GouraudInterpolation m_gouraud = GouraudInterpolation::perspective;
 };
 
 }  // namespace shadecheck::renderer

@@ -45,6 +45,7 @@ add_executable(renderer_tests
   renderer/methods_agree_test.cpp
   renderer/robustness_test.cpp
   renderer/shade_batch_test.cpp
+  renderer/gouraud_interpolation_test.cpp
 )
 target_link_libraries(renderer_tests PRIVATE shadecheck::renderer OpenImageIO::OpenImageIO shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)

@@ -34,8 +34,11 @@ struct ScreenTriangle {
     double ref_x, ref_y;      ///< exact raster position of the plane reference point
     /// Planes (value at ref, d/dx, d/dy) of b1·w, b2·w and w, where w = 1/z
     /// for perspective (perspective-correct) and for orthographic b1, b2, z.
+    /// With `affine`, the first two are the screen-space weights b1', b2'
+    /// themselves (World::screen_weights), the third still w.
     double plane[3][3];
     std::uint32_t primitive;
+    bool affine;
     int x0, x1, y0, y1;  ///< inclusive pixel bounds, clamped to the image
 };
 
@@ -59,8 +62,8 @@ void pixel_span(std::int64_t lo, std::int64_t hi, int limit, int& first, int& la
     last = int(std::min<std::int64_t>(limit - 1, floor_div(hi - kSubpixel / 2, kSubpixel)));
 }
 
-bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, int width,
-            int height, ScreenTriangle& t) {
+bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, bool affine,
+            int width, int height, ScreenTriangle& t) {
     const double den = (r[1].x() - r[0].x()) * (r[2].y() - r[0].y()) -
                        (r[2].x() - r[0].x()) * (r[1].y() - r[0].y());
     if (den == 0 || !std::isfinite(den)) return false;
@@ -86,6 +89,7 @@ bool set_up(const Vec2 r[3], const double attr[3][3], std::uint32_t primitive, i
             ((q2 - q0) * (r[1].x() - r[0].x()) - (q1 - q0) * (r[2].x() - r[0].x())) / den;
     }
     t.primitive = primitive;
+    t.affine = affine;
     pixel_span(std::min({t.x[0], t.x[1], t.x[2]}), std::max({t.x[0], t.x[1], t.x[2]}), width, t.x0,
                t.x1);
     pixel_span(std::min({t.y[0], t.y[1], t.y[2]}), std::max({t.y[0], t.y[1], t.y[2]}), height, t.y0,
@@ -103,8 +107,10 @@ struct CameraVertex {
 };
 
 /// Clips and projects one world triangle; appends 0 or more screen triangles.
+/// With `affine` (World::screen_weights) the weights interpolated are the
+/// screen-space ones of the whole projected triangle.
 void set_up_triangle(const CameraModel& camera, const ClipVolume& volume, const CameraVertex* cv[3],
-                     std::uint32_t primitive, std::vector<ScreenTriangle>& out) {
+                     std::uint32_t primitive, bool affine, std::vector<ScreenTriangle>& out) {
     const bool orthographic = camera.orthographic();
     Vec2 r[3];
     double attr[3][3];
@@ -113,12 +119,14 @@ void set_up_triangle(const CameraModel& camera, const ClipVolume& volume, const 
         // (0, 1, 0), (0, 0, 1) (the same numbers as the general path below).
         for (int i = 0; i < 3; ++i) {
             r[i] = cv[i]->raster;
-            attr[i][0] = (i == 1 ? 1.0 : 0.0) * cv[i]->w;
-            attr[i][1] = (i == 2 ? 1.0 : 0.0) * cv[i]->w;
+            const double weight = affine ? 1.0 : cv[i]->w;
+            attr[i][0] = (i == 1 ? 1.0 : 0.0) * weight;
+            attr[i][1] = (i == 2 ? 1.0 : 0.0) * weight;
             attr[i][2] = orthographic ? cv[i]->pc.z() : cv[i]->w;
         }
         ScreenTriangle t;
-        if (set_up(r, attr, primitive, camera.width(), camera.height(), t)) out.push_back(t);
+        if (set_up(r, attr, primitive, affine, camera.width(), camera.height(), t))
+            out.push_back(t);
         return;
     }
     const ClipPolygon poly = clip_triangle({cv[0]->pc, Vec3(1, 0, 0)}, {cv[1]->pc, Vec3(0, 1, 0)},
@@ -128,16 +136,30 @@ void set_up_triangle(const CameraModel& camera, const ClipVolume& volume, const 
         for (int i = 0; i < 3; ++i) {
             r[i] = camera.raster_from_camera(v[i]->p);
             const double w = orthographic ? 1.0 : 1.0 / v[i]->p.z();
-            attr[i][0] = v[i]->b.y() * w;
-            attr[i][1] = v[i]->b.z() * w;
+            if (affine) {
+                // The screen-space weights of a point of the triangle with
+                // weights b: λ'_k = b_k·z_k / Σ_j b_j·z_j (the whole triangle
+                // is beyond the near plane; only the guard band clipped it).
+                const double q0 = v[i]->b.x() * cv[0]->pc.z(), q1 = v[i]->b.y() * cv[1]->pc.z(),
+                             q2 = v[i]->b.z() * cv[2]->pc.z();
+                attr[i][0] = q1 / (q0 + q1 + q2);
+                attr[i][1] = q2 / (q0 + q1 + q2);
+            } else {
+                attr[i][0] = v[i]->b.y() * w;
+                attr[i][1] = v[i]->b.z() * w;
+            }
             attr[i][2] = orthographic ? v[i]->p.z() : w;
         }
         ScreenTriangle t;
-        if (set_up(r, attr, primitive, camera.width(), camera.height(), t)) out.push_back(t);
+        if (set_up(r, attr, primitive, affine, camera.width(), camera.height(), t))
+            out.push_back(t);
     }
 }
 
-std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& camera) {
+/// `primary`: the world's own camera, where screen-space Gouraud applies (not
+/// a shadow map's).
+std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& camera,
+                                       bool primary) {
     const ClipVolume volume = clip_volume(camera);
     struct Task {
         const MeshInstance* mesh;
@@ -162,6 +184,7 @@ std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& ca
                  &cv});
     }
     std::vector<std::vector<ScreenTriangle>> per_task(tasks.size());
+    const bool screen = primary && world.gouraud_interpolation() == GouraudInterpolation::screen;
     parallel_chunks(std::size_t(0), tasks.size(), std::size_t(1), [&](std::size_t k) {
         const Task& task = tasks[k];
         per_task[k].reserve(task.end - task.begin);
@@ -169,7 +192,9 @@ std::vector<ScreenTriangle> set_up_all(const World& world, const CameraModel& ca
             const auto& tri = task.mesh->mesh.triangles[t];
             const CameraVertex* cv[3] = {&(*task.cv)[tri[0]], &(*task.cv)[tri[1]],
                                          &(*task.cv)[tri[2]]};
-            set_up_triangle(camera, volume, cv, task.mesh->first_primitive + t, per_task[k]);
+            const bool affine = screen && world.screen_weights(*task.mesh, t);
+            set_up_triangle(camera, volume, cv, task.mesh->first_primitive + t, affine,
+                            per_task[k]);
         }
     });
     std::vector<ScreenTriangle> all;
@@ -193,6 +218,9 @@ std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, 
         bias[k] = (A[k] > 0 || (A[k] == 0 && B[k] > 0)) ? 0 : 1;
     }
     std::size_t fragments = 0;
+    // Weights are b·w / w (perspective-correct) or taken as they are
+    // (orthographic, or screen-space Gouraud's affine b'): one choice per triangle.
+    const bool unit_w = orthographic || t.affine;
     const int j0 = std::max(t.y0, row0), j1 = std::min(t.y1, row1 - 1);
     for (int j = j0; j <= j1; ++j) {
         const std::int64_t py = std::int64_t(j) * kSubpixel + kSubpixel / 2;
@@ -228,7 +256,7 @@ std::size_t draw_triangle(const ScreenTriangle& t, bool orthographic, int row0, 
             const std::size_t p = vb.index(i, j);
             if (z < vb.depth[p] && z > 0) {  // the weights only for a fragment that is kept
                 vb.depth[p] = z;
-                const double w = orthographic ? 1.0 : z;
+                const double w = unit_w ? 1.0 : z;
                 if (!vb.hits.empty()) vb.hits[p] = {t.primitive, plane(0) * w, plane(1) * w, 0};
             }
         }
@@ -316,12 +344,12 @@ namespace {
 /// Streamed (`done` set): each band is drawn into its own buffer, handed to
 /// `done` and dropped; the returned buffer is empty. Otherwise the whole image.
 VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, RasterStats* stats,
-                                 bool depth_only, const BlockDone& done) {
+                                 bool depth_only, const BlockDone& done, bool primary) {
     const int W = camera.width(), H = camera.height();
     VisibilityBuffer vb;
     if (!done) vb.clear(W, 0, H, depth_only);
 
-    const std::vector<ScreenTriangle> tris = set_up_all(world, camera);
+    const std::vector<ScreenTriangle> tris = set_up_all(world, camera, primary);
     // Bin triangles by band of rows (counting sort keeps submission order).
     const int bands = (H + kBandRows - 1) / kBandRows;
     std::vector<std::uint32_t> offsets(std::size_t(bands) + 1, 0);
@@ -377,16 +405,16 @@ VisibilityBuffer rasterize_bands(const World& world, const CameraModel& camera, 
 }  // namespace
 
 VisibilityBuffer rasterize(const World& world, RasterStats* stats) {
-    return rasterize_bands(world, world.camera(), stats, false, {});
+    return rasterize_bands(world, world.camera(), stats, false, {}, true);
 }
 
 void rasterize_streamed(const World& world, const BlockDone& done, RasterStats* stats) {
-    rasterize_bands(world, world.camera(), stats, false, done);
+    rasterize_bands(world, world.camera(), stats, false, done, true);
 }
 
 VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats,
                            bool depth_only) {
-    return rasterize_bands(world, camera, stats, depth_only, {});
+    return rasterize_bands(world, camera, stats, depth_only, {}, false);
 }
 
 }  // namespace shadecheck::renderer::raster
