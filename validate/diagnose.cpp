@@ -38,6 +38,10 @@ const std::vector<CatalogueEntry> kCatalogue = {
      "directional lights light the sides turned away from them: lit and dark sides swapped"},
     {"shadow-past-light", "shadow rays not stopped at the point light",
      "extra shadows cast by objects beyond a point light"},
+    {"gouraud-screen-space",
+     "Gouraud colours interpolated with screen-space weights, not perspective-correct ones",
+     "smooth errors inside each Gouraud triangle that recedes in depth, none at its vertices; "
+     "none with an orthographic camera"},
     {"specular-double", "the specular term doubled",
      "every highlight twice native's: D is the specular terms"},
     {"second-light-ignored", "lights[1] contributes nothing",
@@ -52,9 +56,10 @@ const renderer::TermImage* find_term(const std::vector<renderer::TermImage>& ter
 }
 
 renderer::Plane render_variant(const scene::Scene& s, const DiagnosisInput& in,
-                               bool past_lights = false) {
+                               bool past_lights = false, bool screen_gouraud = false) {
     renderer::RenderOptions o = in.options;
     o.shadow_rays_past_lights = past_lights;
+    if (screen_gouraud) o.gouraud_interpolation = renderer::GouraudInterpolation::screen;
     return renderer::render(renderer::pin_shading(s, *in.a), o).rgb;
 }
 
@@ -197,6 +202,16 @@ std::optional<renderer::Plane> hypothesis(const std::string& id, const Diagnosis
             return std::nullopt;
         }
         return render_variant(s, in, true);
+    }
+    if (id == "gouraud-screen-space") {
+        const bool any = std::any_of(in.a->choices.begin(), in.a->choices.end(), [](const auto& c) {
+            return c.used == scene::Shading::gouraud;
+        });
+        if (!any) {
+            why = "no mesh is Gouraud-shaded";
+            return std::nullopt;
+        }
+        return render_variant(s, in, false, true);
     }
     if (id == "specular-double") {
         std::vector<std::string> names;

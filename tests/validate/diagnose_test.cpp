@@ -247,6 +247,11 @@ renderer::Plane planted_image(const std::string& id, scene::Scene s) {
         for (auto& m : s.materials)
             if (m.highlight == scene::Highlight::blinn) m.ks *= std::pow((L + V).norm(), m.m);
     }
+    if (id == "gouraud-screen-space") {
+        renderer::RenderOptions o = raytrace();
+        o.gouraud_interpolation = renderer::GouraudInterpolation::screen;
+        return renderer::render(s, o).rgb;
+    }
     return render_rgb(s, id == "shadow-past-light");
 }
 
@@ -265,6 +270,7 @@ const std::vector<Planted>& synthetic() {
         {"unnormalised-half-vector", "blinn-at-infinity"},
         {"shadow-past-light", "shadow-occluder-beyond-light"},
         {"specular-double", "phong-m3"},
+        {"gouraud-screen-space", "tessellated-sphere-gouraud"},
         {"second-light-ignored", "shadow-overlapping-lights"},
         {"swapped-highlights", "classroom"},
         {"ambient-with-kd", "classroom"},
