@@ -178,6 +178,16 @@ target_link_libraries(diagnose_tests PRIVATE shadecheck::validate shadecheck_cat
 target_include_directories(diagnose_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(diagnose_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(diagnose_tests)
+# ... and against the example renderer's planted mistakes (examples/minimal-renderer).
+add_executable(diagnose_examples_tests validate/diagnose_example_test.cpp)
+target_link_libraries(diagnose_examples_tests PRIVATE shadecheck::validate shadecheck_catch_main
+  fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_include_directories(diagnose_examples_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(diagnose_examples_tests minimal-renderer)
+target_compile_definitions(diagnose_examples_tests PRIVATE
+  MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(diagnose_examples_tests)
 
 # The validate report in headless Chromium.
 add_executable(validate_html_browser_test validate/html_browser_test.cpp)

@@ -313,7 +313,8 @@ std::string summary_line(const Diagnosis& d) {
     if (d.terms.empty()) out += "no term of the equation scaled";
     for (std::size_t k = 0; k < d.terms.size(); ++k)
         out += fmt::format("{}{} × {:.3g} (expected {:g})", k ? ", " : "", d.terms[k].term,
-                           d.terms[k].coefficient, d.terms[k].expected);
+                           std::abs(d.terms[k].coefficient) < 5e-4 ? 0.0 : d.terms[k].coefficient,
+                           d.terms[k].expected);
     out += fmt::format("; explains {} of the error", percent(d.explained));
     if (d.cause)
         out += fmt::format("; cause: {} ({}), explains {}: {}", d.cause->entry.id,
