@@ -207,6 +207,7 @@ target_include_directories(diagnose_examples_tests PRIVATE ${PROJECT_SOURCE_DIR}
 add_dependencies(diagnose_examples_tests minimal-renderer)
 target_compile_definitions(diagnose_examples_tests PRIVATE
   MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
+  MINIMAL_RENDERER_FIDELITY="${PROJECT_SOURCE_DIR}/examples/minimal-renderer/fidelity.json"
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(diagnose_examples_tests)
 

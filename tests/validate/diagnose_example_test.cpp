@@ -19,6 +19,8 @@
 #include "tests/support/interior.h"
 #include "util/image_file.h"
 #include "validate/diagnose.h"
+#include "validate/records.h"
+#include "validate/validate.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
@@ -172,4 +174,74 @@ TEST_CASE("diagnosis: the example renderer's plants, shares measured", "[.measur
                    c.scene, 1 - own, other, other_id, o.planted.explained, unplanted_best,
                    o.unplanted_abs);
     }
+}
+
+namespace {
+
+validate::ValidateOptions validate_options(const fs::path& out, const std::string& plant,
+                                           const std::vector<std::string>& scenes) {
+    validate::ValidateOptions o;
+    o.scenes_dir = SHADECHECK_SCENES;
+    for (const std::string& s : scenes)
+        o.scenes.push_back(fs::path(SHADECHECK_SCENES) / (s + ".json"));
+    o.renderers = {"native"};
+    o.out = out;
+    o.use_cache = false;
+    o.max_height = 48;
+    o.jobs = 2;
+    o.chart = o.atlas = false;
+    o.subjects = {{"mini",
+                   fmt::format("'{}' {}{{scene}} {{out}}", MINIMAL_RENDERER,
+                               plant.empty() ? "" : "--plant " + plant + " "),
+                   MINIMAL_RENDERER_FIDELITY}};
+    return o;
+}
+
+const validate::Json* subject_comparison(const validate::Json& results) {
+    for (const validate::Json& s : results["scenes"])
+        for (const validate::Json& c : s["comparisons"])
+            if (c["id"] == "native.raytrace--mini") return &c;
+    return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("diagnosis: validate names each planted mistake of the example renderer") {
+    const fs::path dir = test::scratch_dir("diagnose-validate");
+    std::vector<std::string> scenes;
+    for (const Case& c : kCases) {
+        INFO("--plant " << c.id << " on " << c.scene);
+        scenes.push_back(c.scene);
+        const validate::Json results =
+            validate::run_validate(validate_options(dir / c.id, c.id, {c.scene}));
+        const validate::Json* cmp = subject_comparison(results);
+        REQUIRE(cmp);
+        CHECK((*cmp)["verdict"] == "FAILURE");
+        REQUIRE(cmp->contains("diagnosis"));
+        const validate::Json& d = (*cmp)["diagnosis"];
+        INFO(d.dump());
+        REQUIRE(d["cause"].is_object());
+        CHECK(d["cause"]["id"] == c.id);
+        CHECK(d["cause"]["share"].get<double>() >= validate::kCauseShare);
+        // Read back as merge reads shards, and shown under the scene in the summary.
+        const validate::Results back = validate::results_from_json(results);
+        CHECK(validate::to_json(back) == results);
+        const std::string summary = validate::summary_table(back);
+        CHECK_THAT(summary, Catch::Contains("    native.raytrace--mini: diagnosis: ") &&
+                                Catch::Contains("cause: " + std::string(c.id) + " ("));
+        CHECK_THAT(test::slurp(dir / c.id / "index.html"),
+                   Catch::Contains("<b>Diagnosis</b>: diagnosis: "));
+    }
+    // Without a plant the renderer passes those scenes, and nothing is diagnosed.
+    std::sort(scenes.begin(), scenes.end());
+    scenes.erase(std::unique(scenes.begin(), scenes.end()), scenes.end());
+    const validate::Json results =
+        validate::run_validate(validate_options(dir / "unplanted", "", scenes));
+    for (const validate::Json& s : results["scenes"])
+        for (const validate::Json& c : s["comparisons"]) {
+            INFO(s["name"] << " " << c["id"]);
+            CHECK(!c.contains("diagnosis"));
+            if (c["id"] == "native.raytrace--mini") CHECK(c["verdict"] == "PASS");
+        }
+    CHECK(validate::exit_code(results) == 0);
 }
