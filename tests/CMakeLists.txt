@@ -197,7 +197,9 @@ add_executable(diagnose_tests validate/diagnose_test.cpp)
 target_link_libraries(diagnose_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
 target_include_directories(diagnose_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(diagnose_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(diagnose_tests shadecheck)
+target_compile_definitions(diagnose_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
 catch_discover_tests(diagnose_tests)
 # ... and against the example renderer's planted mistakes (examples/minimal-renderer).
 add_executable(diagnose_examples_tests validate/diagnose_example_test.cpp)

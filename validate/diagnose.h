@@ -1,8 +1,8 @@
 #pragma once
 /// What is wrong with a user's renderer when its comparison against native
-/// fails (issue 16; docs/diagnosis.md). Two steps on D = B − A (A native
-/// raytrace, B the user's image) over the interior pixels (object pixels off
-/// the edge band), all three channels:
+/// fails (issue 16; docs/your-renderer.md, "When a comparison fails"). Two steps on D = B − A (A
+/// native raytrace, B the user's image) over the interior pixels (object pixels off the edge band),
+/// all three channels:
 ///
 /// 1. The term fit: D ≈ Σ c_j T_j by least squares over native's term images
 ///    (renderer/terms.h). A term the user's renderer scales wrongly shows as
@@ -26,7 +26,7 @@
 namespace shadecheck::validate {
 
 /// The share of D a catalogue entry must explain to be named the cause
-/// (docs/diagnosis.md gives the measurements behind it).
+/// (docs/your-renderer.md, "When a comparison fails" gives the measurements behind it).
 inline constexpr double kCauseShare = 0.9;
 
 /// A term's share |c_j T_j|/|D| from which the fit reports it.
@@ -45,7 +45,7 @@ struct CatalogueEntry {
     std::string shape;  ///< the residual's shape in words
 };
 
-/// The catalogue, in the order it is tried (docs/diagnosis.md's table).
+/// The catalogue, in the order it is tried (docs/your-renderer.md, "When a comparison fails").
 const std::vector<CatalogueEntry>& catalogue();
 
 struct HypothesisShare {

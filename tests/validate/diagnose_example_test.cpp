@@ -156,7 +156,8 @@ TEST_CASE("diagnosis: each mistake planted in the example renderer is named as t
     }
 }
 
-// The measurements behind kCauseShare (docs/diagnosis.md): `diagnose_examples_tests [.measure]`.
+// The measurements behind kCauseShare (docs/your-renderer.md, "When a comparison fails"):
+// `diagnose_examples_tests [.measure]`.
 TEST_CASE("diagnosis: the example renderer's plants, shares measured", "[.measure]") {
     for (const Case& c : kCases) {
         const Outcome o = diagnose_case(c, 96);

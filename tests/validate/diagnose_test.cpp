@@ -13,6 +13,7 @@
 #include "renderer/render.h"
 #include "renderer/terms.h"
 #include "scene/loader.h"
+#include "tests/support/command.h"
 #include "util/image_file.h"
 #include "validate/diagnose.h"
 
@@ -159,6 +160,30 @@ TEST_CASE("terms: render --terms writes each term as three EXR channels") {
     CHECK(std::find(ch.begin(), ch.end(), "lights[1].specular.G") != ch.end());
 }
 
+TEST_CASE("terms: shadecheck render --terms adds the term channels, and only with the flag") {
+    const fs::path dir = test::scratch_dir("diagnose-render-terms");
+    const std::string scene = (fs::path(SHADECHECK_SCENES) / "depth-cue.json").string();
+    for (const bool terms : {true, false}) {
+        const fs::path out = dir / (terms ? "terms.exr" : "plain.exr");
+        const test::CommandResult r = test::run_program(
+            SHADECHECK_BINARY,
+            fmt::format("render '{}' -o '{}' -q{}", scene, out.string(), terms ? " --terms" : ""),
+            dir);
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        const auto ch = image_file::open(out)->header().channels;
+        const auto has = [&](const char* c) {
+            return std::find(ch.begin(), ch.end(), c) != ch.end();
+        };
+        CHECK(has("R"));
+        CHECK(has("objectId"));
+        CHECK(has("ambient.R") == terms);
+        CHECK(has("lights[0].specular.B") == terms);
+        CHECK(has("depth_cue.G") == terms);
+        CHECK(ch.size() == (terms ? 8u + 3u * 4u : 8u));
+    }
+}
+
 TEST_CASE("diagnosis: the fit names one light's specular term scaled by 1.94") {
     const scene::Scene s = small_scene("phong-m3");
     const renderer::Render a = renderer::render(s, raytrace());
@@ -297,8 +322,8 @@ TEST_CASE("diagnosis: each catalogue entry names its own mistake on a synthetic 
     }
 }
 
-// The measurements behind kCauseShare (docs/diagnosis.md): run by hand with
-// `diagnose_tests [.measure]`.
+// The measurements behind kCauseShare (docs/your-renderer.md, "When a comparison fails"): run by
+// hand with `diagnose_tests [.measure]`.
 TEST_CASE("diagnosis: shares of the planted mistake and of the best other entry", "[.measure]") {
     for (const Planted& p : synthetic()) {
         const scene::Scene s = small_scene(p.scene);
