@@ -210,8 +210,12 @@ std::string summary_markdown(const Results& results) {
     for (const ItemRecord& scene : results.scenes)
         for (const ComparisonRecord& c : scene.comparisons)
             if (c.verdict != Verdict::pass && c.verdict != Verdict::info)
-                problems += fmt::format("| {} | `{}` | {} | {} |\n", md_cell(scene.name), c.id,
-                                        to_string(c.verdict), md_cell(c.reason));
+                problems +=
+                    fmt::format("| {} | `{}` | {} | {}{} |\n", md_cell(scene.name), c.id,
+                                to_string(c.verdict), md_cell(c.reason),
+                                c.diagnosis.is_object()
+                                    ? "<br>" + md_cell(c.diagnosis.value("summary", std::string()))
+                                    : std::string());
     for (const auto* items : {&results.charts, &results.atlas})
         for (const ItemRecord& item : *items)
             if (item.verdict != Verdict::pass)

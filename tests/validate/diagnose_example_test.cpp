@@ -230,6 +230,9 @@ TEST_CASE("diagnosis: validate names each planted mistake of the example rendere
         const std::string summary = validate::summary_table(back);
         CHECK_THAT(summary, Catch::Contains("    native.raytrace--mini: diagnosis: ") &&
                                 Catch::Contains("cause: " + std::string(c.id) + " ("));
+        CHECK_THAT(validate::summary_markdown(results),
+                   Catch::Contains("<br>diagnosis: ") &&
+                       Catch::Contains("cause: " + std::string(c.id) + " ("));
         CHECK_THAT(test::slurp(dir / c.id / "index.html"),
                    Catch::Contains("<b>Diagnosis</b>: diagnosis: "));
     }
