@@ -355,3 +355,52 @@ TEST_CASE("terms: the largest sum error over the built-in scenes", "[.measure]")
     }
     fmt::print("largest relative sum error {:.3g} on {}\n", worst, at);
 }
+
+TEST_CASE(
+    "diagnosis: a mistake beside a small difference is still named and two mistakes are not") {
+    const scene::Scene s = small_scene("classroom");
+    const renderer::Render a = renderer::render(s, raytrace());
+    // ambient-with-kd, with the specular terms 5% too strong as well.
+    scene::Scene near = s;
+    for (auto& m : near.materials) m.ka = m.kd, m.ks *= 1.05;
+    const validate::Diagnosis d1 = diagnose(s, a, render_rgb(near));
+    INFO(validate::summary_line(d1));
+    REQUIRE(d1.cause);
+    CHECK(d1.cause->entry.id == "ambient-with-kd");
+    CHECK(d1.cause->share < 1);
+    // Two mistakes of similar size: neither explains 90%, so no cause; the
+    // summary names the best and its share.
+    // ambient-with-kd and swapped-highlights together on the classroom: 0.78
+    // for the better of the two (the "[.measure]" case below prints each pair).
+    scene::Scene two = s;
+    for (auto& m : two.materials) {
+        m.ka = m.kd;
+        m.highlight = m.highlight == scene::Highlight::blinn ? scene::Highlight::phong
+                                                             : scene::Highlight::blinn;
+    }
+    const validate::Diagnosis d2 = diagnose(s, a, render_rgb(two));
+    INFO(validate::summary_line(d2));
+    CHECK(!d2.cause);
+    CHECK_THAT(validate::summary_line(d2), Catch::Contains("no catalogued mistake explains it"));
+}
+
+TEST_CASE("diagnosis: two mistakes at once and the best share", "[.measure]") {
+    const std::vector<std::string> ids = {"swapped-highlights",     "ambient-with-kd",
+                                          "specular-object-colour", "flipped-light-direction",
+                                          "specular-double",        "second-light-ignored"};
+    for (const char* name : {"classroom", "phong-m3", "shadow-overlapping-lights"}) {
+        const scene::Scene s = small_scene(name);
+        const renderer::Render a = renderer::render(s, raytrace());
+        for (std::size_t i = 0; i < ids.size(); ++i)
+            for (std::size_t j = i + 1; j < ids.size(); ++j) {
+                // Both mistakes: each one's change added (the mistakes touch different terms).
+                const renderer::Plane hi = planted_image(ids[i], s), hj = planted_image(ids[j], s);
+                renderer::Plane b = a.rgb;
+                for (std::size_t k = 0; k < b.size(); ++k) b[k] = hi[k] + hj[k] - a.rgb[k];
+                const validate::Diagnosis d = diagnose(s, a, b);
+                if (d.hypotheses.empty()) continue;
+                fmt::print("{} + {} on {}: best {} {:.3f}\n", ids[i], ids[j], name,
+                           d.hypotheses[0].entry.id, d.hypotheses[0].share);
+            }
+    }
+}
