@@ -334,8 +334,10 @@ std::string reproduce(const ItemRecord& scene, const ComparisonRecord& c) {
 std::string diagnosis_block(const ComparisonRecord& c) {
     const Json& d = c.diagnosis;
     if (!d.is_object()) return "";
-    std::string s = fmt::format("<div class=\"diagnosis\"><p><b>Diagnosis</b>: {}</p>",
-                                html_escape(d.value("summary", "")));
+    std::string line = d.value("summary", "");
+    if (line.rfind("diagnosis: ", 0) == 0) line.erase(0, 11);
+    std::string s =
+        fmt::format("<div class=\"diagnosis\"><p><b>Diagnosis</b>: {}</p>", html_escape(line));
     if (d.contains("hypotheses") && d["hypotheses"].is_array() && !d["hypotheses"].empty()) {
         s += "<table><tr><th>mistake</th><th>what it is</th><th>the residual's shape</th>"
              "<th>share of the error explained</th></tr>";

@@ -234,7 +234,8 @@ TEST_CASE("diagnosis: validate names each planted mistake of the example rendere
                    Catch::Contains("<br>diagnosis: ") &&
                        Catch::Contains("cause: " + std::string(c.id) + " ("));
         CHECK_THAT(test::slurp(dir / c.id / "index.html"),
-                   Catch::Contains("<b>Diagnosis</b>: diagnosis: "));
+                   Catch::Contains("<b>Diagnosis</b>: ") &&
+                       Catch::Contains("<td><code>" + std::string(c.id) + "</code></td>"));
     }
     // Without a plant the renderer passes those scenes, and nothing is diagnosed.
     std::sort(scenes.begin(), scenes.end());
