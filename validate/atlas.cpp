@@ -11,7 +11,12 @@
 
 #include "compare/error_maps.h"
 #include "compare/png_writer.h"
+#include "exporters/gl/exporter.h"
 #include "renderer/display.h"
+#include "renderer/raytrace/bvh.h"
+#include "renderer/raytrace/raytracer.h"
+#include "renderer/surface_shader.h"
+#include "renderer/world.h"
 #include "scene/loader.h"
 #include "validate/run_context.h"
 
@@ -354,6 +359,154 @@ void depth_cue(Atlas& a) {
                   pct, outside));
 }
 
+/// The closed form of both Gouraud interpolations at every pixel whose
+/// primary ray hits the scene's first mesh: vertex colours from the
+/// unshadowed equation (evaluate_at, the seen side's vertex normals), the
+/// pixel centre's screen-space weights λ' in the triangle's projected
+/// vertices, and the perspective-correct λ_i = (λ'_i/z_i) / Σ_j λ'_j/z_j.
+struct GouraudForms {
+    renderer::Render screen, perspective;  ///< `like`'s planes, rgb replaced where covered
+    std::vector<std::uint8_t> covered;
+};
+
+GouraudForms gouraud_forms(const scene::Scene& s, const renderer::Render& like) {
+    const renderer::World world(s, scene::Shading::gouraud);
+    const renderer::raytrace::Bvh bvh(world);
+    const renderer::raster::VisibilityBuffer vis = renderer::raytrace::trace_primary(world, bvh);
+    const renderer::CameraModel& cam = world.camera();
+    GouraudForms out{like, like, std::vector<std::uint8_t>(like.object_id.size(), 0)};
+    for (int j = 0; j < like.height; ++j)
+        for (int i = 0; i < like.width; ++i) {
+            const std::size_t p = vis.index(i, j);
+            const renderer::SurfaceHit& hit = vis.hits[p];
+            if (!std::isfinite(vis.depth[p]) || hit.primitive >= world.triangle_count()) continue;
+            const renderer::PrimitiveRef ref = world.resolve(hit.primitive);
+            const scene::TriangleMesh& mesh = ref.mesh->mesh;
+            const auto& tri = mesh.triangles[ref.triangle];
+            Vec2 r[3];
+            double z[3];
+            for (int k = 0; k < 3; ++k) {
+                const Vec3 pc = cam.camera_from_world(mesh.positions[tri[k]]);
+                r[k] = cam.raster_from_camera(pc);
+                z[k] = pc.z();
+            }
+            const auto cross = [](const Vec2& a, const Vec2& b) {
+                return a.x() * b.y() - a.y() * b.x();
+            };
+            const Vec2 c(i + 0.5, j + 0.5);
+            const double den = cross(r[1] - r[0], r[2] - r[0]);
+            const double l1 = cross(c - r[0], r[2] - r[0]) / den,
+                         l2 = cross(r[1] - r[0], c - r[0]) / den;
+            const double ls[3] = {1 - l1 - l2, l1, l2};
+            const double q[3] = {ls[0] / z[0], ls[1] / z[1], ls[2] / z[2]};
+            const double sum = q[0] + q[1] + q[2];
+            const double side = renderer::seen_side(world, mesh, ref.triangle);
+            Color cs = Color::Zero(), cp = Color::Zero();
+            for (int k = 0; k < 3; ++k) {
+                const Vec3 N = mesh.has_vertex_normals() ? mesh.normals[tri[k]]
+                                                         : ref.mesh->face_normals[ref.triangle];
+                const Color v =
+                    renderer::evaluate_at(world, world.material(*ref.mesh, ref.triangle),
+                                          mesh.positions[tri[k]], side * N);
+                cs += ls[k] * v;
+                cp += q[k] / sum * v;
+            }
+            for (int k = 0; k < 3; ++k) {
+                out.screen.rgb[3 * p + std::size_t(k)] = float(cs[k]);
+                out.perspective.rgb[3 * p + std::size_t(k)] = float(cp[k]);
+            }
+            out.covered[p] = 1;
+        }
+    return out;
+}
+
+/// |a − b| relative to max(|b|, 0.01), the worst channel.
+double rel(double a, double b) {
+    return std::abs(a - b) / std::max(std::abs(b), 0.01);
+}
+
+void gouraud_screen_space(Atlas& a) {
+    renderer::RenderOptions o;
+    o.method = scene::Method::raytrace;
+    const renderer::Render P = renderer::render(a.s, o);
+    o.gouraud_interpolation = renderer::GouraudInterpolation::screen;
+    const renderer::Render S = renderer::render(a.s, o);
+    o.method = scene::Method::raster;
+    const renderer::Render S_raster = renderer::render(a.s, o);
+    const GouraudForms f = gouraud_forms(a.s, P);
+    // On interior pixels: native against each closed form, the measured
+    // error of screen space (S − P) against the predicted one, and the
+    // predicted error's size.
+    double native_p = 0, native_s = 0, native_raster = 0, error_fit = 0, predicted = 0;
+    std::size_t pixels = 0;
+    const auto each_interior = [&](const auto& f_) {
+        for (int j = 0; j < P.height; ++j)
+            for (int i = 0; i < P.width; ++i) {
+                const std::size_t p = std::size_t(j) * std::size_t(P.width) + std::size_t(i);
+                if (f.covered[p] && interior(P, i, j, 1) && interior(S_raster, i, j, 1))
+                    for (std::size_t k = 0; k < 3; ++k) f_(3 * p + k);
+            }
+    };
+    each_interior([&](std::size_t q) {
+        ++pixels;
+        const double pp = f.perspective.rgb[q], ps = f.screen.rgb[q];
+        native_p = std::max(native_p, rel(P.rgb[q], pp));
+        native_s = std::max(native_s, rel(S.rgb[q], ps));
+        native_raster = std::max(native_raster, rel(S_raster.rgb[q], ps));
+        error_fit = std::max(error_fit, rel(double(S.rgb[q]) - P.rgb[q] + pp, ps));
+        predicted = std::max(predicted, rel(ps, pp));
+    });
+    pixels /= 3;
+    a.image("A: native, perspective-correct Gouraud (the default)", P, "perspective.png");
+    a.image("B: native, screen-space Gouraud (--gouraud-interpolation screen)", S, "screen.png");
+    a.error_map("predicted error of screen space (closed form)", f.perspective, f.screen,
+                "predicted-error.png");
+    a.error_map("measured error of screen space (native B against A)", P, S, "measured-error.png");
+    constexpr double kExact = 1e-5;  // native against its closed forms, relative
+    bool ok = pixels > 0 && native_p <= kExact && native_s <= kExact && native_raster <= kExact &&
+              predicted > 0.05 && nonfinite(P) + nonfinite(S) + nonfinite(S_raster) == 0;
+    std::string reason = fmt::format(
+        "on {} interior pixels: predicted error of screen space up to {:.3g} relative; native "
+        "against the closed forms: perspective {:.2g}, screen {:.2g} (raster {:.2g}); measured "
+        "error against the predicted one {:.2g} (within {:g})",
+        pixels, predicted, native_p, native_s, native_raster, error_fit, kExact);
+    // GL (perspective-correct) beside them: with perspective-correct native
+    // within the GL Gouraud bound, and off from screen space by the predicted
+    // amount.
+    ReferenceState* gl = a.c.find("gl");
+    if (!gl || !gl->available) {
+        reason += fmt::format("; GL not compared: {}",
+                              gl ? gl->reason : "not among this run's renderers (--renderers)");
+        // As a chart's missing point: an ERROR unless --allow-missing (run.cpp).
+        if (gl)
+            a.rec["reference_status"] = Json::array(
+                {{{"renderer", gl->ref->name()}, {"status", "skipped"}, {"reason", gl->reason}}});
+    } else if (ReferenceOutcome g = reference_render(a.c, *gl, a.s);
+               !g.render || g.render->image.rgb.size() != P.rgb.size()) {
+        ok = false;
+        reason += "; GL: " + (g.render ? std::string("image of another size") : g.reason);
+    } else {
+        renderer::Render G = P;
+        std::copy(g.render->image.rgb.begin(), g.render->image.rgb.end(), G.rgb.begin());
+        double gl_p = 0, gl_fit = 0;
+        each_interior([&](std::size_t q) {
+            gl_p = std::max(gl_p, rel(G.rgb[q], P.rgb[q]));
+            // S − GL against the predicted S − P.
+            gl_fit = std::max(
+                gl_fit, rel(double(S.rgb[q]) - G.rgb[q] + f.perspective.rgb[q], f.screen.rgb[q]));
+        });
+        const double bound = exporters::gl::kMeshResidual;
+        a.image("C: OpenGL (Mesa llvmpipe), perspective-correct Gouraud", G, "gl.png");
+        a.error_map("native screen space (B) against GL (C)", G, S, "gl-error.png");
+        ok &= gl_p <= bound && gl_fit <= bound;
+        reason += fmt::format(
+            "; GL ({}) against native perspective-correct: {:.2g} relative (bound {:g}); native "
+            "screen space against GL off by the predicted error within {:.2g}",
+            g.render->version, gl_p, bound, gl_fit);
+    }
+    a.verdict(ok, reason);
+}
+
 struct Regime {
     const char* file;
     const char* title;
@@ -435,6 +588,17 @@ const std::vector<Regime>& regimes() {
          "and the "
          "division by (far − near) must not produce values outside the range.",
          depth_cue},
+        {"gouraud-screen-space", "Screen-space Gouraud under perspective",
+         "Screen-space (scan-line) Gouraud differs from perspective-correct Gouraud by the "
+         "predicted error (> 5% here), native holds both closed forms within 1e-5, and GL, "
+         "perspective-correct, agrees with native's perspective-correct Gouraud within its "
+         "Gouraud bound (2e-4) and differs from screen space by the predicted amount.",
+         "The lecture notes' incremental Gouraud interpolates colours linearly along edges and "
+         "spans on screen; the point seen moves non-linearly across a triangle under "
+         "perspective, so screen weights λ' differ from the surface's λ_i = (λ'_i/z_i) / Σ_j "
+         "λ'_j/z_j. A coarse floor at a grazing angle, spanning depths 2 to 34 in three "
+         "triangles, with the light near its close end, makes the gap large.",
+         gouraud_screen_space},
     };
     return r;
 }

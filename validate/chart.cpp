@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
 
 #include "scene/loader.h"
@@ -84,6 +85,54 @@ renderer::Render timed(const scene::Scene& s, const renderer::RenderOptions& o) 
     return best;
 }
 
+/// GL's points: fixed-function GL renders per-vertex (Gouraud) lighting only,
+/// so its point at each of the study's levels is its Gouraud of that mesh,
+/// against the analytic answer of the scene it draws (the same answer, or of
+/// the Blinn twin where R·V is the only feature GL lacks), with the worker's
+/// drawing time. Where GL does not draw a level, its status and reason.
+void gl_points(Context& c, ReferenceState& gl, const scene::Scene& base, const std::string& name,
+               const Study& st, const renderer::Render& answer, Json& points) {
+    std::optional<renderer::Render> blinn_answer;
+    for (int level : st.levels) {
+        c.progress(fmt::format("chart {}: gl gouraud {}", name, level));
+        scene::Scene s = at_level(base, name, level);
+        s.objects[0].shading = scene::Shading::gouraud;
+        const ReferenceOutcome o = reference_render(c, gl, s);
+        if (!o.render || o.render->image.rgb.size() != answer.rgb.size()) {
+            points.push_back({{"renderer", gl.ref->name()},
+                              {"shading", "gouraud"},
+                              {"level", level},
+                              {"status", to_string(o.render ? RenderStatus::error : o.status)},
+                              {"reason", o.render ? "image of another size" : o.reason}});
+            continue;
+        }
+        const renderer::Render* truth = &answer;
+        if (o.phong_as_blinn) {
+            if (!blinn_answer) {
+                scene::Scene twin = at_level(base, name, 0);
+                for (scene::Material& m : twin.materials) m.highlight = scene::Highlight::blinn;
+                renderer::RenderOptions ro;
+                ro.method = scene::Method::raytrace;
+                blinn_answer = renderer::render(twin, ro);
+            }
+            truth = &*blinn_answer;
+        }
+        const auto& img = o.render->image.rgb;
+        points.push_back({{"renderer", gl.ref->name()},
+                          {"method", "reference"},
+                          {"shading", "gouraud"},
+                          {"level", level},
+                          {"triangles", s.objects[0].mesh.triangle_count()},
+                          {"seconds", o.render->render_seconds > 0 ? o.render->render_seconds
+                                                                   : o.render->seconds},
+                          {"process_seconds", o.render->seconds},
+                          {"answer", o.phong_as_blinn ? "the answer's Blinn twin (GL has no R·V)"
+                                                      : "the answer"},
+                          {"error_rmse", rmse(img, truth->rgb)},
+                          {"error_max", max_abs(img, truth->rgb)}});
+    }
+}
+
 void mark_pareto(Json& points) {
     for (Json& p : points) {
         bool dominated = false;
@@ -137,8 +186,9 @@ Json run_chart(Context& c, const std::string& name) {
                                   {"error_max", max_abs(r.rgb, answer.rgb)}});
             }
     // The references render the built-in scene itself (its own tessellation; cached with the
-    // suite).
+    // suite). GL lights vertices only: its points are its Gouraud at each level (below).
     for (ReferenceState& ref : c.references) {
+        if (ref.ref->name() == "gl") continue;
         ReferenceOutcome o = reference_render(c, ref, base);
         if (!o.render) {
             points.push_back({{"renderer", ref.ref->name()},
@@ -159,6 +209,7 @@ Json run_chart(Context& c, const std::string& name) {
                           {"error_rmse", rmse(img, answer.rgb)},
                           {"error_max", max_abs(img, answer.rgb)}});
     }
+    if (ReferenceState* gl = c.find("gl")) gl_points(c, *gl, base, name, st, answer, points);
     Json measured = Json::array();
     for (const Json& p : points)
         if (p.contains("seconds")) measured.push_back(p);

@@ -32,6 +32,7 @@ std::string colour(const Json& p) {
     const std::string r = p.value("renderer", ""), sh = p.value("shading", "");
     if (r == "povray") return "#000000";
     if (r == "blender") return "#e07b00";
+    if (r == "gl") return "#9467bd";
     return sh == "flat" ? "#1f77b4" : sh == "gouraud" ? "#2ca02c" : "#d62728";
 }
 
@@ -103,7 +104,11 @@ std::string svg(const Json& study) {
                 "<path d=\"M{0:.1f},{1:.1f} l6,6 l-6,6 l-6,-6 z\" transform=\"translate(0,-6)\" "
                 "fill=\"{2}\"{3}/>"
                 "<text x=\"{4:.1f}\" y=\"{1:.1f}\" dy=\"4\">{5}</text>\n",
-                x, y, col, stroke, x + 9, r == "povray" ? "POV-Ray" : "Blender");
+                x, y, col, stroke, x + 9,
+                r == "povray"    ? std::string("POV-Ray")
+                : r == "blender" ? std::string("Blender")
+                : r == "gl"      ? fmt::format("GL {}", p.value("level", 0))
+                                 : r);
         else if (m == "raster")
             s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"{}\"{}/>\n", x, y,
                              col, stroke);
@@ -136,6 +141,8 @@ std::string svg(const Json& study) {
            "POV-Ray");
     legend(fmt::format("<path d=\"M{},{} l6,6 l-6,6 l-6,-6 z\" fill=\"#e07b00\"/>", lx, ly - 6),
            "Blender");
+    legend(fmt::format("<path d=\"M{},{} l6,6 l-6,6 l-6,-6 z\" fill=\"#9467bd\"/>", lx, ly - 6),
+           "GL Gouraud (level)");
     legend(fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"#888\" "
                        "stroke-dasharray=\"4 3\"/>",
                        lx - 6, lx + 6, ly, ly),

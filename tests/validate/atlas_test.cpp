@@ -55,6 +55,31 @@ const bool registered = [] {
 
 TEST_CASE("atlas: every regime has a scene file under scenes/atlas") {
     const auto items = validate::atlas_items(fs::path(SHADECHECK_SCENES) / "atlas");
-    CHECK(items.size() == 9);
+    CHECK(items.size() == 10);
     for (const auto& i : items) CHECK(fs::exists(i.file));
+}
+
+TEST_CASE(
+    "atlas: gouraud-screen-space without a usable GL says so and lists GL's status, so that the "
+    "run can make it an ERROR") {
+    const auto dir = test::scratch("atlas-no-gl");
+    validate::ValidateOptions o;
+    o.out = dir;
+    o.scenes_dir = SHADECHECK_SCENES;
+    validate::Context c(o, validate::ReferenceCache(dir / "cache", false));
+    validate::ReferenceState gl;
+    gl.ref = validate::make_gl({dir / "no-such-worker"});
+    gl.available = false;
+    gl.reason = "the worker is missing";
+    c.references.push_back(std::move(gl));
+    const validate::Item item{"atlas", "gouraud-screen-space",
+                              fs::path(SHADECHECK_SCENES) / "atlas" / "gouraud-screen-space.json"};
+    const Json r = validate::run_atlas(c, item);
+    INFO(r.dump(2));
+    CHECK(r["verdict"] == "PASS");  // native's part holds; run.cpp's require_renderers decides
+    CHECK_THAT(r["reason"].get<std::string>(),
+               Catch::Contains("GL not compared: the worker is missing"));
+    REQUIRE(r["reference_status"].size() == 1);
+    CHECK(r["reference_status"][0]["renderer"] == "gl");
+    CHECK(r["reference_status"][0]["status"] == "skipped");
 }
