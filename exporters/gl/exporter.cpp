@@ -161,8 +161,10 @@ Mapping map_object(const scene::Scene& s, int index, const scene::TriangleMesh& 
                      "per-vertex lighting, colours interpolated perspective-correctly, the seen "
                      "side's normals (GL_LIGHT_MODEL_TWO_SIDE: the window winding is the sign "
                      "of Ng·V) as native; single precision: 1e-5 relative on 99.5% of interior "
-                     "pixels, not tight: 2e-4 where GL's 32-bit depth meets nearly coincident "
-                     "surfaces (measured)",
+                     "pixels, 5e-5 on the rest; not tight: 2e-4 covers a pixel centre within "
+                     "GL's 1/256-pixel vertex snap of an edge that GL gives to the neighbouring "
+                     "triangle, off by the colour gradient's jump across the edge times that "
+                     "distance (scene-dependent; 1.4e-4 measured on the teapot)",
                      Bound{kMeshResidual, BoundKind::relative}};
             break;
         case scene::Shading::flat: {

@@ -40,8 +40,12 @@ inline constexpr double kMaxShininess = 128;
 inline constexpr double kFloatResidual = 1e-5;
 /// The largest that residual may be on any interior pixel of a mesh (the
 /// Gouraud and flat rows' stated bound): measured, 1.4e-4 on one teapot
-/// pixel where GL's 32-bit depth likely picks the other of two nearly
-/// coincident surfaces (docs/gl.md), with room.
+/// pixel whose centre, 0.0013 px outside the neighbouring triangle, GL's
+/// coverage (vertices snapped to 1/256 pixel) gives to that neighbour, whose
+/// colour plane extended there differs by the Gouraud gradient's jump across
+/// the edge times that distance (docs/gl.md; tests/gl/builtin_test.cpp
+/// proves it pixel by pixel). Scene-dependent, so measured, with room;
+/// single precision alone stays within 5e-5.
 inline constexpr double kMeshResidual = 2e-4;
 
 struct ExportOptions {

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "renderer/surface_shader.h"
+#include "renderer/world.h"
 #include "tests/gl/gl_support.h"
 
 namespace shadecheck::test {
@@ -95,6 +97,131 @@ TEST_CASE("gl builtin: the Phong scenes say what GL cannot draw") {
     for (const auto* row : phong.fidelity.with(exporters::Fidelity::unsupported))
         sphere |= row->feature == "shape.sphere";
     CHECK(sphere);
+}
+
+/// What explains the interior pixels where GL and native Gouraud differ by more
+/// than the float residual: GL's coverage gave the pixel centre to the
+/// neighbouring triangle across an edge it lies within `reach` pixels of
+/// (llvmpipe snaps vertices to 1/256 pixel for coverage, so an edge moves by
+/// at most √2/512), and GL's colour there is that triangle's Gouraud plane
+/// extended to the centre (colours are interpolated from the unsnapped
+/// vertices): where two triangles' colour gradients differ (Gouraud's kink
+/// along an edge), the plane of one extended past the edge differs from the
+/// other's by the jump times the distance.
+/// The worst single-precision residual of GL's Gouraud against native on an
+/// interior pixel that GL draws with the same triangle, relative: measured
+/// 3.3e-5 (teapot), with room.
+constexpr double kFloatWorst = 5e-5;
+
+struct Explained {
+    std::size_t over = 0;        ///< interior pixels over kFloatResidual
+    std::size_t reassigned = 0;  ///< of those, matched by a neighbour's extended plane
+    double farthest = 0;         ///< the largest distance outside that neighbour, pixels
+    double rest_worst = 0;       ///< the worst relative error of the other pixels
+};
+
+Explained explain_over_residual(const scene::Scene& s, const renderer::Render& native,
+                                const reference::LinearImage& gl, std::size_t limit) {
+    const renderer::World world(s, s.render.shading);
+    const renderer::CameraModel& cam = world.camera();
+    const std::vector<bool> mask = object_mask(native, -1);
+    const double reach = std::sqrt(2.0) / 512;
+    Explained out;
+    for (int j = 0; j < native.height; ++j)
+        for (int i = 0; i < native.width; ++i) {
+            const std::size_t p = std::size_t(j) * std::size_t(native.width) + std::size_t(i);
+            const auto rel = [&](const Color& c) {
+                double worst = 0;
+                for (int k = 0; k < 3; ++k)
+                    worst =
+                        std::max(worst, std::abs(double(gl.rgb[3 * p + std::size_t(k)]) - c[k]) /
+                                            std::max(std::abs(c[k]), 0.01));
+                return worst;
+            };
+            if (!mask[p] || out.over >= limit) continue;
+            const double own = rel(renderer::pixel(native, i, j));
+            if (own <= exporters::gl::kFloatResidual) continue;
+            ++out.over;
+            bool found = false;
+            double distance_found = 0;
+            for (const renderer::MeshInstance& inst : world.meshes()) {
+                const scene::TriangleMesh& mesh = inst.mesh;
+                for (std::uint32_t t = 0; t < mesh.triangle_count() && !found; ++t) {
+                    const auto& tri = mesh.triangles[t];
+                    Vec2 r[3];
+                    double z[3];
+                    for (int v = 0; v < 3; ++v) {
+                        const Vec3 pc = cam.camera_from_world(mesh.positions[tri[v]]);
+                        r[v] = cam.raster_from_camera(pc);
+                        z[v] = pc.z();
+                    }
+                    const auto cross = [](const Vec2& a, const Vec2& b) {
+                        return a.x() * b.y() - a.y() * b.x();
+                    };
+                    const Vec2 c(i + 0.5, j + 0.5);
+                    const double den = cross(r[1] - r[0], r[2] - r[0]);
+                    if (den == 0) continue;
+                    const double l1 = cross(c - r[0], r[2] - r[0]) / den,
+                                 l2 = cross(r[1] - r[0], c - r[0]) / den;
+                    const double ls[3] = {1 - l1 - l2, l1, l2};
+                    // Distance outside: −λ'_k times the altitude from vertex k.
+                    double outside = 0;
+                    for (int v = 0; v < 3; ++v)
+                        if (ls[v] < 0)
+                            outside =
+                                std::max(outside, -ls[v] * std::abs(den) /
+                                                      (r[(v + 2) % 3] - r[(v + 1) % 3]).norm());
+                    if (outside == 0 || outside > reach) continue;  // a neighbour only
+                    double sum = 0;
+                    for (int v = 0; v < 3; ++v) sum += ls[v] / z[v];
+                    if (std::abs(1 / sum - native.depth[p]) > 1e-3 * native.depth[p]) continue;
+                    const double side = renderer::seen_side(world, mesh, t);
+                    Color col = Color::Zero();
+                    for (int v = 0; v < 3; ++v)
+                        col += ls[v] / z[v] / sum *
+                               renderer::evaluate_at(world, world.material(inst, t),
+                                                     mesh.positions[tri[v]],
+                                                     side * mesh.normals[tri[v]]);
+                    if (rel(col) <= exporters::gl::kFloatResidual)
+                        found = true, distance_found = outside;
+                }
+            }
+            out.reassigned += found;
+            if (found)
+                out.farthest = std::max(out.farthest, distance_found);
+            else
+                out.rest_worst = std::max(out.rest_worst, own);
+        }
+    return out;
+}
+
+TEST_CASE(
+    "gl builtin: every Gouraud pixel over the float residual is GL giving a centre within its "
+    "vertex snap of an edge to the neighbouring triangle") {
+    for (const char* name : {"teapot-gouraud", "tessellated-sphere-gouraud"}) {
+        const scene::Scene s = builtin(name);
+        const auto gl = render_gl(s);
+        const renderer::Render native = render_native(s, std::nullopt, scene::Method::raytrace);
+        const Explained e = explain_over_residual(s, native, gl.image, 100000);
+        std::cout << fmt::format(
+            "gl residual: {}: {} interior pixel(s) over {:g} relative: {} given by GL to the "
+            "neighbouring triangle (its plane extended {:.2g} px at most matches GL within "
+            "{:g}), the other {} at most {:.3g} relative (single precision)\n",
+            name, e.over, exporters::gl::kFloatResidual, e.reassigned, e.farthest,
+            exporters::gl::kFloatResidual, e.over - e.reassigned, e.rest_worst);
+        // Single precision alone stays within kFloatWorst; every pixel beyond
+        // it is a centre within GL's vertex snap of an edge, given to the
+        // neighbour.
+        CHECK(e.rest_worst <= kFloatWorst);
+        CHECK(e.farthest <= std::sqrt(2.0) / 512);
+        // The explanation can fail: a Gouraud lit with a neighbour's normal is
+        // over the residual on most pixels, and is explained by neither.
+        const scene::Scene planted = neighbour_normals(s);
+        const renderer::Render bad = render_native(planted, std::nullopt, scene::Method::raytrace);
+        const Explained b = explain_over_residual(planted, bad, gl.image, 300);
+        CHECK(b.over == 300);
+        CHECK(b.rest_worst > 100 * kFloatWorst);
+    }
 }
 
 /// A Gouraud mistake, planted as the scene it shades like (`plant`), must be
