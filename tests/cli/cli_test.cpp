@@ -182,6 +182,31 @@ TEST_CASE(
     CHECK_THAT(m.err, Catch::Contains("/no/such/dir/x.xml") && !Catch::Contains("internal error"));
 }
 
+TEST_CASE(
+    "cli: render --gouraud-interpolation screen changes a Gouraud mesh under perspective, "
+    "perspective is the default, and another value is refused") {
+    const std::string scene = "'" + scene_path("atlas/gouraud-screen-space.json") + "'";
+    const fs::path dir = scratch();
+    const auto exr = [&](const char* n) { return "'" + (dir / n).string() + "'"; };
+    REQUIRE(run("render " + scene + " -o " + exr("g-default.exr") + " -q").exit_code == 0);
+    REQUIRE(run("render " + scene + " -o " + exr("g-persp.exr") +
+                " --gouraud-interpolation perspective -q")
+                .exit_code == 0);
+    REQUIRE(
+        run("render " + scene + " -o " + exr("g-screen.exr") + " --gouraud-interpolation screen -q")
+            .exit_code == 0);
+    // compare exits 0 for identical images, 2 for a FAILURE.
+    CHECK(run("compare " + exr("g-default.exr") + " " + exr("g-persp.exr")).exit_code == 0);
+    const Result differ = run("compare " + exr("g-default.exr") + " " + exr("g-screen.exr"));
+    CHECK(differ.exit_code == 2);
+    CHECK_THAT(differ.out, Catch::Contains("FAILURE"));
+    const Result bad =
+        run("render " + scene + " -o " + exr("g-bad.exr") + " --gouraud-interpolation affine");
+    CHECK(bad.exit_code != 0);
+    CHECK_THAT(bad.err, Catch::Contains("--gouraud-interpolation"));
+    CHECK_FALSE(fs::exists(dir / "g-bad.exr"));
+}
+
 TEST_CASE("cli: an unknown option value is refused before any work") {
     const Result r =
         run("render '" + scene_path("ambient-only.json") + "' -o x.exr --shading glossy");
