@@ -1,4 +1,5 @@
 // shadecheck render SCENE -o OUT.exr [--method] [--shading] [--display] [--png] [--time-limit]
+// [--terms] [--gouraud-interpolation]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -16,7 +17,8 @@ namespace {
 
 struct RenderArgs {
     std::string scene, output, png, method, shading, shadows, display = "clamp";
-    bool quiet = false;
+    std::string gouraud_interpolation = "perspective";
+    bool quiet = false, terms = false;
     renderer::raster::ShadowMapSettings shadow_map;
     std::optional<double> time_limit;  ///< seconds
     scene::Limits limits;
@@ -29,6 +31,9 @@ renderer::RenderOptions to_options(const RenderArgs& a) {
     if (!a.shadows.empty()) o.shadows = scene::shadow_mode_from_string(a.shadows);
     o.shadow_map = a.shadow_map;
     o.time_limit = a.time_limit;
+    o.gouraud_interpolation = a.gouraud_interpolation == "screen"
+                                  ? renderer::GouraudInterpolation::screen
+                                  : renderer::GouraudInterpolation::perspective;
     return o;
 }
 
@@ -39,7 +44,9 @@ int run_render(const RenderArgs& a) {
     scene::check_render_limits(s, options.shadows.value_or(s.render.shadows), a.limits);
     const renderer::Render r = renderer::render(s, options);
     print_warnings(r.warnings);
-    renderer::write_exr(r, s.name, a.output);
+    renderer::write_exr(
+        r, s.name, a.output,
+        a.terms ? renderer::render_terms(s, options, &r) : std::vector<renderer::TermImage>{});
     if (!a.png.empty()) renderer::write_png(r, *renderer::display_from_string(a.display), a.png);
     if (!a.quiet) {
         for (const auto& c : r.choices) {
@@ -89,9 +96,18 @@ Run add_render_command(CLI::App& app) {
            "Seconds the render may take (set-up, visibility, shading); past it the command "
            "fails (exit 1) and writes nothing. Default: no limit")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--gouraud-interpolation", args->gouraud_interpolation,
+                    "How Gouraud meshes interpolate vertex colours: perspective-correct, or "
+                    "in screen space (the classic scan-line Gouraud)")
+        ->check(CLI::IsMember({"perspective", "screen"}))
+        ->capture_default_str();
     cmd->add_option("--display", args->display, "Display transform for --png")
         ->check(CLI::IsMember({"clamp", "normalize", "log"}));
     cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG of the display transform");
+    cmd->add_flag("--terms", args->terms,
+                  "Also write each term of the illumination equation as channels NAME.R, NAME.G, "
+                  "NAME.B (ambient, lights[k].diffuse, lights[k].specular, lights[k].shadowed, "
+                  "depth_cue, background)");
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but warnings and errors");
     return [args] { return run_render(*args); };
 }

@@ -131,7 +131,7 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
     out.depth.resize(n);
     out.object_id.resize(n);
 
-    const World world(scene, out.shading);
+    const World world(scene, out.shading, options.gouraud_interpolation);
     deadline.check();
     out.choices = world.choices();
     out.warnings.insert(out.warnings.end(), world.warnings().begin(), world.warnings().end());
@@ -143,7 +143,8 @@ Render render(const scene::Scene& scene, const RenderOptions& options) {
         bvh.emplace(world);
     std::unique_ptr<ShadowOracle> shadows;
     if (shadowed && out.shadows == scene::ShadowMode::ray)
-        shadows = std::make_unique<raytrace::RayShadows>(world, *bvh);
+        shadows =
+            std::make_unique<raytrace::RayShadows>(world, *bvh, options.shadow_rays_past_lights);
     if (shadowed && out.shadows == scene::ShadowMode::map)
         shadows = std::make_unique<raster::ShadowMaps>(world, options.shadow_map);
     deadline.check();

@@ -45,6 +45,7 @@ add_executable(renderer_tests
   renderer/methods_agree_test.cpp
   renderer/robustness_test.cpp
   renderer/shade_batch_test.cpp
+  renderer/gouraud_interpolation_test.cpp
 )
 target_link_libraries(renderer_tests PRIVATE shadecheck::renderer OpenImageIO::OpenImageIO shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
@@ -190,6 +191,27 @@ target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_cat
 target_compile_definitions(validate_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes"
   SHADECHECK_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 catch_discover_tests(validate_tests PROPERTIES SKIP_RETURN_CODE 77)
+
+# The per-term diagnosis of a failing user renderer (validate/diagnose.h).
+add_executable(diagnose_tests validate/diagnose_test.cpp)
+target_link_libraries(diagnose_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
+  shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_include_directories(diagnose_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(diagnose_tests shadecheck)
+target_compile_definitions(diagnose_tests PRIVATE SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
+catch_discover_tests(diagnose_tests)
+# ... and against the example renderer's planted mistakes (examples/minimal-renderer).
+add_executable(diagnose_examples_tests validate/diagnose_example_test.cpp)
+target_link_libraries(diagnose_examples_tests PRIVATE shadecheck::validate shadecheck_catch_main
+  fmt::fmt shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)
+target_include_directories(diagnose_examples_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(diagnose_examples_tests minimal-renderer)
+target_compile_definitions(diagnose_examples_tests PRIVATE
+  MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
+  MINIMAL_RENDERER_FIDELITY="${PROJECT_SOURCE_DIR}/examples/minimal-renderer/fidelity.json"
+  SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+catch_discover_tests(diagnose_examples_tests)
 
 # The validate report in headless Chromium.
 add_executable(validate_html_browser_test validate/html_browser_test.cpp)

@@ -129,6 +129,10 @@ std::string summary_table(const Results& results) {
                     break;
                 }
         s += "\n";
+        // One line under the scene per diagnosed comparison (a failing subject renderer).
+        for (const ComparisonRecord& c : scene.comparisons)
+            if (c.diagnosis.is_object())
+                s += fmt::format("    {}: {}\n", c.id, c.diagnosis.value("summary", ""));
     }
     for (const auto& [part, items] :
          {std::pair{"chart", &results.charts}, std::pair{"atlas", &results.atlas}})
@@ -206,8 +210,12 @@ std::string summary_markdown(const Results& results) {
     for (const ItemRecord& scene : results.scenes)
         for (const ComparisonRecord& c : scene.comparisons)
             if (c.verdict != Verdict::pass && c.verdict != Verdict::info)
-                problems += fmt::format("| {} | `{}` | {} | {} |\n", md_cell(scene.name), c.id,
-                                        to_string(c.verdict), md_cell(c.reason));
+                problems +=
+                    fmt::format("| {} | `{}` | {} | {}{} |\n", md_cell(scene.name), c.id,
+                                to_string(c.verdict), md_cell(c.reason),
+                                c.diagnosis.is_object()
+                                    ? "<br>" + md_cell(c.diagnosis.value("summary", std::string()))
+                                    : std::string());
     for (const auto* items : {&results.charts, &results.atlas})
         for (const ItemRecord& item : *items)
             if (item.verdict != Verdict::pass)
