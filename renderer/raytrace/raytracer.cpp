@@ -20,15 +20,25 @@ void to_screen_weights(const World& world, double x, double y, SurfaceHit& hit) 
     const CameraModel& camera = world.camera();
     const auto& tri = ref.mesh->mesh.triangles[ref.triangle];
     Vec2 r[3];
-    for (int k = 0; k < 3; ++k)
-        r[k] =
-            camera.raster_from_camera(camera.camera_from_world(ref.mesh->mesh.positions[tri[k]]));
+    double z[3];
+    for (int k = 0; k < 3; ++k) {
+        const Vec3 pc = camera.camera_from_world(ref.mesh->mesh.positions[tri[k]]);
+        r[k] = camera.raster_from_camera(pc);
+        z[k] = pc.z();
+    }
     const auto cross = [](double ax, double ay, double bx, double by) { return ax * by - ay * bx; };
     const double e1x = r[1].x() - r[0].x(), e1y = r[1].y() - r[0].y();
     const double e2x = r[2].x() - r[0].x(), e2y = r[2].y() - r[0].y();
     const double px = x - r[0].x(), py = y - r[0].y();
     const double den = cross(e1x, e1y, e2x, e2y);
-    if (den == 0 || !std::isfinite(den)) return;  // seen edge-on: no screen triangle
+    if (den == 0 || !std::isfinite(den)) {
+        // Seen edge-on: no screen triangle. λ'_k = λ_k·z_k / Σ_j λ_j·z_j,
+        // which the shader maps back to the hit's own λ.
+        const double q0 = (1 - hit.b1 - hit.b2) * z[0], q1 = hit.b1 * z[1], q2 = hit.b2 * z[2];
+        hit.b1 = q1 / (q0 + q1 + q2);
+        hit.b2 = q2 / (q0 + q1 + q2);
+        return;
+    }
     hit.b1 = cross(px, py, e2x, e2y) / den;
     hit.b2 = cross(e1x, e1y, px, py) / den;
 }
