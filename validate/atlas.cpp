@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -18,6 +19,7 @@
 #include "renderer/surface_shader.h"
 #include "renderer/world.h"
 #include "scene/loader.h"
+#include "validate/closed_form_shading.h"
 #include "validate/run_context.h"
 
 namespace shadecheck::validate {
@@ -383,23 +385,10 @@ GouraudForms gouraud_forms(const scene::Scene& s, const renderer::Render& like) 
             const renderer::PrimitiveRef ref = world.resolve(hit.primitive);
             const scene::TriangleMesh& mesh = ref.mesh->mesh;
             const auto& tri = mesh.triangles[ref.triangle];
-            Vec2 r[3];
-            double z[3];
-            for (int k = 0; k < 3; ++k) {
-                const Vec3 pc = cam.camera_from_world(mesh.positions[tri[k]]);
-                r[k] = cam.raster_from_camera(pc);
-                z[k] = pc.z();
-            }
-            const auto cross = [](const Vec2& a, const Vec2& b) {
-                return a.x() * b.y() - a.y() * b.x();
-            };
-            const Vec2 c(i + 0.5, j + 0.5);
-            const double den = cross(r[1] - r[0], r[2] - r[0]);
-            const double l1 = cross(c - r[0], r[2] - r[0]) / den,
-                         l2 = cross(r[1] - r[0], c - r[0]) / den;
-            const double ls[3] = {1 - l1 - l2, l1, l2};
-            const double q[3] = {ls[0] / z[0], ls[1] / z[1], ls[2] / z[2]};
-            const double sum = q[0] + q[1] + q[2];
+            const ScreenWeights w = screen_weights(
+                cam, {mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]},
+                i + 0.5, j + 0.5);
+            const std::array<double, 3> lp = w.perspective();
             const double side = renderer::seen_side(world, mesh, ref.triangle);
             Color cs = Color::Zero(), cp = Color::Zero();
             for (int k = 0; k < 3; ++k) {
@@ -408,8 +397,8 @@ GouraudForms gouraud_forms(const scene::Scene& s, const renderer::Render& like) 
                 const Color v =
                     renderer::evaluate_at(world, world.material(*ref.mesh, ref.triangle),
                                           mesh.positions[tri[k]], side * N);
-                cs += ls[k] * v;
-                cp += q[k] / sum * v;
+                cs += w.screen[std::size_t(k)] * v;
+                cp += lp[std::size_t(k)] * v;
             }
             for (int k = 0; k < 3; ++k) {
                 out.screen.rgb[3 * p + std::size_t(k)] = float(cs[k]);

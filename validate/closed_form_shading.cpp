@@ -3,6 +3,7 @@
 // shading path.
 #include "validate/closed_form_shading.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "renderer/illumination.h"
@@ -93,6 +94,38 @@ void fill_uncovered(ClosedFormShading& form, const renderer::Render& native) {
         if (!form.covered[p])
             for (std::size_t c = 0; c < 3; ++c)
                 form.image.pixels[3 * p + c] = native.rgb[3 * p + c];
+}
+
+ScreenWeights screen_weights(const renderer::CameraModel& camera, const std::array<Vec3, 3>& world,
+                             double x, double y) {
+    ScreenWeights w;
+    for (std::size_t k = 0; k < 3; ++k) {
+        const Vec3 pc = camera.camera_from_world(world[k]);
+        w.raster[k] = camera.raster_from_camera(pc);
+        w.z[k] = pc.z();
+    }
+    const auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+    const Vec2 c(x, y), e1 = w.raster[1] - w.raster[0], e2 = w.raster[2] - w.raster[0];
+    w.den = cross(e1, e2);
+    const double l1 = cross(c - w.raster[0], e2) / w.den, l2 = cross(e1, c - w.raster[0]) / w.den;
+    w.screen = {1 - l1 - l2, l1, l2};
+    return w;
+}
+
+std::array<double, 3> ScreenWeights::perspective() const {
+    const std::array<double, 3> q = {screen[0] / z[0], screen[1] / z[1], screen[2] / z[2]};
+    const double sum = q[0] + q[1] + q[2];
+    return {q[0] / sum, q[1] / sum, q[2] / sum};
+}
+
+double ScreenWeights::outside() const {
+    // −λ'_k times the altitude from vertex k.
+    double d = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+        if (screen[k] < 0)
+            d = std::max(
+                d, -screen[k] * std::abs(den) / (raster[(k + 2) % 3] - raster[(k + 1) % 3]).norm());
+    return d;
 }
 
 }  // namespace shadecheck::validate

@@ -19,10 +19,12 @@
 /// could get wrong without the references seeing it: a vertex lit with
 /// another vertex's normal, swapped weights, the wrong side, a face lit at a
 /// corner instead of its centroid, one mode in place of the other.
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "compare/image.h"
+#include "renderer/camera.h"
 #include "renderer/render.h"
 #include "scene/scene.h"
 
@@ -43,6 +45,25 @@ struct ClosedFormShading {
 /// shadows (shadows are checked by the references): compare with a native
 /// raytrace without shadows.
 std::vector<ClosedFormShading> closed_form_shading(const scene::Scene& s);
+
+/// A pixel position on a triangle, from the definitions: the affine
+/// (screen-space) weights λ' of raster position (x, y) in the triangle's
+/// projected vertices, which the classic scan-line Gouraud interpolates
+/// colours with, and the camera-space depths z of its vertices, from which
+/// the perspective-correct weights are λ_k = (λ'_k / z_k) / Σ_j λ'_j / z_j.
+struct ScreenWeights {
+    std::array<Vec2, 3> raster;  ///< the vertices on screen, raster units
+    std::array<double, 3> z;     ///< their camera-space depths
+    std::array<double, 3> screen;
+    /// Twice the projected triangle's signed area; 0 when it is seen edge-on
+    /// (the weights are then not finite).
+    double den = 0;
+    std::array<double, 3> perspective() const;
+    /// How far (x, y) lies outside the projected triangle, in pixels (0 inside).
+    double outside() const;
+};
+ScreenWeights screen_weights(const renderer::CameraModel& camera, const std::array<Vec3, 3>& world,
+                             double x, double y);
 
 /// Copies `native`'s values into the pixels `form` does not cover (they are
 /// not compared: they only keep the error maps quiet there).

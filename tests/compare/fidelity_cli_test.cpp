@@ -81,7 +81,7 @@ TEST_CASE("compare --fidelity: native against POV-Ray agrees with validate") {
     const OIIO::ImageSpec spec = in->spec();
     std::vector<float> px(std::size_t(spec.image_pixels()) * std::size_t(spec.nchannels));
     REQUIRE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
-    for (float& v : px) v += 1e-4f;
+    for (float& value : px) value += 1e-4f;
     const fs::path off = scratch() / "pov-off.exr";
     auto writer = OIIO::ImageOutput::create(off.string());
     REQUIRE((writer && writer->open(off.string(), spec) &&

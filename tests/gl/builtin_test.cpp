@@ -4,12 +4,14 @@
 // lights each vertex with a neighbouring vertex's normal fails against GL.
 #include <fmt/format.h>
 
+#include <array>
 #include <filesystem>
 #include <iostream>
 
 #include "renderer/surface_shader.h"
 #include "renderer/world.h"
 #include "tests/gl/gl_support.h"
+#include "validate/closed_form_shading.h"
 
 namespace shadecheck::test {
 namespace {
@@ -148,37 +150,22 @@ Explained explain_over_residual(const scene::Scene& s, const renderer::Render& n
                 const scene::TriangleMesh& mesh = inst.mesh;
                 for (std::uint32_t t = 0; t < mesh.triangle_count() && !found; ++t) {
                     const auto& tri = mesh.triangles[t];
-                    Vec2 r[3];
-                    double z[3];
-                    for (int v = 0; v < 3; ++v) {
-                        const Vec3 pc = cam.camera_from_world(mesh.positions[tri[v]]);
-                        r[v] = cam.raster_from_camera(pc);
-                        z[v] = pc.z();
-                    }
-                    const auto cross = [](const Vec2& a, const Vec2& b) {
-                        return a.x() * b.y() - a.y() * b.x();
-                    };
-                    const Vec2 c(i + 0.5, j + 0.5);
-                    const double den = cross(r[1] - r[0], r[2] - r[0]);
-                    if (den == 0) continue;
-                    const double l1 = cross(c - r[0], r[2] - r[0]) / den,
-                                 l2 = cross(r[1] - r[0], c - r[0]) / den;
-                    const double ls[3] = {1 - l1 - l2, l1, l2};
-                    // Distance outside: −λ'_k times the altitude from vertex k.
-                    double outside = 0;
-                    for (int v = 0; v < 3; ++v)
-                        if (ls[v] < 0)
-                            outside =
-                                std::max(outside, -ls[v] * std::abs(den) /
-                                                      (r[(v + 2) % 3] - r[(v + 1) % 3]).norm());
-                    if (outside == 0 || outside > reach) continue;  // a neighbour only
+                    const validate::ScreenWeights w = validate::screen_weights(
+                        cam,
+                        {mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]},
+                        i + 0.5, j + 0.5);
+                    if (w.den == 0) continue;
+                    // A neighbour only: outside the triangle, within the snap.
+                    const double outside = w.outside();
+                    if (outside == 0 || outside > reach) continue;
+                    const std::array<double, 3> lp = w.perspective();
                     double sum = 0;
-                    for (int v = 0; v < 3; ++v) sum += ls[v] / z[v];
+                    for (std::size_t v = 0; v < 3; ++v) sum += w.screen[v] / w.z[v];
                     if (std::abs(1 / sum - native.depth[p]) > 1e-3 * native.depth[p]) continue;
                     const double side = renderer::seen_side(world, mesh, t);
                     Color col = Color::Zero();
                     for (int v = 0; v < 3; ++v)
-                        col += ls[v] / z[v] / sum *
+                        col += lp[std::size_t(v)] *
                                renderer::evaluate_at(world, world.material(inst, t),
                                                      mesh.positions[tri[v]],
                                                      side * mesh.normals[tri[v]]);

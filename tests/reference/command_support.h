@@ -1,39 +1,23 @@
 #pragma once
 // Shared by the renderer-protocol tests: scratch folders, small copies of
 // built-in scenes, and OpenEXR files a "renderer" can copy to {out}.
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdio>
-
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "reference/linear_image.h"
 #include "renderer/render.h"
 #include "scene/scene.h"
+#include "tests/support/command.h"
 
 namespace shadecheck::test {
 
 namespace fs = std::filesystem;
 
 inline fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() /
-                       ("shadecheck-command-test-" + std::to_string(::getpid())) / name;
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-
-inline std::string slurp(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
+    return fresh_dir("command-test", name);
 }
 
 /// The built-in scene `name` at width x height, as DIR/NAME.json; `edit`
@@ -53,25 +37,11 @@ inline fs::path small_scene(const fs::path& dir, const std::string& name, int wi
     return small_scene(dir, name, width, height, [](auto&) {});
 }
 
-struct CliResult {
-    int exit_code;  ///< -1 when it did not exit normally
-    std::string out, err;
-};
-
 /// Runs `command` through /bin/sh (a test's own command line, not the
 /// protocol's), stderr through a file in `dir`.
+using CliResult = CommandResult;
 inline CliResult run_cli(const std::string& command, const fs::path& dir) {
-    const fs::path err = dir / "stderr.txt";
-    FILE* pipe = popen((command + " 2>'" + err.string() + "'").c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (pipe) {
-        const std::size_t n = fread(buf, 1, sizeof buf, pipe);
-        if (n == 0) break;
-        out.append(buf, n);
-    }
-    const int status = pipe ? pclose(pipe) : -1;
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
+    return run_command(command, dir);
 }
 
 enum class Ids { none, native, shifted };

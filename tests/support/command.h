@@ -33,6 +33,14 @@ inline std::filesystem::path scratch_dir(const std::string& tag) {
     return d;
 }
 
+/// TMPDIR/shadecheck-TAG-PID/NAME, emptied first: a fresh folder for one test case.
+inline std::filesystem::path fresh_dir(const std::string& tag, const std::string& name) {
+    const std::filesystem::path d = scratch_dir(tag) / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+}
+
 /// Runs `command` with /bin/sh; stderr goes through a file in `scratch`.
 inline CommandResult run_command(const std::string& command, const std::filesystem::path& scratch) {
     const std::filesystem::path err = scratch / "stderr.txt";

@@ -17,6 +17,7 @@
 #include "scene/loader.h"
 #include "tests/support/command.h"
 #include "tests/support/interior.h"
+#include "tests/validate/subject_support.h"
 #include "util/image_file.h"
 #include "validate/diagnose.h"
 #include "validate/records.h"
@@ -179,25 +180,6 @@ TEST_CASE("diagnosis: the example renderer's plants, shares measured", "[.measur
 
 namespace {
 
-validate::ValidateOptions validate_options(const fs::path& out, const std::string& plant,
-                                           const std::vector<std::string>& scenes) {
-    validate::ValidateOptions o;
-    o.scenes_dir = SHADECHECK_SCENES;
-    for (const std::string& s : scenes)
-        o.scenes.push_back(fs::path(SHADECHECK_SCENES) / (s + ".json"));
-    o.renderers = {"native"};
-    o.out = out;
-    o.use_cache = false;
-    o.max_height = 48;
-    o.jobs = 2;
-    o.chart = o.atlas = false;
-    o.subjects = {{"mini",
-                   fmt::format("'{}' {}{{scene}} {{out}}", MINIMAL_RENDERER,
-                               plant.empty() ? "" : "--plant " + plant + " "),
-                   MINIMAL_RENDERER_FIDELITY}};
-    return o;
-}
-
 const validate::Json* subject_comparison(const validate::Json& results) {
     for (const validate::Json& s : results["scenes"])
         for (const validate::Json& c : s["comparisons"])
@@ -213,8 +195,8 @@ TEST_CASE("diagnosis: validate names each planted mistake of the example rendere
     for (const Case& c : kCases) {
         INFO("--plant " << c.id << " on " << c.scene);
         scenes.push_back(c.scene);
-        const validate::Json results =
-            validate::run_validate(validate_options(dir / c.id, c.id, {c.scene}));
+        const validate::Json results = validate::run_validate(
+            test::subject_options(dir / c.id, {test::example_subject(c.id)}, {c.scene}));
         const validate::Json* cmp = subject_comparison(results);
         REQUIRE(cmp);
         CHECK((*cmp)["verdict"] == "FAILURE");
@@ -240,8 +222,8 @@ TEST_CASE("diagnosis: validate names each planted mistake of the example rendere
     // Without a plant the renderer passes those scenes, and nothing is diagnosed.
     std::sort(scenes.begin(), scenes.end());
     scenes.erase(std::unique(scenes.begin(), scenes.end()), scenes.end());
-    const validate::Json results =
-        validate::run_validate(validate_options(dir / "unplanted", "", scenes));
+    const validate::Json results = validate::run_validate(
+        test::subject_options(dir / "unplanted", {test::example_subject("")}, scenes));
     for (const validate::Json& s : results["scenes"])
         for (const validate::Json& c : s["comparisons"]) {
             INFO(s["name"] << " " << c["id"]);

@@ -8,33 +8,17 @@
 #include <string>
 
 #include "tests/reference/command_support.h"
+#include "tests/validate/subject_support.h"
 #include "validate/validate.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
 using validate::Json;
 
-namespace {
-
-validate::ValidateOptions example_options(const fs::path& out, const std::string& plant) {
-    validate::ValidateOptions o;
-    o.scenes_dir = SHADECHECK_SCENES;
-    o.renderers = {"native"};
-    o.out = out;
-    o.use_cache = false;
-    o.max_height = 48;
-    o.jobs = 2;
-    o.chart = o.atlas = false;
-    o.subjects = {{"mini", fmt::format("'{}' {} {{scene}} {{out}}", MINIMAL_RENDERER, plant),
-                   MINIMAL_RENDERER_FIDELITY}};
-    return o;
-}
-
-}  // namespace
-
 TEST_CASE("validate subject: the example renderer passes every built-in scene it implements") {
     const fs::path dir = test::scratch("example-pass");
-    const Json results = validate::run_validate(example_options(dir / "out", ""));
+    const Json results =
+        validate::run_validate(test::subject_options(dir / "out", {test::example_subject("")}));
     int passed = 0, skipped = 0;
     for (const Json& s : results["scenes"]) {
         const std::string name = s["name"];
@@ -76,7 +60,8 @@ TEST_CASE("validate subject: the example renderer passes every built-in scene it
 
 TEST_CASE("validate subject: the example renderer with specular-double planted fails") {
     const fs::path dir = test::scratch("example-plant");
-    validate::ValidateOptions o = example_options(dir / "out", "--plant specular-double");
+    validate::ValidateOptions o =
+        test::subject_options(dir / "out", {test::example_subject("specular-double")});
     // phong-m11 has a highlight the plant doubles; lambert-sphere has none (ks = 0).
     o.scenes = {fs::path(SHADECHECK_SCENES) / "phong-m11.json",
                 fs::path(SHADECHECK_SCENES) / "lambert-sphere.json"};

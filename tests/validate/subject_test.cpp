@@ -14,29 +14,17 @@
 
 #include "scene/loader.h"
 #include "tests/reference/command_support.h"
+#include "tests/validate/subject_support.h"
 #include "validate/coverage.h"
 #include "validate/renderers.h"
 #include "validate/validate.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
+using test::subject_options;
 using validate::Json;
 
 namespace {
-
-validate::ValidateOptions subject_options(const fs::path& out,
-                                          std::vector<validate::SubjectRenderer> subjects) {
-    validate::ValidateOptions o;
-    o.scenes_dir = SHADECHECK_SCENES;
-    o.renderers = {"native"};
-    o.out = out;
-    o.use_cache = false;
-    o.max_height = 48;
-    o.jobs = 2;
-    o.chart = o.atlas = false;
-    o.subjects = std::move(subjects);
-    return o;
-}
 
 /// The comparison `id` of scene `scene` in a results document (null when absent).
 Json comparison(const Json& results, const std::string& scene, const std::string& id) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/command.h"
 #include "validate/validate.h"
 
 namespace shadecheck::test {
@@ -19,18 +20,7 @@ namespace shadecheck::test {
 namespace fs = std::filesystem;
 
 inline fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() /
-                       ("shadecheck-validate-test-" + std::to_string(::getpid())) / name;
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-
-inline std::string slurp(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
+    return fresh_dir("validate-test", name);
 }
 
 inline validate::Json read_json(const fs::path& p) {
