@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <map>
 #include <optional>
 #include <regex>
@@ -224,20 +225,25 @@ void probe_renderers(Context& c, const ValidateOptions& o,
         refs.push_back(make_command_renderer(
             {o.subjects[k].name, o.subjects[k].command, subject_tables[k], o.timeout_seconds}));
     c.native = std::find(o.renderers.begin(), o.renderers.end(), "native") != o.renderers.end();
+    // Each probe starts a process (Blender's alone takes about 0.4 s): side by side.
+    std::vector<std::future<ReferenceState>> probes;
     for (auto& r : refs) {
         if (!r->subject() &&
             std::find(o.renderers.begin(), o.renderers.end(), r->name()) == o.renderers.end())
             continue;
-        ReferenceState st;
-        try {
-            st.version = r->probe();
-            st.available = true;
-        } catch (const std::exception& e) {
-            st.reason = e.what();
-        }
-        st.ref = std::move(r);
-        c.references.push_back(std::move(st));
+        probes.push_back(std::async(std::launch::async, [ref = std::move(r)]() mutable {
+            ReferenceState st;
+            try {
+                st.version = ref->probe();
+                st.available = true;
+            } catch (const std::exception& e) {
+                st.reason = e.what();
+            }
+            st.ref = std::move(ref);
+            return st;
+        }));
     }
+    for (auto& p : probes) c.references.push_back(p.get());
 }
 
 /// The users' renderers checked before anything runs: each name, unique, a
