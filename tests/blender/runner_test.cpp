@@ -6,20 +6,13 @@
 #include <fstream>
 
 #include "tests/blender/blender_support.h"
+#include "tests/support/error_of.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
+using test::error_of;
 
 namespace {
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
 
 /// An executable shell script in a fresh folder; removed with the folder.
 struct Fake {

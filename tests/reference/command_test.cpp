@@ -22,25 +22,14 @@
 #include "scene/error.h"
 #include "scene/loader.h"
 #include "tests/reference/command_support.h"
+#include "tests/support/error_of.h"
 #include "util/image_file.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
 using reference::split_command;
+using test::error_of;
 using Words = std::vector<std::string>;
-
-namespace {
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
-}  // namespace
 
 TEST_CASE("command words: blanks separate words, runs of blanks are one separator") {
     CHECK(split_command("a b") == Words{"a", "b"});

@@ -10,9 +10,11 @@
 #include "reference/process.h"
 #include "reference/scratch_folder.h"
 #include "tests/reference/povray_support.h"
+#include "tests/support/error_of.h"
 
 using namespace shadecheck;
 namespace fs = std::filesystem;
+using test::error_of;
 
 namespace {
 
@@ -25,15 +27,6 @@ exporters::povray::Export raw_export(const std::string& pov) {
     e.pov = pov;
     e.passes = {{0, "the whole scene"}};
     return e;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 }  // namespace
