@@ -1,7 +1,8 @@
 // shadecheck validate [SCENE...] [--scenes-dir DIR] [--suite builtin] [--builtin-dir DIR]
 //   [--renderers native,povray,blender,gl] [--allow-missing]
 //   [--renderer NAME=COMMAND]... [--renderer-fidelity NAME=FILE]...
-//   [--out DIR] [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--cache-dir DIR]
+//   [--out DIR] [--junit FILE] [--jobs N] [--shard K/N] [--no-cache] [--no-reuse]
+//   [--cache-dir DIR]
 //   [-k PATTERN]... [--list] [--last-failed] [--summary-md FILE]
 // Parse, run the suite (validate/validate.h), print the summary, exit 0 when
 // every comparison passes, 2 when any fails or errors (a required renderer
@@ -34,8 +35,8 @@ struct ValidateArgs {
     std::string scenes_dir, suite, builtin_dir, cache_dir, povray, blender;
     int jobs = 0, max_height = 0;
     double timeout = 600;
-    bool no_cache = false, no_chart = false, no_atlas = false, allow_missing = false, quiet = false,
-         keep_exr = false, list = false, last_failed = false;
+    bool no_cache = false, no_reuse = false, no_chart = false, no_atlas = false,
+         allow_missing = false, quiet = false, keep_exr = false, list = false, last_failed = false;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -188,6 +189,7 @@ int run_validate(const ValidateArgs& a) {
     o.time_limit = a.time_limit;
     o.shard = validate::parse_shard(a.shard);
     o.use_cache = !a.no_cache;
+    o.reuse = !a.no_reuse;
     o.cache_dir = a.cache_dir;
     o.povray = a.povray;
     o.blender = a.blender;
@@ -256,6 +258,9 @@ Run add_validate_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_flag("--no-cache", args->no_cache,
                   "Render every reference again; read and write no cache");
+    cmd->add_flag("--no-reuse", args->no_reuse,
+                  "Run every item again, even one whose inputs, options and executable are "
+                  "byte for byte those of a stored run (the reference cache is still used)");
     cmd->add_option("--cache-dir", args->cache_dir,
                     "Reference cache (default: $XDG_CACHE_HOME/shadecheck or ~/.cache/shadecheck)");
     cmd->add_option("--povray", args->povray, "POV-Ray executable (default: povray on PATH)");

@@ -185,6 +185,7 @@ add_executable(validate_tests
   validate/planted_native_test.cpp
   validate/coverage_test.cpp
   validate/report_test.cpp
+  validate/item_store_test.cpp
 )
 target_link_libraries(validate_tests PRIVATE shadecheck::validate shadecheck_catch_main fmt::fmt
   shadecheck::warnings shadecheck::sanitizers shadecheck::allocator)

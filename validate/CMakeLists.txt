@@ -18,6 +18,8 @@ add_library(shadecheck_validate STATIC
   atlas.cpp
   run.cpp
   merge.cpp
+  files.cpp
+  item_store.cpp
   reports.cpp
   report_json.cpp
   report_junit.cpp

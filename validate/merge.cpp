@@ -11,6 +11,7 @@
 #include "scene/error.h"
 #include "util/atomic_write.h"
 #include "util/read_file.h"
+#include "validate/files.h"
 #include "validate/records.h"
 #include "validate/run_context.h"
 
@@ -38,72 +39,6 @@ Results read_results(const fs::path& dir) {
     } catch (const std::exception& e) {
         throw Error(fmt::format("{}: {}", file.string(), e.what()));
     }
-}
-
-/// Makes `dir` a folder of its own: an existing link or file in its place
-/// is an error (the merged report must not write through a link in OUT).
-void own_folder(const fs::path& dir) {
-    std::error_code ec;
-    const fs::file_status st = fs::symlink_status(dir, ec);
-    if (fs::exists(st) && st.type() != fs::file_type::directory)
-        throw Error(
-            ErrorKind::io,
-            fmt::format("{}: expected a folder or nothing, found {}", dir.string(),
-                        st.type() == fs::file_type::symlink ? "a symbolic link"
-                                                            : describe_file_type(st.type())));
-    fs::create_directory(dir);
-}
-
-/// The largest file merge copies from a shard (images and reports are far smaller).
-constexpr std::uintmax_t kMaxShardFile = std::uintmax_t(1) << 30;
-
-/// Copies the regular files under `from` into `to`, keeping their relative
-/// paths. Links are never followed nor copied (a shard folder may hold one to
-/// /etc/passwd or to a folder outside): each one, and anything else that is not
-/// a regular file or a folder, is left out with a warning in `skipped`. A
-/// destination that exists and is not a regular file is an error.
-void copy_tree(const fs::path& from, const fs::path& to, std::vector<std::string>& skipped) {
-    std::error_code ec;
-    if (fs::symlink_status(from, ec).type() != fs::file_type::directory) {
-        if (fs::is_symlink(fs::symlink_status(from, ec)))
-            skipped.push_back(
-                fmt::format("merge: left out {}: a symbolic link (merge copies regular files only)",
-                            from.string()));
-        return;
-    }
-    own_folder(to);
-    // recursive_directory_iterator does not descend into linked folders by default.
-    for (auto it = fs::recursive_directory_iterator(from, ec); !ec && it != fs::end(it);
-         it.increment(ec)) {
-        const fs::file_type type = it->symlink_status(ec).type();
-        const fs::path rel = fs::relative(it->path(), from), dest = to / rel;
-        if (type == fs::file_type::directory) {
-            own_folder(dest);
-            continue;
-        }
-        if (type != fs::file_type::regular) {
-            skipped.push_back(fmt::format(
-                "merge: left out {}: {} (merge copies regular files only)", it->path().string(),
-                type == fs::file_type::symlink ? "a symbolic link" : describe_file_type(type)));
-            continue;
-        }
-        const fs::file_status there = fs::symlink_status(dest, ec);
-        if (fs::exists(there) && there.type() != fs::file_type::regular)
-            throw Error(
-                ErrorKind::io,
-                fmt::format("{}: expected a regular file or nothing to copy {} onto, found "
-                            "{}",
-                            dest.string(), it->path().string(), describe_file_type(there.type())));
-        // Read through the checked reader, not fs::copy_file: the entry may have
-        // been replaced by a link since it was listed (refused on open), and the
-        // copy is written under a temporary name and renamed.
-        write_text_atomically(dest,
-                              read_regular_file(it->path(), "shard file", kMaxShardFile,
-                                                "merge copies files up to 1 GiB", Links::refuse));
-    }
-    if (ec)
-        throw Error(ErrorKind::io, fmt::format("{}: cannot copy into {}: {}", from.string(),
-                                               to.string(), ec.message()));
 }
 
 /// A renderer's status over all shards: available wins (with its version);
@@ -208,7 +143,7 @@ Json merge_results(const std::vector<fs::path>& dirs, const fs::path& out, const
     for (std::size_t k = 0; k < docs.size(); ++k)
         if (fs::weakly_canonical(dirs[k]) != fs::weakly_canonical(out))
             for (const char* sub : {"scenes", "atlas"})
-                copy_tree(dirs[k] / sub, out / sub, merged.run.warnings);
+                copy_tree(dirs[k] / sub, out / sub, merged.run.warnings, "merge");
     std::sort(items.begin(), items.end(), [](const ItemRecord& a, const ItemRecord& b) {
         return a.suite_index < b.suite_index;
     });

@@ -252,6 +252,7 @@ Json to_json(const ItemRecord& item) {
         j["verdict"] = to_string(item.verdict);
         j["reason"] = item.reason;
     }
+    if (item.reused_from) j["reused_from"] = *item.reused_from;
     j["kind"] = item.kind;
     j["suite_index"] = item.suite_index;
     return j;
@@ -265,10 +266,12 @@ ItemRecord item_from_json(const Json& j) {
     item.name = need<std::string>(j, "name", where);
     item.verdict = verdict_from_string(need<std::string>(j, "verdict", where));
     item.reason = j.value("reason", "");
+    get(j, "reused_from", item.reused_from, where);
     if (item.kind != "scene") {
         item.document = j;
         item.document.erase("kind");
         item.document.erase("suite_index");
+        item.document.erase("reused_from");
         return item;
     }
     get(j, "file", item.file, where);
@@ -308,6 +311,7 @@ Json to_json(const Results& results) {
     rj["seconds"] = run.seconds;
     rj["warnings"] = run.warnings;
     put(rj, "partial", run.partial);
+    put(rj, "reused", run.reused);
     j["run"] = rj;
     j["suite_size"] = results.suite_size;
     for (const auto& [key, items] :
@@ -346,6 +350,7 @@ Results results_from_json(const Json& j) {
     out.run.seconds = run.value("seconds", 0.0);
     out.run.warnings = run.value("warnings", std::vector<std::string>{});
     get(run, "partial", out.run.partial, "run");
+    get(run, "reused", out.run.reused, "run");
     out.suite_size = need<std::size_t>(j, "suite_size", where);
     for (const auto& [key, items] :
          {std::pair{"scenes", &out.scenes}, std::pair{"charts", &out.charts},

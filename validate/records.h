@@ -112,6 +112,9 @@ struct ItemRecord {
     std::vector<ComparisonRecord> comparisons;
     /// A chart or atlas record: its document (without kind and suite_index).
     Json document;
+    /// Reused from the item store (item_store.h): when the record was made
+    /// (Unix seconds); absent when this run made it.
+    std::optional<std::int64_t> reused_from;
 };
 
 struct RendererRecord {
@@ -137,6 +140,8 @@ struct RunRecord {
     double seconds = 0;
     std::vector<std::string> warnings;
     std::optional<bool> partial;
+    /// Items whose record this run reused from the item store, of those it ran.
+    std::optional<std::size_t> reused;
 };
 
 struct Results {

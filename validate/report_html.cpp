@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <ctime>
 #include <map>
 #include <string_view>
 
@@ -437,6 +438,16 @@ std::string terms_block(const ItemRecord& scene) {
 }
 
 /// A scene's renders: folded away unless the scene needs a look.
+/// Unix seconds as "YYYY-MM-DD HH:MM:SS" in UTC.
+std::string utc_time(std::int64_t unix_seconds) {
+    const std::time_t t = std::time_t(unix_seconds);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char text[32];
+    std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S", &tm);
+    return text;
+}
+
 std::string scene_section(const ItemRecord& scene) {
     std::string s = fmt::format(
         "<section id=\"{}\"><details class=\"scene\"{}><summary>{} {}</summary>\n<p><small>{} · "
@@ -445,6 +456,11 @@ std::string scene_section(const ItemRecord& scene) {
         html_escape(scene.name), verdict_span(scene.verdict), html_escape(scene.reason),
         scene.width.value_or(0), scene.height.value_or(0),
         html_escape(Json(scene.validates.value_or(std::vector<std::string>{})).dump()));
+    if (scene.reused_from)
+        s += fmt::format(
+            "<p class=\"reused\"><small>Reused from the item store: this record was made by a "
+            "run at {} UTC with the same inputs, options and executable.</small></p>\n",
+            utc_time(*scene.reused_from));
     if (scene.renders.empty()) return s + "</details></section>\n";
     s += "<h4>Renderers (diagonal) and each pair's verdict and gate map (upper triangle; a map "
          "opens compare's page of the pair)</h4>\n" +
@@ -499,6 +515,13 @@ void write_index(const Results& results, const fs::path& out) {
     const Verdict verdict = exit_code(results) == 0 ? Verdict::pass : Verdict::failure;
     s += fmt::format("<h1>shadecheck validate: {}</h1>\n", verdict_span(verdict));
     s += renderers_block(results);
+    if (results.run.reused && *results.run.reused > 0)
+        s += fmt::format(
+            "<p class=\"reused\">Reused {} item(s) from the item store: their inputs, options "
+            "and executable are byte for byte those of a stored run, so their records (times "
+            "included) are that run's; each reused scene says when it ran. "
+            "<code>--no-reuse</code> runs them again.</p>\n",
+            *results.run.reused);
     // Only links whose targets this run wrote: no atlas page without regimes, no charts anchor
     // without charts.
     s += "<p><a href=\"#all-comparisons\">comparisons</a> · ";

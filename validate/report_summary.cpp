@@ -161,6 +161,15 @@ std::string summary_table(const Results& results) {
                                  r.label.value_or(r.name), *r.seconds,
                                  r.processes ? fmt::format(" ({} processes)", *r.processes) : "");
     if (!times.empty()) s += times + "\n";
+    if (results.run.reused && *results.run.reused > 0) {
+        std::size_t items = 0;
+        for (const auto* list : {&results.scenes, &results.charts, &results.atlas})
+            items += list->size();
+        s += fmt::format(
+            "reused {} of {} items: their inputs, options and executable are byte for byte those "
+            "of a stored run (--no-reuse runs them again)\n",
+            *results.run.reused, items);
+    }
     return s + verdict_line(results, counts);
 }
 

@@ -30,9 +30,26 @@ ReferenceState* Context::find(const std::string& name) {
     return nullptr;
 }
 
+ItemTrace*& current_item_trace() {
+    thread_local ItemTrace* trace = nullptr;
+    return trace;
+}
+
 void Context::warn(const std::string& message) {
+    if (ItemTrace* t = current_item_trace()) t->warnings.push_back(message);
     std::lock_guard<std::mutex> lock(log_mutex);
     warnings.push_back(message);
+}
+
+void Context::used_reference(const fs::path& dir) {
+    ItemTrace* t = current_item_trace();
+    if (!t) return;
+    try {
+        t->references.emplace_back(fs::relative(dir, cache.root()).string(),
+                                   provenance_digest(dir));
+    } catch (const std::exception&) {
+        t->reusable = false;  // not stored after all: this record could not be verified later
+    }
 }
 
 void Context::progress(const std::string& message) {
@@ -339,6 +356,78 @@ ItemRecord study_item(const Json& document, const Item& item) {
     return rec;
 }
 
+/// An ERROR anywhere in a record (the item, a render, a comparison, a
+/// chart's reference point): it may be transient, so the record is not stored.
+bool has_error(const ItemRecord& r) {
+    if (r.verdict == Verdict::error) return true;
+    for (const RenderRecord& x : r.renders)
+        if (x.status == RenderStatus::error) return true;
+    for (const ComparisonRecord& x : r.comparisons)
+        if (x.verdict == Verdict::error) return true;
+    if (r.document.is_object() && r.document.contains("reference_status"))
+        for (const Json& x : r.document["reference_status"])
+            if (x.value("status", "") == "error") return true;
+    return false;
+}
+
+/// The item store's part of a run: each item's key, and which items were reused.
+struct ItemReuse {
+    ItemStore store;
+    std::vector<std::optional<ItemKey>> keys;
+    std::vector<bool> reused;
+};
+
+/// Looks every item up in the item store (on `jobs` threads: a lookup hashes
+/// the item's inputs, verifies its stored files and the reference entries it
+/// was made from, and copies its files into OUT); a hit fills its record.
+ItemReuse reuse_items(Context& c, const fs::path& cache_root,
+                      const std::vector<std::pair<std::size_t, const Item*>>& mine,
+                      std::vector<ItemRecord>& records, int jobs, std::atomic<std::size_t>& done) {
+    const ValidateOptions& o = c.options;
+    ItemReuse r{ItemStore(cache_root / "items",
+                          o.use_cache && o.reuse && o.subjects.empty() && !o.native_render),
+                std::vector<std::optional<ItemKey>>(mine.size()), std::vector<bool>(mine.size())};
+    if (!r.store.enabled()) return r;
+    Json fingerprint;
+    try {
+        fingerprint = run_fingerprint(o, c.references);
+    } catch (const std::exception& e) {
+        c.warn(fmt::format("item store: off for this run: {}", e.what()));
+        r.store = ItemStore(cache_root / "items", false);
+        return r;
+    }
+    std::atomic<std::size_t> next{0};
+    auto lookup = [&] {
+        for (std::size_t k; (k = next++) < mine.size();) {
+            const Item& item = *mine[k].second;
+            r.keys[k] = item_key(fingerprint, item, o);
+            if (!r.keys[k]) continue;
+            ItemLookup found = r.store.find(*r.keys[k], o.out, c.cache.root());
+            if (found.state.rfind("corrupted", 0) == 0)
+                c.warn(fmt::format("item store: {} {}: {}", item.kind, item.name, found.state));
+            if (!found.record) continue;
+            for (const std::string& w : found.warnings) c.warn(w);
+            ItemRecord& rec = records[k];
+            rec = std::move(*found.record);
+            rec.kind = item.kind;
+            rec.suite_index = mine[k].first;
+            r.reused[k] = true;
+            const std::string line =
+                fmt::format("[{}/{}] {} {}: {} (reused)", ++done, mine.size(), item.kind,
+                            rec.name.empty() ? item.name : rec.name, to_string(rec.verdict));
+            c.progress(line);
+            if (o.finished) {
+                std::lock_guard<std::mutex> lock(c.log_mutex);
+                o.finished(line);
+            }
+        }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 0; t < std::min<int>(jobs, int(mine.size())); ++t) threads.emplace_back(lookup);
+    for (auto& t : threads) t.join();
+    return r;
+}
+
 ItemRecord run_item(Context& c, const Item& item) {
     if (item.kind == "chart") return study_item(run_chart(c, item.name), item);
     if (item.kind == "atlas") return study_item(run_atlas(c, item), item);
@@ -373,17 +462,23 @@ Json run_validate(const ValidateOptions& o) {
         if (int(i % std::size_t(o.shard.count)) + 1 == o.shard.index) mine.emplace_back(i, &all[i]);
 
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<fs::path> scene_files;
-    for (const auto& [index, item] : mine)
-        if (item->kind == "scene") scene_files.push_back(item->file);
-    start_reference_batches(c, scene_files);
-    std::vector<ItemRecord> records(mine.size());
-    std::atomic<std::size_t> next{0}, done{0};
     const int jobs = std::max(1, o.jobs > 0 ? o.jobs : int(std::thread::hardware_concurrency()));
+    std::vector<ItemRecord> records(mine.size());
+    std::atomic<std::size_t> done{0};
+    const ItemReuse reuse = reuse_items(c, cache_root, mine, records, jobs, done);
+    std::vector<fs::path> scene_files;
+    for (std::size_t k = 0; k < mine.size(); ++k)
+        if (mine[k].second->kind == "scene" && !reuse.reused[k])
+            scene_files.push_back(mine[k].second->file);
+    start_reference_batches(c, scene_files);
+    std::atomic<std::size_t> next{0};
     auto worker = [&] {
         for (std::size_t k; (k = next++) < mine.size();) {
+            if (reuse.reused[k]) continue;
             const Item& item = *mine[k].second;
             const auto started = std::chrono::steady_clock::now();
+            ItemTrace trace;
+            current_item_trace() = &trace;
             try {
                 records[k] = run_item(c, item);
             } catch (const std::exception& e) {
@@ -399,8 +494,18 @@ Json run_validate(const ValidateOptions& o) {
                                        {"comparisons", Json::array()}};
                 records[k] = std::move(failed);
             }
+            current_item_trace() = nullptr;
             records[k].kind = item.kind;
             records[k].suite_index = mine[k].first;
+            if (reuse.keys[k] && trace.reusable && !has_error(records[k])) try {
+                    reuse.store.store(*reuse.keys[k], records[k], trace, o.out,
+                                      item_folder(records[k]));
+                } catch (const std::exception& e) {
+                    c.warn(
+                        fmt::format("item store: could not store {} {}: {} (the next run "
+                                    "runs it again)",
+                                    item.kind, item.name, e.what()));
+                }
             // Named as the report names it: the scene's own name, not its file's.
             const std::string& name = records[k].name.empty() ? item.name : records[k].name;
             const double seconds =
@@ -424,7 +529,8 @@ Json run_validate(const ValidateOptions& o) {
     if (c.native) {
         RendererRecord native{"native", {}, RendererStatus::available, {}, {}, {}, {}, 0.0, {}};
         for (const ItemRecord& rec : records)
-            for (const RenderRecord& x : rec.renders)
+            for (const RenderRecord& x :
+                 rec.reused_from ? std::vector<RenderRecord>{} : rec.renders)
                 if (x.renderer == "native") *native.seconds += x.seconds.value_or(0);
         results.renderers.push_back(std::move(native));
     }
@@ -451,6 +557,9 @@ Json run_validate(const ValidateOptions& o) {
     results.run.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     results.run.warnings = c.warnings;
+    if (reuse.store.enabled())
+        results.run.reused =
+            std::size_t(std::count(reuse.reused.begin(), reuse.reused.end(), true));
     results.suite_size = all.size();
     for (ItemRecord& r : records)
         (r.kind == "chart"   ? results.charts
@@ -490,9 +599,9 @@ int exit_code(const Json& results) {
 }
 
 Json without_run_details(Json j) {
-    static const std::vector<std::string> drop = {"seconds", "render_seconds", "cache",
-                                                  "run",     "created_unix",   "trace_seconds",
-                                                  "pareto",  "warnings",       "processes"};
+    static const std::vector<std::string> drop = {
+        "seconds",       "render_seconds", "cache",    "run",       "created_unix",
+        "trace_seconds", "pareto",         "warnings", "processes", "reused_from"};
     if (j.is_object()) {
         for (const std::string& k : drop) j.erase(k);
         // compare's own timing and the chart's measured times

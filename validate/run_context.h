@@ -17,6 +17,7 @@
 #include "renderer/render.h"
 #include "validate/cache.h"
 #include "validate/gate_plan.h"
+#include "validate/item_store.h"
 #include "validate/records.h"
 #include "validate/renderers.h"
 #include "validate/validate.h"
@@ -62,10 +63,18 @@ struct Context {
     Context(const Context&) = delete;
     Context& operator=(const Context&) = delete;
     ReferenceState* find(const std::string& name);
+    /// A run warning; also kept with the record of the item this thread runs.
     void warn(const std::string& message);
+    /// The item this thread runs made its record from the reference cache's
+    /// entry `dir` (its provenance is noted for the item store).
+    void used_reference(const std::filesystem::path& dir);
     void progress(const std::string& message);
     void spent(const std::string& renderer, int processes, double seconds);
 };
+
+/// The trace of the item the calling thread runs (run.cpp sets it around
+/// each item); null outside an item.
+ItemTrace*& current_item_trace();
 
 /// A reference render through the cache, or why there is none.
 struct ReferenceOutcome {

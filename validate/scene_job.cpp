@@ -245,6 +245,7 @@ ReferenceOutcome reference_render(Context& c, ReferenceState& r, const scene::Sc
                 c.warn(fmt::format("{}: could not store the {} render in the cache: {}", s.name,
                                    r.ref->label(), e.what()));
             }
+        if (c.cache.enabled()) c.used_reference(c.cache.entry(key));
         out.fidelity = out.render->fidelity;
         out.status = RenderStatus::ok;
     } catch (const std::exception& e) {

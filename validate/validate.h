@@ -66,6 +66,11 @@ struct ValidateOptions {
     int jobs = 0;                 ///< scenes in flight; 0: hardware threads
     Shard shard;
     bool use_cache = true;
+    /// Reuse an item's stored record when nothing it depends on changed
+    /// (item_store.h; `--no-reuse` turns it off). Only with use_cache, and
+    /// never with users' renderers or a native_render given: neither can be
+    /// fingerprinted.
+    bool reuse = true;
     std::filesystem::path cache_dir;        ///< empty: default_cache_dir()
     std::filesystem::path povray, blender;  ///< executables; empty: PATH
     /// Users' renderers, each compared against native raytrace (gating,

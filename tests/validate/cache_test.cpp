@@ -127,6 +127,9 @@ TEST_CASE(
     const auto dir = test::scratch("cache-run");
     auto o = test::small_options(dir / "out", dir / "cache");
     o.scenes = {fs::path(SHADECHECK_SCENES) / "lambert-sphere.json"};
+    // Each run looks the reference up: no record reused from the item store
+    // (item_store_test shows that a reuse checks these entries too).
+    o.reuse = false;
     auto state = [&] {
         const Json r = validate::run_validate(o);
         CHECK(validate::exit_code(r) == 0);
