@@ -9,11 +9,14 @@
 namespace shadecheck::compare {
 
 void write_png(const std::filesystem::path& file, const Rgb8Image& image) {
-    // Always a PNG, whatever the extension: encoded in memory (libpng, the
-    // bytes OpenImageIO wrote), then written with checked writes, so a full
+    // Always a PNG, whatever the extension: encoded in memory (libpng, as
+    // OpenImageIO writes one but at zlib level 1: a report writes hundreds of
+    // these, and level 6 took about a tenth of a cold run's CPU time for
+    // files a third smaller), then written with checked writes, so a full
     // disk is an error and not a truncated PNG.
-    const image_file::WriteSpec spec =
+    image_file::WriteSpec spec =
         image_file::rgb_spec(image.width, image.height, image_file::PixelType::uint8);
+    spec.png_level = 1;
     write_text_atomically(file, image_file::encode_png(spec, image.rgb.data(), file));
 }
 

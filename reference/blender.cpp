@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -75,7 +77,8 @@ struct DriverRun {
 /// timeout: it starts again as each scene's result.json appears.
 DriverRun run_driver(const BlenderInstall& install, const ScratchFolder& sb,
                      const std::vector<const Export*>& exports, const BlenderOptions& options,
-                     const fs::path& blend, bool render) {
+                     const fs::path& blend, bool render,
+                     const std::function<void(std::size_t, const fs::path&)>& finished = {}) {
     write_file(sb.in() / "driver.py", exporters::blender::driver_source());
     const int threads = options.threads > 0
                             ? options.threads
@@ -100,9 +103,14 @@ DriverRun run_driver(const BlenderInstall& install, const ScratchFolder& sb,
                      sb.out() / "blender.out",
                      sb.out() / "blender.log",
                      options.timeout_seconds};
-    spec.progressed = [outs = run.outs, next = std::size_t(0)]() mutable {
+    // The driver renames each scene's result.json into place once the scene
+    // is whole, so `finished` may read it while the process goes on.
+    spec.progressed = [outs = run.outs, next = std::size_t(0), &finished]() mutable {
         const std::size_t before = next;
-        while (next < outs.size() && fs::exists(outs[next] / "result.json")) ++next;
+        while (next < outs.size() && fs::exists(outs[next] / "result.json")) {
+            if (finished) finished(next, outs[next]);
+            ++next;
+        }
         return next > before;
     };
     run.process = run_process(spec);
@@ -306,9 +314,9 @@ std::vector<BlenderResult> render_blender_batch(const std::vector<Export>& expor
     return results;
 }
 
-std::vector<BlenderBatchItem> render_blender_each(const std::vector<Export>& exports,
-                                                  const BlenderOptions& options,
-                                                  BlenderBatchStats* stats) {
+std::vector<BlenderBatchItem> render_blender_each(
+    const std::vector<Export>& exports, const BlenderOptions& options, BlenderBatchStats* stats,
+    const std::function<void(std::size_t, const BlenderBatchItem&)>& done) {
     std::vector<BlenderBatchItem> items(exports.size());
     if (exports.empty()) return items;
     BlenderInstall install;
@@ -321,18 +329,40 @@ std::vector<BlenderBatchItem> render_blender_each(const std::vector<Export>& exp
     // The driver renders the scenes in order and writes each one's result.json
     // last: when the process fails, the scenes before the first without one
     // are done, that one is the cause, and the rest go to a new process.
+    std::vector<bool> reported(exports.size());
+    auto report = [&](std::size_t i) {
+        reported[i] = true;
+        if (done) done(i, items[i]);
+    };
     for (std::size_t first = 0; first < exports.size();) {
         std::vector<const Export*> rest;
         for (std::size_t k = first; k < exports.size(); ++k) rest.push_back(&exports[k]);
         try {
             ScratchFolder sb("blender", options.scratch_parent, options.keep_scratch);
-            const DriverRun run = run_driver(install, sb, rest, options, {}, true);
+            // Each scene is read and reported as soon as its result.json is in
+            // place, its time the wall time since the scene before it ended.
+            auto last = std::chrono::steady_clock::now();
+            auto early = [&](std::size_t k, const fs::path& out) {
+                const auto now = std::chrono::steady_clock::now();
+                BlenderBatchItem& item = items[first + k];
+                try {
+                    item.result = read_result(*rest[k], out, install,
+                                              "(the Blender process was still running)");
+                    item.result->seconds = std::chrono::duration<double>(now - last).count();
+                } catch (const std::exception& e) {
+                    item.error = e.what();
+                }
+                last = now;
+                report(first + k);
+            };
+            const DriverRun run = run_driver(install, sb, rest, options, {}, true, early);
             if (stats) ++stats->processes, stats->seconds += run.process.seconds;
             const std::string log = run.process.out + "\n" + run.process.err;
             std::size_t done = 0;
             while (done < rest.size() && fs::exists(run.outs[done] / "result.json")) ++done;
             const auto failure = driver_failure(install, run.process, "", options);
             for (std::size_t k = 0; k < done; ++k) {
+                if (reported[first + k]) continue;
                 BlenderBatchItem& item = items[first + k];
                 try {
                     item.result = read_result(*rest[k], run.outs[k], install, log);
@@ -340,6 +370,7 @@ std::vector<BlenderBatchItem> render_blender_each(const std::vector<Export>& exp
                 } catch (const std::exception& e) {
                     item.error = e.what();
                 }
+                report(first + k);
             }
             if (done == rest.size()) break;
             const std::string culprit = "'" + rest[done]->name + "'";
@@ -355,6 +386,8 @@ std::vector<BlenderBatchItem> render_blender_each(const std::vector<Export>& exp
             break;
         }
     }
+    for (std::size_t i = 0; i < items.size(); ++i)
+        if (!reported[i]) report(i);
     return items;
 }
 

@@ -11,6 +11,7 @@
 /// bounces, denoising, adaptive sampling, clamping or light-sampling
 /// threshold: two runs give identical images.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,9 +93,14 @@ struct BlenderBatchStats {
 /// (Blender's last lines), the scenes before it keep their results and the
 /// scenes after it are rendered by a new process. `seconds` of a result is
 /// its share of its process. Never throws for a scene's failure.
+/// `done`, when given, is called with each scene's index and item as soon as
+/// it is final: a scene that rendered, as its result.json appears (the process
+/// still running; its `seconds` is then the wall time since the scene before
+/// it ended), the others when their process has ended.
 std::vector<BlenderBatchItem> render_blender_each(
     const std::vector<exporters::blender::Export>& exports, const BlenderOptions& options,
-    BlenderBatchStats* stats = nullptr);
+    BlenderBatchStats* stats = nullptr,
+    const std::function<void(std::size_t, const BlenderBatchItem&)>& done = {});
 
 /// Builds the scene in Blender without rendering and saves it as a .blend at
 /// `blend` (atomically), for a person to open. Throws Error as render_blender.

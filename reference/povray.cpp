@@ -598,9 +598,9 @@ void render_chunk(const PovrayInstall& install, const std::vector<const Export*>
 
 }  // namespace
 
-std::vector<PovrayBatchItem> render_povray_each(const std::vector<Export>& exports,
-                                                const PovrayOptions& options,
-                                                PovrayBatchStats* stats) {
+std::vector<PovrayBatchItem> render_povray_each(
+    const std::vector<Export>& exports, const PovrayOptions& options, PovrayBatchStats* stats,
+    const std::function<void(std::size_t, const PovrayBatchItem&)>& done) {
     std::vector<PovrayBatchItem> items(exports.size());
     if (exports.empty()) return items;
     std::vector<const Export*> all;
@@ -615,34 +615,61 @@ std::vector<PovrayBatchItem> render_povray_each(const std::vector<Export>& expor
             by_size[{exports[i].width, exports[i].height}].push_back(i);
         } catch (const std::exception& e) {
             items[i].error = e.what();
+            if (done) done(i, items[i]);
         }
     }
-    std::vector<std::size_t> batched;
-    for (const auto& [size, scenes] : by_size)
-        if (scenes.size() > 1) batched.insert(batched.end(), scenes.begin(), scenes.end());
+    std::mutex stats_mutex;
+    // One scene on its own, as render_povray renders it (a fallback's time
+    // and processes counted as the batch's).
+    auto alone = [&](std::size_t i) {
+        try {
+            items[i].result = render_povray(exports[i], options);
+            std::lock_guard lock(stats_mutex);
+            if (stats) {
+                ++stats->fallbacks;
+                stats->processes += int(items[i].result->runs.size());
+                stats->seconds += items[i].result->seconds();
+            }
+        } catch (const std::exception& e) {
+            items[i].error = e.what();
+        }
+    };
+    auto finished = [&](std::size_t i) {
+        if (done) done(i, items[i]);
+    };
     // A given --exposure has its own checks and re-renders: render_povray's.
-    if (!batched.empty() && !options.exposure) {
+    if (!options.exposure) {
         try {
             const PovrayInstall install = find_povray(options);
             const int lanes = std::max(1, options.batch_processes);
             std::vector<std::vector<std::size_t>> chunks;
             for (const auto& [size, scenes] : by_size) {
-                if (scenes.size() < 2) continue;
-                const std::size_t n = std::min<std::size_t>(std::size_t(lanes), scenes.size() / 2);
+                const std::size_t n =
+                    std::max<std::size_t>(1, std::min<std::size_t>(lanes, scenes.size() / 2));
                 for (std::size_t c = 0; c < n; ++c) {
                     chunks.emplace_back();
                     for (std::size_t k = c; k < scenes.size(); k += n)
                         chunks.back().push_back(scenes[k]);
                 }
             }
-            std::mutex stats_mutex;
+            // The longest chunks first, so that the lanes end together.
+            std::stable_sort(chunks.begin(), chunks.end(),
+                             [](const auto& a, const auto& b) { return a.size() > b.size(); });
             std::atomic<std::size_t> next{0};
             auto lane = [&] {
-                for (std::size_t c; (c = next++) < chunks.size();) try {
-                        render_chunk(install, all, chunks[c], options, items, stats, stats_mutex);
-                    } catch (const std::exception&) {
-                        // the chunk's scenes are rendered on their own below
+                for (std::size_t c; (c = next++) < chunks.size();) {
+                    const std::vector<std::size_t>& chunk = chunks[c];
+                    if (chunk.size() > 1) try {
+                            render_chunk(install, all, chunk, options, items, stats, stats_mutex);
+                        } catch (const std::exception&) {
+                            // the chunk's scenes are rendered on their own below
+                        }
+                    // Each scene the chunk could not finish cleanly, on its own, in this lane.
+                    for (std::size_t i : chunk) {
+                        if (!items[i].result && items[i].error.empty()) alone(i);
+                        finished(i);
                     }
+                }
             };
             std::vector<std::thread> threads;
             for (int t = 0; t < std::min<int>(lanes, int(chunks.size())); ++t)
@@ -652,19 +679,11 @@ std::vector<PovrayBatchItem> render_povray_each(const std::vector<Export>& expor
             // find_povray failed: each scene's own render says why
         }
     }
-    // The fallback: one render_povray per scene not done above.
+    // The rest (a given --exposure, or POV-Ray not found): one render_povray each.
     for (std::size_t i = 0; i < exports.size(); ++i) {
         if (items[i].result || !items[i].error.empty()) continue;
-        try {
-            items[i].result = render_povray(exports[i], options);
-            if (stats) {
-                ++stats->fallbacks;
-                stats->processes += int(items[i].result->runs.size());
-                stats->seconds += items[i].result->seconds();
-            }
-        } catch (const std::exception& e) {
-            items[i].error = e.what();
-        }
+        alone(i);
+        finished(i);
     }
     return items;
 }

@@ -12,6 +12,7 @@
 /// term of the equation is linear in Ia and Ip, so this is exact up to
 /// quantisation: |error| ≤ Σ_passes k/131070 ≈ 7.6e-6 × the image maximum.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,7 +40,7 @@ struct PovrayOptions {
     bool keep_scratch = false;
     /// render_povray_each: POV-Ray processes side by side (their per-frame
     /// waits are idle time, so more than the cores is fine).
-    int batch_processes = 4;
+    int batch_processes = 8;
 };
 
 struct PovrayInstall {
@@ -97,16 +98,22 @@ struct PovrayBatchStats {
 /// result identical to render_povray's: scenes of one size are frames of one
 /// animation (+KFI1 +KFF<n>; frame n declares its scene's SC_Pass and
 /// SC_Exposure and includes that scene's SDL), one process for the probes and
-/// one for the 16-bit images, in up to `batch_processes` chunks side by side.
+/// one for the 16-bit images, in up to `batch_processes` chunks side by side
+/// (a scene alone at its size is a chunk of its own, rendered by render_povray).
 /// POV-Ray 3.7 still waits about 0.2 s per frame, but its ~0.5 s of process
 /// start and end is paid once per chunk. A scene that is alone at its size,
 /// whose batch process failed or timed out (each frame has the whole
 /// timeout), whose probe overflowed a half float or whose 16-bit image
 /// clipped is rendered on its own by render_povray, which also gives each
 /// scene's error. Never throws for a scene's failure.
+/// `done`, when given, is called with each scene's index and item as soon as
+/// that item is final (from the thread that finished it; calls may come from
+/// several threads at once), so that a caller can use each result while the
+/// other chunks still render; every item is also in the returned vector.
 std::vector<PovrayBatchItem> render_povray_each(
     const std::vector<exporters::povray::Export>& exports, const PovrayOptions& options,
-    PovrayBatchStats* stats = nullptr);
+    PovrayBatchStats* stats = nullptr,
+    const std::function<void(std::size_t, const PovrayBatchItem&)>& done = {});
 
 /// Writes the image as 32-bit float OpenEXR (metadata: renderer version,
 /// precision, times) and, beside it, NAME.fidelity.json for OUT.exr →

@@ -548,7 +548,7 @@ bool png_encode(png_structp png, png_infop info, const WriteSpec& spec, const st
                 int color_type, std::vector<png_text>& text, PngState& state) {
     if (setjmp(png_jmpbuf(png))) return false;
     png_set_write_fn(png, &state, png_write_bytes, png_flush);
-    png_set_compression_level(png, 6);
+    png_set_compression_level(png, std::clamp(spec.png_level, 0, 9));
     png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
     png_set_filter(png, 0, PNG_NO_FILTERS);
     png_set_option(png, PNG_SKIP_sRGB_CHECK_PROFILE, PNG_OPTION_ON);

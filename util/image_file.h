@@ -92,6 +92,9 @@ struct WriteSpec {
     PixelType type = PixelType::float32;
     std::string colorspace;           ///< oiio:ColorSpace: "sRGB" for a PNG gives its sRGB chunk
     std::string compression = "zip";  ///< EXR (and OpenImageIO formats that take one)
+    /// A PNG's zlib level: 6 is OpenImageIO's (so the bytes are the ones it
+    /// writes); report images use 1 (compare/png_writer.h), faster to write.
+    int png_level = 6;
     std::vector<std::pair<std::string, std::variant<std::string, float>>> attributes;
 };
 

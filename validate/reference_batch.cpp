@@ -45,19 +45,30 @@ struct Batch {
     std::vector<std::promise<BatchItem>> promises;
 };
 
+/// Each scene's promise is kept as soon as the batch reports its item (a
+/// job waiting for it goes on while the rest render); any not reported by
+/// the end get the batch's result or its error.
 void run_batch(Context& c, Batch& b) {
     std::vector<const Prepared*> list;
     for (const Prepared& p : b.prepared) list.push_back(&p);
+    std::mutex m;
+    std::vector<bool> kept(list.size());
+    auto keep = [&](std::size_t k, const BatchItem& item) {
+        std::lock_guard lock(m);
+        if (k >= kept.size() || kept[k]) return;
+        kept[k] = true;
+        b.promises[k].set_value(item);
+    };
     std::vector<BatchItem> items;
     BatchStats stats;
     try {
-        items = b.ref->ref->render_batch(list, stats);
+        items = b.ref->ref->render_batch(list, stats, keep);
     } catch (const std::exception& e) {
         items.assign(list.size(), BatchItem{std::nullopt, e.what()});
     }
     items.resize(list.size(), BatchItem{std::nullopt, "the batch gave no result for this scene"});
     c.spent(b.ref->ref->name(), stats.processes, stats.seconds);
-    for (std::size_t k = 0; k < items.size(); ++k) b.promises[k].set_value(std::move(items[k]));
+    for (std::size_t k = 0; k < items.size(); ++k) keep(k, items[k]);
 }
 
 }  // namespace

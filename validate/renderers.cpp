@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <mutex>
 #include <regex>
 #include <set>
 
@@ -28,7 +29,7 @@
 namespace shadecheck::validate {
 
 std::vector<BatchItem> Reference::render_batch(const std::vector<const Prepared*>& prepared,
-                                               BatchStats& stats) const {
+                                               BatchStats& stats, const BatchDone& done) const {
     std::vector<BatchItem> items(prepared.size());
     for (std::size_t k = 0; k < prepared.size(); ++k) {
         try {
@@ -38,6 +39,7 @@ std::vector<BatchItem> Reference::render_batch(const std::vector<const Prepared*
         } catch (const std::exception& e) {
             items[k].error = e.what();
         }
+        done(k, items[k]);
     }
     return items;
 }
@@ -54,19 +56,37 @@ std::optional<scene::ShadowMode> reference_shadows(const scene::Scene& s) {
 /// A batch through a reference's render_*_each: the exports behind
 /// `prepared` (their handles), the time and processes added to `stats`, each
 /// scene's result converted or its error kept.
+/// `each` is given a callback for the scenes it finishes early; those it
+/// does not report are passed to `done` at the end.
 template <class Export, class Stats, class Each, class Convert>
 std::vector<BatchItem> batch_of(const std::vector<const Prepared*>& prepared, BatchStats& stats,
-                                const Each& each, const Convert& convert) {
+                                const BatchDone& done, const Each& each, const Convert& convert) {
     std::vector<Export> exports;
     for (const Prepared* p : prepared)
         exports.push_back(*static_cast<const Export*>(p->handle.get()));
+    std::mutex m;
+    std::vector<bool> reported(prepared.size());
+    auto item_of = [&](const auto& got) {
+        BatchItem item;
+        if (got.result) item.render = convert(*got.result);
+        item.error = got.error;
+        return item;
+    };
+    auto early = [&](std::size_t k, const auto& got) {
+        {
+            std::lock_guard lock(m);
+            if (k >= reported.size() || reported[k]) return;
+            reported[k] = true;
+        }
+        done(k, item_of(got));
+    };
     Stats spent;
-    const auto got = each(exports, &spent);
+    const auto got = each(exports, &spent, early);
     stats.processes += spent.processes, stats.seconds += spent.seconds;
     std::vector<BatchItem> items(got.size());
     for (std::size_t k = 0; k < got.size(); ++k) {
-        if (got[k].result) items[k].render = convert(*got[k].result);
-        items[k].error = got[k].error;
+        items[k] = item_of(got[k]);
+        if (!reported[k]) done(k, items[k]);
     }
     return items;
 }
@@ -98,11 +118,13 @@ class Povray final : public Reference {
         return converted(reference::render_povray(e, options()));
     }
     std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
-                                        BatchStats& stats) const override {
+                                        BatchStats& stats, const BatchDone& done) const override {
         return batch_of<exporters::povray::Export, reference::PovrayBatchStats>(
-            prepared, stats,
-            [&](const auto& exports, auto* spent) {
-                return reference::render_povray_each(exports, options(), spent);
+            prepared, stats, done,
+            [&](const auto& exports, auto* spent, const auto& early) {
+                return reference::render_povray_each(
+                    exports, options(), spent,
+                    [&](std::size_t k, const reference::PovrayBatchItem& item) { early(k, item); });
             },
             converted);
     }
@@ -155,11 +177,15 @@ class Blender final : public Reference {
         return converted(reference::render_blender(e, options()));
     }
     std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
-                                        BatchStats& stats) const override {
+                                        BatchStats& stats, const BatchDone& done) const override {
         return batch_of<exporters::blender::Export, reference::BlenderBatchStats>(
-            prepared, stats,
-            [&](const auto& exports, auto* spent) {
-                return reference::render_blender_each(exports, options(), spent);
+            prepared, stats, done,
+            [&](const auto& exports, auto* spent, const auto& early) {
+                return reference::render_blender_each(
+                    exports, options(), spent,
+                    [&](std::size_t k, const reference::BlenderBatchItem& item) {
+                        early(k, item);
+                    });
             },
             converted);
     }

@@ -39,6 +39,9 @@ struct BatchItem {
     std::string error;  ///< when there is no render: what render() would have thrown
 };
 
+/// Called with a scene's index in a batch and its item once the item is final.
+using BatchDone = std::function<void(std::size_t, const BatchItem&)>;
+
 /// What a batch spent: its processes and their wall time, summed.
 struct BatchStats {
     int processes = 0;
@@ -73,9 +76,11 @@ class Reference {
     /// Renders several prepared scenes in as few processes as the renderer
     /// can, each exactly as render() would: one item per scene, in order, and
     /// one scene's failure costs no other its render. The default calls
-    /// render() for each.
+    /// render() for each. `done` is called once per scene with its index and
+    /// item as soon as that item is final (POV-Ray: as its chunk ends), from
+    /// any thread, possibly several at once.
     virtual std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
-                                                BatchStats& stats) const;
+                                                BatchStats& stats, const BatchDone& done) const;
 };
 
 struct ReferenceConfig {

@@ -232,7 +232,10 @@ void probe_renderers(Context& c, const ValidateOptions& o,
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const int jobs = o.jobs > 0 ? o.jobs : int(hw);
     ReferenceConfig pov{o.povray, o.timeout_seconds, std::max(1, int(hw) / jobs)};
-    ReferenceConfig bl{o.blender, o.timeout_seconds, std::max(1, int(hw) / jobs)};
+    // Blender renders every scene of the run in one process that the scene
+    // jobs wait on: it gets every core (Cycles gives the same pixels with one
+    // thread and two: "blender fact: one and two Cycles threads ...").
+    ReferenceConfig bl{o.blender, o.timeout_seconds, int(hw)};
     std::vector<std::unique_ptr<Reference>> refs;
     refs.push_back(make_povray(pov));
     refs.push_back(make_blender(bl));

@@ -508,8 +508,12 @@ def render_scene(data, out_dir, threads, save_blend, do_render):
         set_pass(b, True, 0 if b.lights else None)
         bpy.ops.wm.save_as_mainfile(filepath=save_blend, check_existing=False, copy=True,
                                     compress=True)
-    with open(os.path.join(out_dir, "result.json"), "w") as f:
+    # Written under another name and renamed: once result.json exists it is
+    # whole, so shadecheck may read this scene while the next one renders.
+    tmp = os.path.join(out_dir, "result.json.tmp")
+    with open(tmp, "w") as f:
         json.dump(result, f)
+    os.replace(tmp, os.path.join(out_dir, "result.json"))
 
 
 def main():

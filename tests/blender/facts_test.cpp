@@ -239,3 +239,20 @@ TEST_CASE(
     CHECK(a.image.rgb == b.image.rgb);
     CHECK(a.image.max_value() > 0.1f);
 }
+
+TEST_CASE(
+    "blender fact: one and two Cycles threads render a multi-light specular scene to "
+    "bit-identical images (validate gives its Blender batch every core)") {
+    test::require_blender();
+    const scene::Scene s = busy_scene("busy-threads", "phong");
+    const auto e = exporters::blender::export_scene(s);
+    auto one = test::blender_test_options(), two = one;
+    one.threads = 1, two.threads = 2;
+    const auto a = reference::render_blender(e, one);
+    const auto b = reference::render_blender(e, two);
+    CHECK(a.image.rgb == b.image.rgb);
+    REQUIRE(a.terms.size() == b.terms.size());
+    for (std::size_t k = 0; k < a.terms.size(); ++k)
+        CHECK(a.terms[k].image.rgb == b.terms[k].image.rgb);
+    CHECK(a.image.max_value() > 0.1f);
+}
