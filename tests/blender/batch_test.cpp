@@ -3,6 +3,7 @@
 // one that makes it hang, costs only itself; the scenes before it keep their
 // results, the scenes after it are rendered by a new process, and every
 // result equals that of a clean batch, bit for bit.
+#include <chrono>
 #include <nlohmann/json.hpp>
 
 #include "tests/blender/blender_support.h"
@@ -12,9 +13,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-exporters::blender::Export small_export(const std::string& file) {
+exporters::blender::Export small_export(const std::string& file, int rows = 8) {
     scene::Scene s = scene::load_scene(fs::path(SHADECHECK_SCENES) / file);
-    test::shrink(s, 8);
+    test::shrink(s, rows);
     return exporters::blender::export_scene(s);
 }
 
@@ -78,4 +79,38 @@ TEST_CASE("blender batch: every scene in one process when none fails") {
     for (const auto& item : items) CHECK(item.result);
     REQUIRE(items[2].result);
     CHECK(items[2].result->image.rgb == alone.image.rgb);
+}
+
+TEST_CASE(
+    "blender batch: each scene is handed over as its result.json appears, the process "
+    "still running, equal to what the batch returns") {
+    test::require_blender();
+    // Big enough (64 rows) that the three scenes after the first take Blender
+    // well over the 0.2 s asked for below.
+    const std::vector<exporters::blender::Export> exports = {
+        small_export("lambert-sphere.json", 64), small_export("phong-m3.json", 64),
+        small_export("shadow-mixed-lights.json", 64), small_export("coloured-lights.json", 64)};
+    using Clock = std::chrono::steady_clock;
+    std::vector<Clock::time_point> when;
+    std::vector<std::size_t> order;
+    std::vector<std::vector<float>> images;
+    reference::BlenderBatchStats stats;
+    const std::vector<reference::BlenderBatchItem> items = reference::render_blender_each(
+        exports, test::blender_test_options(), &stats,
+        [&](std::size_t k, const reference::BlenderBatchItem& item) {
+            when.push_back(Clock::now());
+            order.push_back(k);
+            images.push_back(item.result ? item.result->image.rgb : std::vector<float>{});
+        });
+    const Clock::time_point returned = Clock::now();
+    CHECK(stats.processes == 1);
+    CHECK(order == std::vector<std::size_t>{0, 1, 2, 3});
+    REQUIRE(images.size() == 4);
+    for (std::size_t k = 0; k < 4; ++k) {
+        REQUIRE(items[k].result);
+        CHECK(images[k] == items[k].result->image.rgb);
+    }
+    // The first scene was handed over while Blender went on with three more,
+    // and ended its process (the hand-overs are not all at the end).
+    CHECK(std::chrono::duration<double>(returned - when.front()).count() > 0.2);
 }

@@ -4,6 +4,11 @@
 // here: every frame's image is the one a process of its own makes, bit for
 // bit, and the frame files are named as frame_file() expects (otherwise every
 // scene would fall back, which the process counts would show).
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <optional>
+
 #include "tests/reference/povray_support.h"
 
 using namespace shadecheck;
@@ -89,4 +94,43 @@ TEST_CASE("povray batch: a scene that makes POV-Ray fail costs the others nothin
         check_same(*items[k].result, reference::render_povray(exports[k], o));
     }
     CHECK(stats.fallbacks >= 1);
+}
+
+TEST_CASE(
+    "povray batch: each scene is handed over once, as its chunk ends, before the batch "
+    "returns, and a lone-size scene renders in a lane of its own") {
+    test::require_povray();
+    // Two chunks of one size (four scenes, two lanes) and a scene alone at its size.
+    const std::vector<exporters::povray::Export> exports = {
+        small_export("lambert-sphere.json", 8), small_export("phong-m3.json", 8),
+        small_export("phong-m11.json", 8), small_export("depth-cue.json", 8),
+        small_export("ambient-only.json", 10)};
+    reference::PovrayOptions o = test::test_options();
+    o.batch_processes = 2;
+    using Clock = std::chrono::steady_clock;
+    std::mutex m;
+    std::vector<int> calls(exports.size());
+    std::vector<Clock::time_point> when(exports.size());
+    std::vector<std::optional<reference::PovrayBatchItem>> handed(exports.size());
+    reference::PovrayBatchStats stats;
+    const std::vector<reference::PovrayBatchItem> items = reference::render_povray_each(
+        exports, o, &stats, [&](std::size_t k, const reference::PovrayBatchItem& item) {
+            std::lock_guard lock(m);
+            ++calls.at(k);
+            when[k] = Clock::now();
+            handed[k] = item;
+        });
+    const Clock::time_point returned = Clock::now();
+    CHECK(calls == std::vector<int>(exports.size(), 1));
+    for (std::size_t k = 0; k < exports.size(); ++k) {
+        INFO(exports[k].name << ": " << items[k].error);
+        REQUIRE(items[k].result);
+        REQUIRE(handed[k]->result);
+        CHECK(handed[k]->result->image.rgb == items[k].result->image.rgb);
+    }
+    // The earliest hand-over comes well before the end: a POV-Ray process
+    // takes at least half a second here, and the lanes run two or more.
+    const Clock::time_point first = *std::min_element(when.begin(), when.end());
+    CHECK(std::chrono::duration<double>(returned - first).count() > 0.3);
+    CHECK(stats.fallbacks == 1);  // the lone 10-row scene, on its own
 }
