@@ -2,9 +2,14 @@
 
 #include <tbb/parallel_invoke.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -25,11 +30,21 @@ constexpr std::uint32_t kParallelBuild = 4096;
 /// From this depth on, splits halve the primitive count (object median), so
 /// no tree is deeper than kMedianDepth + 33 whatever the input.
 constexpr int kMedianDepth = 64;
-constexpr int kStackSize = 128;
-static_assert(kStackSize > kMedianDepth + 33);
+/// A wide node has at most four children, so a traversal pushes at most three
+/// per level of a tree at most kMedianDepth + 33 deep.
+constexpr int kStackSize = 3 * (kMedianDepth + 33) + 4;
 /// Relative widening of a ray–box interval: a few ulps more than the rounding
 /// of (bound − o)·(1/d), so a box is never culled by rounding (pbrt's 2γ₃).
 constexpr double kSlack = 8 * std::numeric_limits<double>::epsilon();
+/// The float box test's widening: relative, 2^-20 = 16 float ulps (the test
+/// rounds three times, (b − o), 1/d and the product: γ₃ ≈ 3 ulps), and at
+/// least 2^-120 absolute (a product below FLT_MIN loses its relative bound).
+constexpr float kFloatSlack = 0x1p-20f;
+constexpr float kFloatSlackFloor = 0x1p-100f;  // × kFloatSlack = 2^-120
+/// The float test's range: coordinates (bounds, ray origin) within ±2^60 and
+/// direction components 0 or within 2^±60, so every product (b − o)·(1/d)
+/// is below 2^121 and none overflows.
+constexpr double kFloatRange = 0x1p60;
 constexpr double kMiss = std::numeric_limits<double>::infinity();
 constexpr float kFloatMax = std::numeric_limits<float>::max();
 constexpr float kFloatInf = std::numeric_limits<float>::infinity();
@@ -39,11 +54,19 @@ constexpr float kFloatMin = std::numeric_limits<float>::min();  // smallest norm
 /// A float ≤ x and a float ≥ x (x finite), the nearest ones except that
 /// subnormal results are moved outward to 0 or ±FLT_MIN: subnormal operands
 /// would slow every box test that reads them.
+/// The next float above f (f finite, not FLT_MAX), as std::nextafter(f, +∞).
+float next_up(float f) {
+    if (f == 0) return std::numeric_limits<float>::denorm_min();
+    const auto bits = std::bit_cast<std::uint32_t>(f);
+    return std::bit_cast<float>(f > 0 ? bits + 1 : bits - 1);
+}
+float next_down(float f) { return -next_up(-f); }
+
 float round_down(double x) {
     if (x > double(kFloatMax)) return kFloatMax;
     if (x < -double(kFloatMax)) return -kFloatInf;
     float f = float(x);
-    if (double(f) > x) f = std::nextafter(f, -kFloatInf);
+    if (double(f) > x) f = next_down(f);
     if (f != 0 && std::abs(f) < kFloatMin) f = f > 0 ? 0.0f : -kFloatMin;
     return f;
 }
@@ -51,7 +74,7 @@ float round_up(double x) {
     if (x > double(kFloatMax)) return kFloatInf;
     if (x < -double(kFloatMax)) return -kFloatMax;
     float f = float(x);
-    if (double(f) < x) f = std::nextafter(f, kFloatInf);
+    if (double(f) < x) f = next_up(f);
     if (f != 0 && std::abs(f) < kFloatMin) f = f < 0 ? 0.0f : kFloatMin;
     return f;
 }
@@ -140,16 +163,26 @@ Range bound(const std::vector<PrimRef>& refs, std::uint32_t begin, std::uint32_t
     return r;
 }
 
+/// A node of the binary tree the builder makes (then collapsed into Bvh::Node):
+/// bounds[0] the low corner, bounds[1] the high one; an inner node
+/// (`count` = 0) has its children at `index` and `index` + 1, a leaf `count`
+/// slots from `index`.
+struct BuildNode {
+    float bounds[2][3];
+    std::uint32_t index;
+    std::uint32_t count;
+};
+
 /// Top-down binned-SAH builder writing into a preallocated node array; the
 /// two children of a node are allocated together, so subtrees can be built
 /// concurrently. Each node costs one binning pass (all three axes) and one
 /// partitioning pass, which also bounds the two halves.
 class Builder {
   public:
-    Builder(std::vector<PrimRef>& refs, Bvh::Node* nodes) : m_refs(refs), m_nodes(nodes) {}
+    Builder(std::vector<PrimRef>& refs, BuildNode* nodes) : m_refs(refs), m_nodes(nodes) {}
 
     void build(std::uint32_t node, const Range& r, int depth) {
-        Bvh::Node& n = m_nodes[node];
+        BuildNode& n = m_nodes[node];
         for (int a = 0; a < 3; ++a) n.bounds[0][a] = r.box.lo[a], n.bounds[1][a] = r.box.hi[a];
         if (r.count() <= kMaxLeaf) {
             n.index = r.begin;
@@ -286,41 +319,229 @@ class Builder {
     }
 
     std::vector<PrimRef>& m_refs;
-    Bvh::Node* m_nodes;
+    BuildNode* m_nodes;
     std::atomic<std::uint32_t> m_next{1};
     std::atomic<std::size_t> m_leaves{0};
     std::atomic<int> m_max_depth{0};
 };
 
-/// A ray prepared for box tests: 1/d with zero components as +0 (so 1/d = +∞
-/// and the sign picks the near bound consistently) and the near bound per axis.
-struct RayBox {
-    double o[3], inv[3];
-    int near[3];
+/// Half the surface area of a build node's box (the collapse's measure).
+double half_area(const BuildNode& n) {
+    Box b;
+    for (int a = 0; a < 3; ++a) b.lo[a] = n.bounds[0][a], b.hi[a] = n.bounds[1][a];
+    return b.half_area();
+}
 
-    explicit RayBox(const Ray& ray) {
-        for (int a = 0; a < 3; ++a) {
-            o[a] = ray.o[a];
-            inv[a] = 1.0 / (ray.d[a] == 0 ? 0.0 : ray.d[a]);
-            near[a] = inv[a] < 0 ? 1 : 0;
+/// Collapses the binary tree into 4-wide nodes: each wide node takes its
+/// binary node's two children, then replaces the inner child of largest area
+/// by its two children until it has four (or only leaves). Children keep the
+/// binary tree's left-to-right order.
+class Collapser {
+  public:
+    Collapser(const BuildNode* binary, std::vector<Bvh::Node>& out) : m_binary(binary), m_out(out) {}
+
+    /// Writes the wide node of inner binary node `b` (and its subtree); returns its index.
+    std::uint32_t collapse(std::uint32_t b) {
+        std::uint32_t kids[4] = {m_binary[b].index, m_binary[b].index + 1, 0, 0};
+        int k = 2;
+        while (k < 4) {
+            int best = -1;
+            double best_area = -1;
+            for (int i = 0; i < k; ++i) {
+                const BuildNode& c = m_binary[kids[i]];
+                if (c.count > 0) continue;
+                const double area = half_area(c);
+                if (best < 0 || area > best_area) best = i, best_area = area;
+            }
+            if (best < 0) break;
+            const BuildNode& c = m_binary[kids[best]];
+            for (int i = k; i > best + 1; --i) kids[i] = kids[i - 1];
+            kids[best] = c.index;
+            kids[best + 1] = c.index + 1;
+            ++k;
         }
+        const auto index = std::uint32_t(m_out.size());
+        m_out.emplace_back();
+        {
+            Bvh::Node& n = m_out.back();
+            for (int row = 0; row < 6; ++row)
+                for (int lane = 0; lane < 4; ++lane)
+                    n.bounds[row][lane] = row % 2 ? -kFloatInf : kFloatInf;  // empty
+            n.children = std::uint8_t(k);
+            for (int i = 0; i < 4; ++i) n.index[i] = 0, n.count[i] = 0;
+            for (int i = 0; i < k; ++i) {
+                const BuildNode& c = m_binary[kids[i]];
+                for (int a = 0; a < 3; ++a) {
+                    n.bounds[2 * a][i] = c.bounds[0][a];
+                    n.bounds[2 * a + 1][i] = c.bounds[1][a];
+                }
+                n.count[i] = std::uint8_t(c.count);
+                n.index[i] = c.index;  // a leaf's first slot; replaced below for inner nodes
+            }
+        }
+        for (int i = 0; i < k; ++i)
+            if (m_binary[kids[i]].count == 0) {
+                const std::uint32_t child = collapse(kids[i]);
+                m_out[index].index[i] = child;  // m_out may have grown: index again
+            }
+        return index;
     }
+
+  private:
+    const BuildNode* m_binary;
+    std::vector<Bvh::Node>& m_out;
 };
 
-/// Entry distance of the ray into the node's box within [t0, t1], or kMiss.
-/// A NaN slab (origin on a bound plane with d = 0 on that axis) leaves the
-/// interval unchanged: the comparisons are written so that NaN loses.
-inline double entry(const Bvh::Node& n, const RayBox& r, double t0, double t1) {
-    for (int a = 0; a < 3; ++a) {
-        const double tn = (double(n.bounds[r.near[a]][a]) - r.o[a]) * r.inv[a];
-        const double tf = (double(n.bounds[1 - r.near[a]][a]) - r.o[a]) * r.inv[a];
-        t0 = tn > t0 ? tn : t0;
-        t1 = tf < t1 ? tf : t1;
+/// The box test in double, one child at a time: the fallback for rays and
+/// worlds outside the float test's range. 1/d with zero components as +0 (so
+/// 1/d = +∞ and the sign picks the near bound consistently) and the near
+/// bound's row per axis.
+class DoubleBoxes {
+  public:
+    DoubleBoxes(const Ray& ray, double t_min, double t_max) : m_t0(t_min), m_t1(t_max) {
+        for (int a = 0; a < 3; ++a) {
+            m_o[a] = ray.o[a];
+            m_inv[a] = 1.0 / (ray.d[a] == 0 ? 0.0 : ray.d[a]);
+            m_near[a] = 2 * a + (m_inv[a] < 0 ? 1 : 0);
+        }
     }
-    t0 -= std::abs(t0) * kSlack;
-    t1 += std::abs(t1) * kSlack;
-    return t0 <= t1 ? t0 : kMiss;
-}
+    void set_t_max(double t_max) { m_t1 = t_max; }
+
+    /// The children of `n` the ray may hit (bit per child) and a lower bound
+    /// of each one's entry distance (for those hit).
+    unsigned test(const Bvh::Node& n, float entry[4]) const {
+        unsigned mask = 0;
+        for (int lane = 0; lane < n.children; ++lane) {
+            const double t = entry_of(n, lane);
+            if (t == kMiss) continue;
+            mask |= 1u << lane;
+            entry[lane] = round_down(t);
+        }
+        return mask;
+    }
+
+  private:
+    /// Entry distance of the ray into child `lane`'s box within [t0, t1], or
+    /// kMiss. A NaN slab (origin on a bound plane with d = 0 on that axis)
+    /// leaves the interval unchanged: the comparisons are written so that NaN loses.
+    double entry_of(const Bvh::Node& n, int lane) const {
+        double t0 = m_t0, t1 = m_t1;
+        for (int a = 0; a < 3; ++a) {
+            const double tn = (double(n.bounds[m_near[a]][lane]) - m_o[a]) * m_inv[a];
+            const double tf = (double(n.bounds[m_near[a] ^ 1][lane]) - m_o[a]) * m_inv[a];
+            t0 = tn > t0 ? tn : t0;
+            t1 = tf < t1 ? tf : t1;
+        }
+        t0 -= std::abs(t0) * kSlack;
+        t1 += std::abs(t1) * kSlack;
+        return t0 <= t1 ? t0 : kMiss;
+    }
+
+    double m_o[3], m_inv[3];
+    int m_near[3];
+    double m_t0, m_t1;
+};
+
+/// The four boxes of a node at once in float. Conservative: with b a bound,
+/// o the ray's origin and d its direction, each slab distance is computed as
+/// (b − o′)·(1/d) with o′ the origin rounded to a float on the side that can
+/// only make a near distance smaller and a far one larger; its rounding (three
+/// roundings, γ₃) is then covered by widening the interval by kFloatSlack
+/// relative, kFloatSlack·kFloatSlackFloor absolute; t_min is rounded down and
+/// t_max up. So every t the exact slab test accepts lies in the float
+/// interval, and a box the double test enters is never culled. Valid when
+/// |b|, |o| ≤ 2^60 and each d_a is 0 or within 2^±60 (usable()): no product
+/// overflows, and the only infinities are those of d_a = 0 (1/d = +∞, with
+/// (b − o′) = 0 giving a NaN that leaves the interval unchanged, as in the
+/// double test).
+class FloatBoxes {
+  public:
+    static bool usable(const Ray& ray) {
+        for (int a = 0; a < 3; ++a) {
+            const double d = std::abs(ray.d[a]);
+            if (!(std::abs(ray.o[a]) <= kFloatRange)) return false;
+            if (d != 0 && !(d >= 1 / kFloatRange && d <= kFloatRange)) return false;
+        }
+        return true;
+    }
+
+    FloatBoxes(const Ray& ray, double t_min, double t_max) {
+        for (int a = 0; a < 3; ++a) {
+            // 1/d in float (two roundings, within the slack); d = ±0 as +0.
+            const float d = ray.d[a] == 0 ? 0.0f : float(ray.d[a]);
+            const float inv = 1.0f / d;
+            const bool negative = inv < 0;
+            m_near[a] = 2 * a + (negative ? 1 : 0);
+            // Near distance (b − o′)/d: o′ ≥ o for d > 0, o′ ≤ o for d < 0.
+            const float up = above(ray.o[a]), down = below(ray.o[a]);
+            set(m_org_near[a], negative ? down : up);
+            set(m_org_far[a], negative ? up : down);
+            set(m_inv[a], inv);
+        }
+        set(m_t0, below(std::min(t_min, double(kFloatMax))));
+        set_t_max(t_max);
+    }
+    void set_t_max(double t_max) { set(m_t1, above(std::max(t_max, -double(kFloatMax)))); }
+
+    unsigned test(const Bvh::Node& n, float entry[4]) const {
+#if defined(__SSE2__)
+        __m128 t0 = m_t0.v, t1 = m_t1.v;
+        for (int a = 0; a < 3; ++a) {
+            const __m128 bn = _mm_load_ps(n.bounds[m_near[a]]);
+            const __m128 bf = _mm_load_ps(n.bounds[m_near[a] ^ 1]);
+            const __m128 tn = _mm_mul_ps(_mm_sub_ps(bn, m_org_near[a].v), m_inv[a].v);
+            const __m128 tf = _mm_mul_ps(_mm_sub_ps(bf, m_org_far[a].v), m_inv[a].v);
+            t0 = _mm_max_ps(tn, t0);  // a NaN tn gives t0
+            t1 = _mm_min_ps(tf, t1);
+        }
+        const __m128 abs = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+        const __m128 floor = _mm_set1_ps(kFloatSlackFloor), slack = _mm_set1_ps(kFloatSlack);
+        t0 = _mm_sub_ps(t0, _mm_mul_ps(_mm_max_ps(_mm_and_ps(t0, abs), floor), slack));
+        t1 = _mm_add_ps(t1, _mm_mul_ps(_mm_max_ps(_mm_and_ps(t1, abs), floor), slack));
+        _mm_storeu_ps(entry, t0);
+        return unsigned(_mm_movemask_ps(_mm_cmple_ps(t0, t1))) & ((1u << n.children) - 1);
+#else
+        unsigned mask = 0;
+        for (int lane = 0; lane < n.children; ++lane) {
+            float t0 = m_t0.f[0], t1 = m_t1.f[0];
+            for (int a = 0; a < 3; ++a) {
+                const float tn = (n.bounds[m_near[a]][lane] - m_org_near[a].f[0]) * m_inv[a].f[0];
+                const float tf =
+                    (n.bounds[m_near[a] ^ 1][lane] - m_org_far[a].f[0]) * m_inv[a].f[0];
+                t0 = tn > t0 ? tn : t0;
+                t1 = tf < t1 ? tf : t1;
+            }
+            t0 -= std::max(std::abs(t0), kFloatSlackFloor) * kFloatSlack;
+            t1 += std::max(std::abs(t1), kFloatSlackFloor) * kFloatSlack;
+            entry[lane] = t0;
+            if (t0 <= t1) mask |= 1u << lane;
+        }
+        return mask;
+#endif
+    }
+
+  private:
+    /// A float ≥ x and a float ≤ x, without branches (x ≤ FLT_MAX, resp.
+    /// x ≥ −FLT_MAX, or ±∞): x is moved by more than half a float ulp plus
+    /// half the subnormal spacing before rounding to nearest.
+    static double margin(double x) { return std::abs(x) * 0x1p-22 + 0x1p-140; }
+    static float above(double x) { return float(x + margin(x)); }
+    static float below(double x) { return float(x - margin(x)); }
+
+    /// A float in all four lanes.
+    union alignas(16) Splat {
+#if defined(__SSE2__)
+        __m128 v;
+#endif
+        float f[4];
+    };
+    static void set(Splat& s, float x) {
+        for (float& f : s.f) f = x;
+    }
+
+    Splat m_org_near[3], m_org_far[3], m_inv[3], m_t0, m_t1;
+    int m_near[3];
+};
 
 }  // namespace
 
@@ -333,35 +554,52 @@ Bvh::Bvh(const World& world) {
     const auto n = std::uint32_t(refs.size());
     m_stats.primitives = n;
     if (n > 0) {
-        // At most 2n − 1 nodes; left uninitialised until built, then copied.
-        const auto nodes = std::make_unique_for_overwrite<Node[]>(2 * std::size_t(n) - 1);
-        Builder builder(refs, nodes.get());
-        builder.build(0, bound(refs, 0, n), 0);
-        m_nodes.assign(nodes.get(), nodes.get() + builder.nodes_used());
+        // At most 2n − 1 nodes; left uninitialised until built.
+        const auto binary = std::make_unique_for_overwrite<BuildNode[]>(2 * std::size_t(n) - 1);
+        Builder builder(refs, binary.get());
+        const Range all = bound(refs, 0, n);
+        builder.build(0, all, 0);
+        m_stats.nodes = builder.nodes_used();
         m_stats.leaves = builder.leaves();
         m_stats.max_depth = builder.max_depth();
+        if (binary[0].count > 0) {
+            m_root_count = binary[0].count;
+        } else {
+            // Each wide node replaces at least one inner binary node.
+            m_nodes.reserve(m_stats.nodes - m_stats.leaves);
+            Collapser(binary.get(), m_nodes).collapse(0);
+            m_nodes.shrink_to_fit();
+        }
+        m_float_boxes = true;
+        for (int a = 0; a < 3; ++a)
+            m_float_boxes = m_float_boxes && std::abs(all.box.lo[a]) <= kFloatRange &&
+                            std::abs(all.box.hi[a]) <= kFloatRange;
     }
-    m_stats.nodes = m_nodes.size();
+    m_stats.wide_nodes = m_nodes.size();
 
     // Leaf order: primitive ids and a copy of each triangle's vertices.
-    m_primitives.resize(n);
-    m_triangles.resize(n);
+    m_slots.resize(n);
     parallel_chunks(std::uint32_t(0), n, std::uint32_t(kItemGrain), [&](std::uint32_t slot) {
         const std::uint32_t id = refs[slot].id;
-        m_primitives[slot] = id;
+        m_slots[slot].primitive = id;
         if (id >= m_first_sphere) return;
         const PrimitiveRef ref = world.resolve(id);
         const auto& tri = ref.mesh->mesh.triangles[ref.triangle];
         const auto& pos = ref.mesh->mesh.positions;
-        m_triangles[slot] = {pos[tri[0]], pos[tri[1]], pos[tri[2]]};
+        m_slots[slot].p0 = pos[tri[0]];
+        m_slots[slot].p1 = pos[tri[1]];
+        m_slots[slot].p2 = pos[tri[2]];
     });
+    m_stats.bytes = m_nodes.capacity() * sizeof(Node) +
+                    m_slots.capacity() * sizeof(Slot) +
+                    m_spheres.capacity() * sizeof(SphereGeometry);
     m_stats.build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-bool Bvh::intersect_slot(std::uint32_t slot, const Ray& ray, const TriangleRay& tri_ray,
+bool Bvh::intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray,
                          double t_min, double& t_max, SurfaceHit* hit) const {
-    const std::uint32_t id = m_primitives[slot];
+    const std::uint32_t id = slot.primitive;
     if (id >= m_first_sphere) {
         const auto t = m_spheres[id - m_first_sphere].intersect(ray, t_min, t_max);
         if (!t) return false;
@@ -369,82 +607,142 @@ bool Bvh::intersect_slot(std::uint32_t slot, const Ray& ray, const TriangleRay& 
         if (hit) *hit = {id, 0, 0, *t};
         return true;
     }
-    const Triangle& tri = m_triangles[slot];
-    const auto h = tri_ray.intersect(tri.p0, tri.p1, tri.p2, t_min, t_max);
+    const auto h = tri_ray.intersect(slot.p0, slot.p1, slot.p2, t_min, t_max);
     if (!h) return false;
     t_max = h->t;
     if (hit) *hit = {id, h->b1, h->b2, h->t};
     return true;
 }
 
-template <bool kAnyHit>
-bool Bvh::traverse(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
+template <bool kAnyHit, class Boxes>
+bool Bvh::traverse(const Ray& ray, Boxes& boxes, double t_min, double t_max, std::uint32_t skip,
                    SurfaceHit* hit) const {
-    if (m_nodes.empty() || !(t_min < t_max) || !ray.o.allFinite() || !ray.d.allFinite())
-        return false;
     const TriangleRay tri_ray(ray);
     bool found = false;
     // Tests a leaf's primitives; true when an any-hit query is answered.
-    const auto leaf = [&](const Node& n) {
-        for (std::uint32_t s = n.index; s < n.index + n.count; ++s) {
-            if (m_primitives[s] == skip) continue;
-            if (intersect_slot(s, ray, tri_ray, t_min, t_max, hit)) {
+    const auto leaf = [&](std::uint32_t first, std::uint32_t count) {
+        for (std::uint32_t s = first; s < first + count; ++s) {
+            if (m_slots[s].primitive == skip) continue;
+            if (intersect_slot(m_slots[s], ray, tri_ray, t_min, t_max, hit)) {
                 if constexpr (kAnyHit) return true;
                 found = true;
+                boxes.set_t_max(t_max);
             }
         }
         return false;
     };
-    // A one-leaf tree (a few primitives): the root's box test would only cost.
-    if (m_nodes[0].count > 0) return leaf(m_nodes[0]) || found;
-    const RayBox rb(ray);
-    if (entry(m_nodes[0], rb, t_min, t_max) == kMiss) return false;
+    // A subtree still to visit: a node (count = 0) or a leaf, and a lower
+    // bound of the distance at which the ray enters its box.
     struct Pending {
-        std::uint32_t node;
-        double t;  // entry distance when pushed
+        std::uint32_t index, count;
+        float t;
     };
     Pending stack[kStackSize];
     int top = 0;
-    std::uint32_t current = 0;
+    Pending current{0, 0, 0};
+    alignas(16) float entry[4];
     for (;;) {
-        const Node& n = m_nodes[current];
-        if (n.count > 0) {
-            if (leaf(n)) return true;
+        if (current.count > 0) {
+            if (leaf(current.index, current.count)) return true;
         } else {
-            // Visit the child the ray enters first; keep the other for later.
-            const double ta = entry(m_nodes[n.index], rb, t_min, t_max);
-            const double tb = entry(m_nodes[n.index + 1], rb, t_min, t_max);
-            const bool a_first = ta <= tb;
-            const double t_near = a_first ? ta : tb, t_far = a_first ? tb : ta;
-            if (t_near != kMiss) {
-                if (t_far != kMiss) {
-                    assert(top < kStackSize);
-                    stack[top++] = {a_first ? n.index + 1 : n.index, t_far};
+            const Node& n = m_nodes[current.index];
+            unsigned mask = boxes.test(n, entry);
+            if constexpr (kAnyHit) {
+                // Leaves at once (a hit ends the query), nodes for later, in no order.
+                while (mask) {
+                    const int lane = std::countr_zero(mask);
+                    mask &= mask - 1;
+                    if (n.count[lane] > 0) {
+                        if (leaf(n.index[lane], n.count[lane])) return true;
+                    } else {
+                        assert(top < kStackSize);
+                        stack[top++] = {n.index[lane], 0, 0};
+                    }
                 }
-                current = a_first ? n.index : n.index + 1;
+            } else if (mask) {
+                // Nearest entry first: push the others farthest first. One
+                // and two children hit are the common cases.
+                const auto child = [&](int lane) {
+                    return Pending{n.index[lane], n.count[lane], entry[lane]};
+                };
+                const int l0 = std::countr_zero(mask);
+                mask &= mask - 1;
+                if (mask == 0) {
+                    current = child(l0);
+                    continue;
+                }
+                const int l1 = std::countr_zero(mask);
+                mask &= mask - 1;
+                if (mask == 0) {
+                    const bool first = entry[l0] <= entry[l1];
+                    assert(top < kStackSize);
+                    stack[top++] = child(first ? l1 : l0);
+                    current = child(first ? l0 : l1);
+                    continue;
+                }
+                Pending hits[4] = {child(l0), child(l1)};
+                if (hits[1].t < hits[0].t) std::swap(hits[0], hits[1]);
+                int k = 2;
+                while (mask) {
+                    const int lane = std::countr_zero(mask);
+                    mask &= mask - 1;
+                    const Pending p = child(lane);
+                    int i = k++;
+                    for (; i > 0 && hits[i - 1].t > p.t; --i) hits[i] = hits[i - 1];
+                    hits[i] = p;
+                }
+                for (int i = k - 1; i > 0; --i) {
+                    assert(top < kStackSize);
+                    stack[top++] = hits[i];
+                }
+                current = hits[0];
                 continue;
             }
         }
         // Pop the next subtree that may still hold a nearer hit.
         for (;;) {
             if (top == 0) return found;
-            const Pending p = stack[--top];
-            if (p.t <= t_max) {
-                current = p.node;
-                break;
-            }
+            current = stack[--top];
+            if constexpr (kAnyHit) break;
+            if (double(current.t) < t_max) break;
         }
     }
 }
 
+template <bool kAnyHit>
+bool Bvh::query(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
+                SurfaceHit* hit) const {
+    if (!(t_min < t_max) || !ray.o.allFinite() || !ray.d.allFinite()) return false;
+    if (m_nodes.empty()) {
+        // A one-leaf tree (a few primitives): a box test would only cost.
+        if (m_root_count == 0) return false;
+        const TriangleRay tri_ray(ray);
+        bool found = false;
+        for (std::uint32_t s = 0; s < m_root_count; ++s) {
+            if (m_slots[s].primitive == skip) continue;
+            if (intersect_slot(m_slots[s], ray, tri_ray, t_min, t_max, hit)) {
+                if constexpr (kAnyHit) return true;
+                found = true;
+            }
+        }
+        return found;
+    }
+    if (m_float_boxes && FloatBoxes::usable(ray)) {
+        FloatBoxes boxes(ray, t_min, t_max);
+        return traverse<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
+    }
+    DoubleBoxes boxes(ray, t_min, t_max);
+    return traverse<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
+}
+
 std::optional<SurfaceHit> Bvh::closest_hit(const Ray& ray, double t_min, double t_max) const {
     SurfaceHit hit;
-    if (!traverse<false>(ray, t_min, t_max, kNoPrimitive, &hit)) return std::nullopt;
+    if (!query<false>(ray, t_min, t_max, kNoPrimitive, &hit)) return std::nullopt;
     return hit;
 }
 
 bool Bvh::any_hit(const Ray& ray, double t_min, double t_max, std::uint32_t skip) const {
-    return traverse<true>(ray, t_min, t_max, skip, nullptr);
+    return query<true>(ray, t_min, t_max, skip, nullptr);
 }
 
 }  // namespace shadecheck::renderer::raytrace

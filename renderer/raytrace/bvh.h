@@ -5,20 +5,29 @@
 /// triangle index, SphereInstance::primitive).
 ///
 /// Build: binned surface-area heuristic (16 bins per axis, on centroids),
-/// leaves of at most 4 primitives, subtrees built in parallel with TBB.
+/// leaves of at most 4 primitives, subtrees built in parallel with TBB; the
+/// binary tree is then collapsed into 4-wide nodes (each node takes the
+/// children of its largest inner children until it has four).
 /// Primitives with a non-finite vertex (or a sphere with non-finite bounds)
 /// are left out: no ray can hit them (the watertight triangle test rejects them too).
 /// Zero-area triangles stay in and are never hit.
 ///
-/// Layout: 32-byte nodes, world-space bounds stored as floats rounded outward
-/// (so a node always contains its primitives); the two children of an inner
-/// node are adjacent. Leaves index a reordered primitive array that holds a
-/// copy of each triangle's world-space vertices, so the Bvh does not refer
-/// back to the World once built.
+/// Layout: 128-byte nodes holding the boxes of their (up to) four children
+/// side by side, world-space floats rounded outward (so a box always
+/// contains its primitives). Leaves index a reordered primitive array that
+/// holds a copy of each triangle's world-space vertices, so the Bvh does not
+/// refer back to the World once built.
 ///
-/// Traversal: iterative with a fixed-size stack (no allocation per ray),
-/// children visited nearest entry first, box tests in double precision with
-/// the interval widened by a few ulps so that no hit is culled by rounding.
+/// Traversal: iterative with a fixed-size stack (no allocation per ray);
+/// the four boxes of a node are tested at once in float (SSE), the ray's
+/// origin rounded outward and each interval widened by more than the
+/// rounding of the test, so that a box holding a hit is never culled; rays
+/// or worlds outside the range where that bound holds (coordinates beyond
+/// 2^60, direction components beyond 2^±60) take the same tree with the
+/// double-precision box test. The closest hit visits children nearest entry
+/// first; any-hit does not order them and stops at the first hit. Triangle
+/// hits come from the watertight test in double (raytrace/triangle.h), so
+/// t and the barycentric weights do not depend on the tree.
 /// Queries are const and safe to call from many threads at once.
 #include <cstdint>
 #include <optional>
@@ -35,9 +44,11 @@ class TriangleRay;
 struct BvhStats {
     std::size_t primitives = 0;  ///< primitives in the tree
     std::size_t skipped = 0;     ///< primitives left out (non-finite geometry)
-    std::size_t nodes = 0;       ///< inner nodes + leaves
+    std::size_t nodes = 0;       ///< of the binary tree built first: inner nodes + leaves
     std::size_t leaves = 0;
-    int max_depth = 0;         ///< edges from the root to the deepest leaf
+    int max_depth = 0;            ///< of the binary tree: edges from the root to the deepest leaf
+    std::size_t wide_nodes = 0;   ///< 4-wide nodes the binary tree collapsed into (0: one leaf)
+    std::size_t bytes = 0;        ///< memory held by the Bvh (nodes, slots, vertex copies)
     double build_seconds = 0;  ///< wall-clock time of the constructor
 };
 
@@ -64,32 +75,39 @@ class Bvh {
 
     BvhStats stats() const { return m_stats; }
 
-    /// 32 bytes: world-space bounds (bounds[0] the low corner, bounds[1] the
-    /// high one; floats rounded outward), then either the first child (inner
-    /// node, `count` = 0; children at `index` and `index` + 1) or the first
-    /// primitive slot (leaf, `count` slots from `index`, 1 ≤ count ≤ 4).
-    struct Node {
-        float bounds[2][3];
-        std::uint32_t index;
-        std::uint32_t count;
+    /// 128 bytes: the boxes of up to four children, bounds[2·axis + side][child]
+    /// (side 0 the low bound, 1 the high one; floats rounded outward), then
+    /// per child either its node (`count` = 0) or its leaf's slots (`count`
+    /// slots from `index`, 1 ≤ count ≤ 4). Children from `children` on are empty.
+    struct alignas(64) Node {
+        float bounds[6][4];
+        std::uint32_t index[4];
+        std::uint8_t count[4];
+        std::uint8_t children;
     };
-    static_assert(sizeof(Node) == 32);
+    static_assert(sizeof(Node) == 128);
 
   private:
-    /// A triangle's world-space vertices, in leaf order.
-    struct Triangle {
+    /// One primitive in leaf order: a triangle's world-space vertices (unused
+    /// for a sphere) beside its World id, so that a leaf is read in one sweep.
+    struct Slot {
         Vec3 p0, p1, p2;
+        std::uint32_t primitive;
     };
-    template <bool kAnyHit>
-    bool traverse(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
+    template <bool kAnyHit, class Boxes>
+    bool traverse(const Ray& ray, Boxes& boxes, double t_min, double t_max, std::uint32_t skip,
                   SurfaceHit* hit) const;
+    template <bool kAnyHit>
+    bool query(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
+               SurfaceHit* hit) const;
     /// Intersects slot `slot` with (t_min, t_max); on a hit narrows t_max.
-    bool intersect_slot(std::uint32_t slot, const Ray& ray, const TriangleRay& tri_ray,
+    bool intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray,
                         double t_min, double& t_max, SurfaceHit* hit) const;
 
-    std::vector<Node> m_nodes;                ///< root at 0; empty for an empty world
-    std::vector<std::uint32_t> m_primitives;  ///< World primitive id per slot
-    std::vector<Triangle> m_triangles;        ///< per slot (unused for sphere slots)
+    std::vector<Node> m_nodes;  ///< root at 0; empty for an empty world or a one-leaf tree
+    std::uint32_t m_root_count = 0;  ///< slots of a one-leaf tree (no nodes), from slot 0
+    bool m_float_boxes = false;      ///< the world's bounds are within the float test's range
+    std::vector<Slot> m_slots;
     std::vector<SphereGeometry> m_spheres;    ///< by primitive − m_first_sphere
     std::uint32_t m_first_sphere = 0;         ///< World::triangle_count()
     BvhStats m_stats;
