@@ -24,7 +24,12 @@ namespace shadecheck::renderer::raytrace {
 namespace {
 
 constexpr int kBins = 16;
+/// The builder splits down to leaves of at most kBuildLeaf primitives; the
+/// collapse into wide nodes makes a leaf of any subtree of at most kMaxLeaf,
+/// and splits such leaves again into the lanes its node has left.
+constexpr std::uint32_t kBuildLeaf = 2;
 constexpr std::uint32_t kMaxLeaf = 4;
+constexpr bool kOrderedAnyHit = false;
 /// Below this many primitives a subtree is built on the calling thread.
 constexpr std::uint32_t kParallelBuild = 4096;
 /// From this depth on, splits halve the primitive count (object median), so
@@ -171,6 +176,8 @@ struct BuildNode {
     float bounds[2][3];
     std::uint32_t index;
     std::uint32_t count;
+    std::uint32_t first, size;  ///< the subtree's slots (every node)
+    std::uint8_t axis;          ///< inner node: the left child lies below the right one on it
 };
 
 /// Top-down binned-SAH builder writing into a preallocated node array; the
@@ -184,7 +191,9 @@ class Builder {
     void build(std::uint32_t node, const Range& r, int depth) {
         BuildNode& n = m_nodes[node];
         for (int a = 0; a < 3; ++a) n.bounds[0][a] = r.box.lo[a], n.bounds[1][a] = r.box.hi[a];
-        if (r.count() <= kMaxLeaf) {
+        n.first = r.begin;
+        n.size = r.count();
+        if (r.count() <= kBuildLeaf) {
             n.index = r.begin;
             n.count = r.count();
             m_leaves.fetch_add(1, std::memory_order_relaxed);
@@ -192,7 +201,7 @@ class Builder {
             return;
         }
         Range left, right;
-        split(r, depth, left, right);
+        n.axis = std::uint8_t(split(r, depth, left, right));
         const std::uint32_t child = m_next.fetch_add(2, std::memory_order_relaxed);
         n.index = child;
         n.count = 0;
@@ -228,7 +237,8 @@ class Builder {
         int axis = -1, bin = 0;
     };
 
-    void split(const Range& r, int depth, Range& left, Range& right) {
+    /// Splits `r`; returns the axis along which `left` lies below `right`.
+    int split(const Range& r, int depth, Range& left, Range& right) {
         Binning binning[3];
         for (int a = 0; a < 3; ++a) {
             const double extent = double(r.centroids.hi[a]) - r.centroids.lo[a];
@@ -236,8 +246,9 @@ class Builder {
                 binning[a] = {r.centroids.lo[a], kBins / extent};
         }
         const Split best = depth < kMedianDepth ? sah(r, binning) : Split{};
-        if (best.axis >= 0 && partition(r, binning[best.axis], best, left, right)) return;
-        median_split(r, left, right);
+        if (best.axis >= 0 && partition(r, binning[best.axis], best, left, right))
+            return best.axis;
+        return median_split(r, left, right);
     }
 
     /// The cheapest SAH split (cost = Σ half area × count) over all axes.
@@ -299,7 +310,7 @@ class Builder {
     }
 
     /// Halves the range at the median centroid of the widest centroid axis.
-    void median_split(const Range& r, Range& left, Range& right) {
+    int median_split(const Range& r, Range& left, Range& right) {
         int a = 0;
         for (int k = 1; k < 3; ++k)
             if (double(r.centroids.hi[k]) - r.centroids.lo[k] >
@@ -310,6 +321,7 @@ class Builder {
                          [a](const PrimRef& x, const PrimRef& y) { return x.c[a] < y.c[a]; });
         left = bound(m_refs, r.begin, mid);
         right = bound(m_refs, mid, r.end);
+        return a;
     }
 
     void update_depth(int depth) {
@@ -347,11 +359,16 @@ class Collapser {
         while (k < 4) {
             int best = -1;
             double best_area = -1;
-            for (int i = 0; i < k; ++i) {
-                const BuildNode& c = m_binary[kids[i]];
-                if (c.count > 0) continue;
-                const double area = half_area(c);
-                if (best < 0 || area > best_area) best = i, best_area = area;
+            // First the largest subtree too big for a leaf, then (lanes to
+            // spare) the largest leaf-sized one that the builder split.
+            for (int pass = 0; pass < 2 && best < 0; ++pass) {
+                for (int i = 0; i < k; ++i) {
+                    const BuildNode& c = m_binary[kids[i]];
+                    if (c.count > 0) continue;
+                    if (pass == 0 && c.size <= kMaxLeaf) continue;
+                    const double area = half_area(c);
+                    if (best < 0 || area > best_area) best = i, best_area = area;
+                }
             }
             if (best < 0) break;
             const BuildNode& c = m_binary[kids[best]];
@@ -368,6 +385,7 @@ class Collapser {
                 for (int lane = 0; lane < 4; ++lane)
                     n.bounds[row][lane] = row % 2 ? -kFloatInf : kFloatInf;  // empty
             n.children = std::uint8_t(k);
+            n.axis = m_binary[b].axis;
             for (int i = 0; i < 4; ++i) n.index[i] = 0, n.count[i] = 0;
             for (int i = 0; i < k; ++i) {
                 const BuildNode& c = m_binary[kids[i]];
@@ -375,12 +393,13 @@ class Collapser {
                     n.bounds[2 * a][i] = c.bounds[0][a];
                     n.bounds[2 * a + 1][i] = c.bounds[1][a];
                 }
-                n.count[i] = std::uint8_t(c.count);
-                n.index[i] = c.index;  // a leaf's first slot; replaced below for inner nodes
+                const bool leaf = c.size <= kMaxLeaf;
+                n.count[i] = std::uint8_t(leaf ? c.size : 0);
+                n.index[i] = c.first;  // a leaf's first slot; replaced below for inner nodes
             }
         }
         for (int i = 0; i < k; ++i)
-            if (m_binary[kids[i]].count == 0) {
+            if (m_binary[kids[i]].size > kMaxLeaf) {
                 const std::uint32_t child = collapse(kids[i]);
                 m_out[index].index[i] = child;  // m_out may have grown: index again
             }
@@ -499,7 +518,8 @@ class FloatBoxes {
         t0 = _mm_sub_ps(t0, _mm_mul_ps(_mm_max_ps(_mm_and_ps(t0, abs), floor), slack));
         t1 = _mm_add_ps(t1, _mm_mul_ps(_mm_max_ps(_mm_and_ps(t1, abs), floor), slack));
         _mm_storeu_ps(entry, t0);
-        return unsigned(_mm_movemask_ps(_mm_cmple_ps(t0, t1))) & ((1u << n.children) - 1);
+        // Empty lanes (+∞ low bounds, −∞ high ones) give t0 = +∞ and so NaN: never hit.
+        return unsigned(_mm_movemask_ps(_mm_cmple_ps(t0, t1)));
 #else
         unsigned mask = 0;
         for (int lane = 0; lane < n.children; ++lane) {
@@ -562,8 +582,8 @@ Bvh::Bvh(const World& world) {
         m_stats.nodes = builder.nodes_used();
         m_stats.leaves = builder.leaves();
         m_stats.max_depth = builder.max_depth();
-        if (binary[0].count > 0) {
-            m_root_count = binary[0].count;
+        if (binary[0].size <= kMaxLeaf) {
+            m_root_count = binary[0].size;
         } else {
             // Each wide node replaces at least one inner binary node.
             m_nodes.reserve(m_stats.nodes - m_stats.leaves);
@@ -597,6 +617,7 @@ Bvh::Bvh(const World& world) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+template <int kz>
 bool Bvh::intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray,
                          double t_min, double& t_max, SurfaceHit* hit) const {
     const std::uint32_t id = slot.primitive;
@@ -607,23 +628,28 @@ bool Bvh::intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tr
         if (hit) *hit = {id, 0, 0, *t};
         return true;
     }
-    const auto h = tri_ray.intersect(slot.p0, slot.p1, slot.p2, t_min, t_max);
+    // kz < 0: the permutation is chosen here (a one-leaf tree).
+    std::optional<TriangleHit> h;
+    if constexpr (kz < 0) {
+        h = tri_ray.intersect(slot.p0, slot.p1, slot.p2, t_min, t_max);
+    } else {
+        h = tri_ray.intersect_axis<kz>(slot.p0, slot.p1, slot.p2, t_min, t_max);
+    }
     if (!h) return false;
     t_max = h->t;
     if (hit) *hit = {id, h->b1, h->b2, h->t};
     return true;
 }
 
-template <bool kAnyHit, class Boxes>
-bool Bvh::traverse(const Ray& ray, Boxes& boxes, double t_min, double t_max, std::uint32_t skip,
-                   SurfaceHit* hit) const {
-    const TriangleRay tri_ray(ray);
+template <bool kAnyHit, int kz, class Boxes>
+bool Bvh::traverse(const Ray& ray, const TriangleRay& tri_ray, Boxes& boxes, double t_min,
+                   double t_max, std::uint32_t skip, SurfaceHit* hit) const {
     bool found = false;
     // Tests a leaf's primitives; true when an any-hit query is answered.
     const auto leaf = [&](std::uint32_t first, std::uint32_t count) {
         for (std::uint32_t s = first; s < first + count; ++s) {
             if (m_slots[s].primitive == skip) continue;
-            if (intersect_slot(m_slots[s], ray, tri_ray, t_min, t_max, hit)) {
+            if (intersect_slot<kz>(m_slots[s], ray, tri_ray, t_min, t_max, hit)) {
                 if constexpr (kAnyHit) return true;
                 found = true;
                 boxes.set_t_max(t_max);
@@ -639,6 +665,7 @@ bool Bvh::traverse(const Ray& ray, Boxes& boxes, double t_min, double t_max, std
     };
     Pending stack[kStackSize];
     int top = 0;
+    const bool positive[3] = {ray.d.x() >= 0, ray.d.y() >= 0, ray.d.z() >= 0};
     Pending current{0, 0, 0};
     alignas(16) float entry[4];
     for (;;) {
@@ -647,11 +674,14 @@ bool Bvh::traverse(const Ray& ray, Boxes& boxes, double t_min, double t_max, std
         } else {
             const Node& n = m_nodes[current.index];
             unsigned mask = boxes.test(n, entry);
-            if constexpr (kAnyHit) {
-                // Leaves at once (a hit ends the query), nodes for later, in no order.
+            if constexpr (kAnyHit && !kOrderedAnyHit) {
+                // Leaves at once (a hit ends the query), nodes for later, not
+                // ordered by distance: the last lane first, so that the first
+                // (stored next to this node) is popped next.
+                const bool up = positive[n.axis];
                 while (mask) {
-                    const int lane = std::countr_zero(mask);
-                    mask &= mask - 1;
+                    const int lane = up ? std::countr_zero(mask) : 31 - std::countl_zero(mask);
+                    mask &= ~(1u << lane);
                     if (n.count[lane] > 0) {
                         if (leaf(n.index[lane], n.count[lane])) return true;
                     } else {
@@ -703,9 +733,24 @@ bool Bvh::traverse(const Ray& ray, Boxes& boxes, double t_min, double t_max, std
         for (;;) {
             if (top == 0) return found;
             current = stack[--top];
-            if constexpr (kAnyHit) break;
+            if constexpr (kAnyHit && !kOrderedAnyHit) break;
             if (double(current.t) < t_max) break;
         }
+    }
+}
+
+/// traverse with the triangle test's axis permutation fixed for the whole ray.
+template <bool kAnyHit, class Boxes>
+bool Bvh::dispatch(const Ray& ray, Boxes& boxes, double t_min, double t_max, std::uint32_t skip,
+                   SurfaceHit* hit) const {
+    const TriangleRay tri_ray(ray);
+    switch (tri_ray.kz()) {
+        case 0:
+            return traverse<kAnyHit, 0>(ray, tri_ray, boxes, t_min, t_max, skip, hit);
+        case 1:
+            return traverse<kAnyHit, 1>(ray, tri_ray, boxes, t_min, t_max, skip, hit);
+        default:
+            return traverse<kAnyHit, 2>(ray, tri_ray, boxes, t_min, t_max, skip, hit);
     }
 }
 
@@ -720,7 +765,7 @@ bool Bvh::query(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
         bool found = false;
         for (std::uint32_t s = 0; s < m_root_count; ++s) {
             if (m_slots[s].primitive == skip) continue;
-            if (intersect_slot(m_slots[s], ray, tri_ray, t_min, t_max, hit)) {
+            if (intersect_slot<-1>(m_slots[s], ray, tri_ray, t_min, t_max, hit)) {
                 if constexpr (kAnyHit) return true;
                 found = true;
             }
@@ -729,10 +774,10 @@ bool Bvh::query(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
     }
     if (m_float_boxes && FloatBoxes::usable(ray)) {
         FloatBoxes boxes(ray, t_min, t_max);
-        return traverse<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
+        return dispatch<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
     }
     DoubleBoxes boxes(ray, t_min, t_max);
-    return traverse<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
+    return dispatch<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
 }
 
 std::optional<SurfaceHit> Bvh::closest_hit(const Ray& ray, double t_min, double t_max) const {

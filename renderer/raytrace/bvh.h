@@ -84,6 +84,7 @@ class Bvh {
         std::uint32_t index[4];
         std::uint8_t count[4];
         std::uint8_t children;
+        std::uint8_t axis;  ///< children lie in order along it (their first split's axis)
     };
     static_assert(sizeof(Node) == 128);
 
@@ -94,13 +95,17 @@ class Bvh {
         Vec3 p0, p1, p2;
         std::uint32_t primitive;
     };
+    template <bool kAnyHit, int kz, class Boxes>
+    bool traverse(const Ray& ray, const TriangleRay& tri_ray, Boxes& boxes, double t_min,
+                  double t_max, std::uint32_t skip, SurfaceHit* hit) const;
     template <bool kAnyHit, class Boxes>
-    bool traverse(const Ray& ray, Boxes& boxes, double t_min, double t_max, std::uint32_t skip,
+    bool dispatch(const Ray& ray, Boxes& boxes, double t_min, double t_max, std::uint32_t skip,
                   SurfaceHit* hit) const;
     template <bool kAnyHit>
     bool query(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
                SurfaceHit* hit) const;
     /// Intersects slot `slot` with (t_min, t_max); on a hit narrows t_max.
+    template <int kz>
     bool intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray,
                         double t_min, double& t_max, SurfaceHit* hit) const;
 

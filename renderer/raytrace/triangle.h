@@ -23,7 +23,7 @@ namespace shadecheck::renderer::raytrace {
 /// dominant axis becomes z and a shear maps the ray onto the z axis.
 class TriangleRay {
   public:
-    explicit TriangleRay(const Ray& ray);
+    explicit TriangleRay(const Ray& ray);  // inline, below
 
     /// The hit with t in (t_min, t_max), t in units of |ray.d|; empty on a
     /// miss, for a zero-area triangle or for non-finite input. The test forms
@@ -77,6 +77,13 @@ inline std::optional<TriangleHit> intersect_permuted(const Vec3& o, double sx, d
     if ((e0 < 0 || e1 < 0 || e2 < 0) && (e0 > 0 || e1 > 0 || e2 > 0)) return std::nullopt;
     const double det = e0 + e1 + e2;
     if (det == 0 || !std::isfinite(det)) return std::nullopt;
+    // t = Σ b_k z_k with b_k = e_k / det: a convex combination of the
+    // vertices' depths along the ray, so the hit stays on the triangle.
+    const double t_scaled = (e0 * q[0].z() + e1 * q[1].z() + e2 * q[2].z()) * sz;
+    const double inv_det = 1.0 / det;
+    const double t = t_scaled * inv_det;
+    if (!(t > t_min && t < t_max)) return std::nullopt;
+    // (Tested after t, which rejects more often; the order changes no result.)
     // A ray in (or within rounding of) the triangle's plane: the edge signs are
     // rounding noise, and so would be the hit. With Q_k = |q_k.x| + |q_k.y|
     // and M_k = Q_k + 3|q_k.z| ≥ |v_k − o|₁ (as |sx|, |sy| ≤ 1), q_k is
@@ -90,16 +97,20 @@ inline std::optional<TriangleHit> intersect_permuted(const Vec3& o, double sx, d
     const double noise = 32 * std::numeric_limits<double>::epsilon() *
                          (M[0] * (Q[1] + Q[2]) + M[1] * (Q[2] + Q[0]) + M[2] * (Q[0] + Q[1]));
     if (std::abs(det) <= noise) return std::nullopt;
-    // t = Σ b_k z_k with b_k = e_k / det: a convex combination of the
-    // vertices' depths along the ray, so the hit stays on the triangle.
-    const double t_scaled = (e0 * q[0].z() + e1 * q[1].z() + e2 * q[2].z()) * sz;
-    const double inv_det = 1.0 / det;
-    const double t = t_scaled * inv_det;
-    if (!(t > t_min && t < t_max)) return std::nullopt;
     return TriangleHit{t, e1 * inv_det, e2 * inv_det};
 }
 
 }  // namespace detail
+
+inline TriangleRay::TriangleRay(const Ray& ray) : m_origin(ray.o) {
+    const double ax = std::abs(ray.d.x()), ay = std::abs(ray.d.y()), az = std::abs(ray.d.z());
+    m_kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
+    const int kx = (m_kz + 1) % 3, ky = (kx + 1) % 3;
+    const double dx = ray.d[kx], dy = ray.d[ky], dz = ray.d[m_kz];
+    m_sx = -dx / dz;
+    m_sy = -dy / dz;
+    m_sz = 1.0 / dz;
+}
 
 template <int kz>
 inline std::optional<TriangleHit> TriangleRay::intersect_axis(const Vec3& p0, const Vec3& p1,
