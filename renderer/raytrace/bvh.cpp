@@ -41,11 +41,11 @@ constexpr int kStackSize = 3 * (kMedianDepth + 33) + 4;
 /// Relative widening of a ray–box interval: a few ulps more than the rounding
 /// of (bound − o)·(1/d), so a box is never culled by rounding (pbrt's 2γ₃).
 constexpr double kSlack = 8 * std::numeric_limits<double>::epsilon();
-/// The float box test's widening: relative, 2^-20 = 16 float ulps (the test
-/// rounds three times, (b − o), 1/d and the product: γ₃ ≈ 3 ulps), and at
-/// least 2^-120 absolute (a product below FLT_MIN loses its relative bound).
+/// The float box test's widening: relative, 2^-20 = 16 float ulps (folded
+/// into 1/d), and 2^-120 absolute (a product below FLT_MIN loses its
+/// relative bound, by at most 2^-150).
 constexpr float kFloatSlack = 0x1p-20f;
-constexpr float kFloatSlackFloor = 0x1p-100f;  // × kFloatSlack = 2^-120
+constexpr float kFloatFloor = 0x1p-120f;
 /// The float test's range: coordinates (bounds, ray origin) within ±2^60 and
 /// direction components 0 or within 2^±60, so every product (b − o)·(1/d)
 /// is below 2^121 and none overflows.
@@ -461,21 +461,28 @@ class DoubleBoxes {
     double m_t0, m_t1;
 };
 
-/// The four boxes of a node at once in float. Conservative: with b a bound,
-/// o the ray's origin and d its direction, each slab distance is computed as
-/// (b − o′)·(1/d) with o′ the origin rounded to a float on the side that can
-/// only make a near distance smaller and a far one larger; its rounding (three
-/// roundings, γ₃) is then covered by widening the interval by kFloatSlack
-/// relative, kFloatSlack·kFloatSlackFloor absolute; t_min is rounded down and
-/// t_max up. So every t the exact slab test accepts lies in the float
-/// interval, and a box the double test enters is never culled. Valid when
-/// |b|, |o| ≤ 2^60 and each d_a is 0 or within 2^±60 (usable()): no product
-/// overflows, and the only infinities are those of d_a = 0 (1/d = +∞, with
-/// (b − o′) = 0 giving a NaN that leaves the interval unchanged, as in the
-/// double test).
+/// The four boxes of a node at once in float, for t_min ≥ 0. Conservative:
+/// with b a bound, o the ray's origin and d its direction, a slab distance
+/// is computed as (b − o′)·(1/d)·(1 ∓ kFloatSlack), o′ the origin rounded to
+/// a float on the side that can only make a near distance smaller and a far
+/// one larger, the factor below 1 for near distances and above 1 for far
+/// ones. Its four roundings ((b − o′), 1/d in double, the scaled 1/d to
+/// float, the product: under 5 float ulps in all) are far less than
+/// kFloatSlack (16 ulps), so a near distance ≥ 0 comes out below the exact
+/// one and a far one ≥ 0 above it; negative ones keep their sign, and with
+/// t_min ≥ 0 those cannot decide a box that holds a hit in (t_min, t_max).
+/// Products below FLT_MIN lose the relative bound (an absolute error of at
+/// most 2^-150), which kFloatFloor covers. t_min is rounded down, t_max up.
+/// So every t the exact slab test accepts lies in the float interval, which
+/// widens the double test's by far more than its own slack: a box the double
+/// test enters is never culled. Valid when |b|, |o| ≤ 2^60 and each d_a is
+/// 0 or within 2^±60 (usable()): no product overflows, and the only
+/// infinities are those of d_a = 0 (1/d = +∞, with (b − o′) = 0 giving a NaN
+/// that leaves the interval unchanged, as in the double test).
 class FloatBoxes {
   public:
-    static bool usable(const Ray& ray) {
+    static bool usable(const Ray& ray, double t_min) {
+        if (!(t_min >= 0)) return false;
         for (int a = 0; a < 3; ++a) {
             const double d = std::abs(ray.d[a]);
             if (!(std::abs(ray.o[a]) <= kFloatRange)) return false;
@@ -486,16 +493,16 @@ class FloatBoxes {
 
     FloatBoxes(const Ray& ray, double t_min, double t_max) {
         for (int a = 0; a < 3; ++a) {
-            // 1/d in float (two roundings, within the slack); d = ±0 as +0.
-            const float d = ray.d[a] == 0 ? 0.0f : float(ray.d[a]);
-            const float inv = 1.0f / d;
+            // d = ±0 as +0: 1/d = +∞ and the low bound is the near one.
+            const double inv = 1.0 / (ray.d[a] == 0 ? 0.0 : ray.d[a]);
             const bool negative = inv < 0;
             m_near[a] = 2 * a + (negative ? 1 : 0);
             // Near distance (b − o′)/d: o′ ≥ o for d > 0, o′ ≤ o for d < 0.
             const float up = above(ray.o[a]), down = below(ray.o[a]);
             set(m_org_near[a], negative ? down : up);
             set(m_org_far[a], negative ? up : down);
-            set(m_inv[a], inv);
+            set(m_inv_near[a], float(inv * (1 - double(kFloatSlack))));
+            set(m_inv_far[a], float(inv * (1 + double(kFloatSlack))));
         }
         set(m_t0, below(std::min(t_min, double(kFloatMax))));
         set_t_max(t_max);
@@ -508,31 +515,31 @@ class FloatBoxes {
         for (int a = 0; a < 3; ++a) {
             const __m128 bn = _mm_load_ps(n.bounds[m_near[a]]);
             const __m128 bf = _mm_load_ps(n.bounds[m_near[a] ^ 1]);
-            const __m128 tn = _mm_mul_ps(_mm_sub_ps(bn, m_org_near[a].v), m_inv[a].v);
-            const __m128 tf = _mm_mul_ps(_mm_sub_ps(bf, m_org_far[a].v), m_inv[a].v);
+            const __m128 tn = _mm_mul_ps(_mm_sub_ps(bn, m_org_near[a].v), m_inv_near[a].v);
+            const __m128 tf = _mm_mul_ps(_mm_sub_ps(bf, m_org_far[a].v), m_inv_far[a].v);
             t0 = _mm_max_ps(tn, t0);  // a NaN tn gives t0
             t1 = _mm_min_ps(tf, t1);
         }
-        const __m128 abs = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-        const __m128 floor = _mm_set1_ps(kFloatSlackFloor), slack = _mm_set1_ps(kFloatSlack);
-        t0 = _mm_sub_ps(t0, _mm_mul_ps(_mm_max_ps(_mm_and_ps(t0, abs), floor), slack));
-        t1 = _mm_add_ps(t1, _mm_mul_ps(_mm_max_ps(_mm_and_ps(t1, abs), floor), slack));
+        const __m128 floor = _mm_set1_ps(kFloatFloor);
+        t0 = _mm_sub_ps(t0, floor);
+        t1 = _mm_add_ps(t1, floor);
         _mm_storeu_ps(entry, t0);
-        // Empty lanes (+∞ low bounds, −∞ high ones) give t0 = +∞ and so NaN: never hit.
+        // Empty lanes (+∞ low bounds, −∞ high ones) give t0 = +∞, t1 = −∞: never hit.
         return unsigned(_mm_movemask_ps(_mm_cmple_ps(t0, t1)));
 #else
         unsigned mask = 0;
         for (int lane = 0; lane < n.children; ++lane) {
             float t0 = m_t0.f[0], t1 = m_t1.f[0];
             for (int a = 0; a < 3; ++a) {
-                const float tn = (n.bounds[m_near[a]][lane] - m_org_near[a].f[0]) * m_inv[a].f[0];
+                const float tn =
+                    (n.bounds[m_near[a]][lane] - m_org_near[a].f[0]) * m_inv_near[a].f[0];
                 const float tf =
-                    (n.bounds[m_near[a] ^ 1][lane] - m_org_far[a].f[0]) * m_inv[a].f[0];
+                    (n.bounds[m_near[a] ^ 1][lane] - m_org_far[a].f[0]) * m_inv_far[a].f[0];
                 t0 = tn > t0 ? tn : t0;
                 t1 = tf < t1 ? tf : t1;
             }
-            t0 -= std::max(std::abs(t0), kFloatSlackFloor) * kFloatSlack;
-            t1 += std::max(std::abs(t1), kFloatSlackFloor) * kFloatSlack;
+            t0 -= kFloatFloor;
+            t1 += kFloatFloor;
             entry[lane] = t0;
             if (t0 <= t1) mask |= 1u << lane;
         }
@@ -559,7 +566,7 @@ class FloatBoxes {
         for (float& f : s.f) f = x;
     }
 
-    Splat m_org_near[3], m_org_far[3], m_inv[3], m_t0, m_t1;
+    Splat m_org_near[3], m_org_far[3], m_inv_near[3], m_inv_far[3], m_t0, m_t1;
     int m_near[3];
 };
 
@@ -772,7 +779,7 @@ bool Bvh::query(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
         }
         return found;
     }
-    if (m_float_boxes && FloatBoxes::usable(ray)) {
+    if (m_float_boxes && FloatBoxes::usable(ray, t_min)) {
         FloatBoxes boxes(ray, t_min, t_max);
         return dispatch<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
     }
