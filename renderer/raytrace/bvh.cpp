@@ -609,13 +609,14 @@ Bvh::Bvh(const World& world) {
     parallel_chunks(std::uint32_t(0), n, std::uint32_t(kItemGrain), [&](std::uint32_t slot) {
         const std::uint32_t id = refs[slot].id;
         m_slots[slot].primitive = id;
-        if (id >= m_first_sphere) return;
+        if (id >= m_first_sphere) {
+            for (Vec3& v : m_slots[slot].p) v = Vec3::Zero();
+            return;
+        }
         const PrimitiveRef ref = world.resolve(id);
         const auto& tri = ref.mesh->mesh.triangles[ref.triangle];
         const auto& pos = ref.mesh->mesh.positions;
-        m_slots[slot].p0 = pos[tri[0]];
-        m_slots[slot].p1 = pos[tri[1]];
-        m_slots[slot].p2 = pos[tri[2]];
+        for (int k = 0; k < 3; ++k) m_slots[slot].p[k] = pos[tri[std::size_t(k)]];
     });
     m_stats.bytes = m_nodes.capacity() * sizeof(Node) +
                     m_slots.capacity() * sizeof(Slot) +
@@ -638,9 +639,9 @@ bool Bvh::intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tr
     // kz < 0: the permutation is chosen here (a one-leaf tree).
     std::optional<TriangleHit> h;
     if constexpr (kz < 0) {
-        h = tri_ray.intersect(slot.p0, slot.p1, slot.p2, t_min, t_max);
+        h = tri_ray.intersect(slot.p[0], slot.p[1], slot.p[2], t_min, t_max);
     } else {
-        h = tri_ray.intersect_axis<kz>(slot.p0, slot.p1, slot.p2, t_min, t_max);
+        h = tri_ray.intersect_axis<kz>(slot.p[0], slot.p[1], slot.p[2], t_min, t_max);
     }
     if (!h) return false;
     t_max = h->t;
@@ -654,8 +655,17 @@ bool Bvh::traverse(const Ray& ray, const TriangleRay& tri_ray, Boxes& boxes, dou
     bool found = false;
     // Tests a leaf's primitives; true when an any-hit query is answered.
     const auto leaf = [&](std::uint32_t first, std::uint32_t count) {
+        // Triangles whose edge signs already reject them, two at a time.
+        unsigned pass = ~0u;
+        if (count > 1) {
+            const Slot* sl = &m_slots[first];
+            pass = tri_ray.edge_test_pair<kz>(sl[0].p, sl[1].p);
+            if (count > 2)
+                pass |= tri_ray.edge_test_pair<kz>(sl[2].p, sl[count > 3 ? 3 : 2].p) << 2;
+        }
         for (std::uint32_t s = first; s < first + count; ++s) {
             if (m_slots[s].primitive == skip) continue;
+            if (!(pass >> (s - first) & 1) && m_slots[s].primitive < m_first_sphere) continue;
             if (intersect_slot<kz>(m_slots[s], ray, tri_ray, t_min, t_max, hit)) {
                 if constexpr (kAnyHit) return true;
                 found = true;
@@ -686,15 +696,23 @@ bool Bvh::traverse(const Ray& ray, const TriangleRay& tri_ray, Boxes& boxes, dou
                 // ordered by distance: the last lane first, so that the first
                 // (stored next to this node) is popped next.
                 const bool up = positive[n.axis];
+                int next = -1;  // the last inner child: visited next, without the stack
                 while (mask) {
                     const int lane = up ? std::countr_zero(mask) : 31 - std::countl_zero(mask);
                     mask &= ~(1u << lane);
                     if (n.count[lane] > 0) {
                         if (leaf(n.index[lane], n.count[lane])) return true;
                     } else {
-                        assert(top < kStackSize);
-                        stack[top++] = {n.index[lane], 0, 0};
+                        if (next >= 0) {
+                            assert(top < kStackSize);
+                            stack[top++] = {n.index[next], 0, 0};
+                        }
+                        next = lane;
                     }
+                }
+                if (next >= 0) {
+                    current = {n.index[next], 0, 0};
+                    continue;
                 }
             } else if (mask) {
                 // Nearest entry first: push the others farthest first. One

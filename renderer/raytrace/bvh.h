@@ -92,7 +92,7 @@ class Bvh {
     /// One primitive in leaf order: a triangle's world-space vertices (unused
     /// for a sphere) beside its World id, so that a leaf is read in one sweep.
     struct Slot {
-        Vec3 p0, p1, p2;
+        Vec3 p[3];
         std::uint32_t primitive;
     };
     template <bool kAnyHit, int kz, class Boxes>

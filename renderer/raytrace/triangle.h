@@ -10,6 +10,10 @@
 /// so close to the triangle's plane that the sum of the edge functions is
 /// within a few times its rounding error is a miss (rays within an angle of
 /// about 1e-13·distance/size of the plane).
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -39,6 +43,14 @@ class TriangleRay {
     template <int kz>
     std::optional<TriangleHit> intersect_axis(const Vec3& p0, const Vec3& p1, const Vec3& p2,
                                               double t_min, double t_max) const;
+
+    /// The first of intersect_axis<kz>'s tests (the signs of the edge
+    /// functions) for two triangles at once, `a` and `b` each pointing to
+    /// three vertices: bit 0 set when triangle a passes it, bit 1 when b
+    /// does. The same operations in the same order, so the same values: a
+    /// triangle whose bit is clear is one intersect rejects.
+    template <int kz>
+    unsigned edge_test_pair(const Vec3* a, const Vec3* b) const;
 
   private:
     Vec3 m_origin;
@@ -110,6 +122,49 @@ inline TriangleRay::TriangleRay(const Ray& ray) : m_origin(ray.o) {
     m_sx = -dx / dz;
     m_sy = -dy / dz;
     m_sz = 1.0 / dz;
+}
+
+template <int kz>
+inline unsigned TriangleRay::edge_test_pair(const Vec3* a, const Vec3* b) const {
+    constexpr int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+#if defined(__SSE2__)
+    const __m128d ox = _mm_set1_pd(m_origin[kx]), oy = _mm_set1_pd(m_origin[ky]),
+                  oz = _mm_set1_pd(m_origin[kz]);
+    const __m128d sx = _mm_set1_pd(m_sx), sy = _mm_set1_pd(m_sy);
+    __m128d qx[3], qy[3];
+    for (int k = 0; k < 3; ++k) {
+        const __m128d rx = _mm_sub_pd(_mm_set_pd(b[k][kx], a[k][kx]), ox);
+        const __m128d ry = _mm_sub_pd(_mm_set_pd(b[k][ky], a[k][ky]), oy);
+        const __m128d rz = _mm_sub_pd(_mm_set_pd(b[k][kz], a[k][kz]), oz);
+        qx[k] = _mm_add_pd(rx, _mm_mul_pd(sx, rz));
+        qy[k] = _mm_add_pd(ry, _mm_mul_pd(sy, rz));
+    }
+    const __m128d e0 = _mm_sub_pd(_mm_mul_pd(qx[1], qy[2]), _mm_mul_pd(qy[1], qx[2]));
+    const __m128d e1 = _mm_sub_pd(_mm_mul_pd(qx[2], qy[0]), _mm_mul_pd(qy[2], qx[0]));
+    const __m128d e2 = _mm_sub_pd(_mm_mul_pd(qx[0], qy[1]), _mm_mul_pd(qy[0], qx[1]));
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d neg = _mm_or_pd(_mm_or_pd(_mm_cmplt_pd(e0, zero), _mm_cmplt_pd(e1, zero)),
+                                  _mm_cmplt_pd(e2, zero));
+    const __m128d pos = _mm_or_pd(_mm_or_pd(_mm_cmpgt_pd(e0, zero), _mm_cmpgt_pd(e1, zero)),
+                                  _mm_cmpgt_pd(e2, zero));
+    return ~unsigned(_mm_movemask_pd(_mm_and_pd(neg, pos))) & 3u;
+#else
+    unsigned pass = 0;
+    const Vec3* tri[2] = {a, b};
+    for (int t = 0; t < 2; ++t) {
+        double qx[3], qy[3];
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 r = tri[t][k] - m_origin;
+            qx[k] = r[kx] + m_sx * r[kz];
+            qy[k] = r[ky] + m_sy * r[kz];
+        }
+        const double e0 = qx[1] * qy[2] - qy[1] * qx[2];
+        const double e1 = qx[2] * qy[0] - qy[2] * qx[0];
+        const double e2 = qx[0] * qy[1] - qy[0] * qx[1];
+        if (!((e0 < 0 || e1 < 0 || e2 < 0) && (e0 > 0 || e1 > 0 || e2 > 0))) pass |= 1u << t;
+    }
+    return pass;
+#endif
 }
 
 template <int kz>
