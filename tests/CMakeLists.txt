@@ -64,11 +64,13 @@ target_compile_definitions(cli_tests PRIVATE
   SHADECHECK_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 catch_discover_tests(cli_tests)
 
-# The ray tracer: its triangle test, the BVH against brute force, primary
-# visibility against the raster.
+# The ray tracer: its triangle test, the BVH against brute force (and its
+# float box test where rounding could cull a hit), primary visibility against
+# the raster.
 add_executable(raytrace_tests
   renderer/triangle_test.cpp
   renderer/bvh_test.cpp
+  renderer/bvh_wide_test.cpp
   renderer/raytrace_visibility_test.cpp
 )
 target_link_libraries(raytrace_tests PRIVATE shadecheck::renderer shadecheck_catch_main

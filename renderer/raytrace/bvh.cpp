@@ -65,7 +65,9 @@ float next_up(float f) {
     const auto bits = std::bit_cast<std::uint32_t>(f);
     return std::bit_cast<float>(f > 0 ? bits + 1 : bits - 1);
 }
-float next_down(float f) { return -next_up(-f); }
+float next_down(float f) {
+    return -next_up(-f);
+}
 
 float round_down(double x) {
     if (x > double(kFloatMax)) return kFloatMax;
@@ -245,9 +247,10 @@ class Builder {
             if (extent > 0 && std::isfinite(extent))
                 binning[a] = {r.centroids.lo[a], kBins / extent};
         }
-        const Split best = depth < kMedianDepth ? sah(r, binning) : Split{};
-        if (best.axis >= 0 && partition(r, binning[best.axis], best, left, right))
-            return best.axis;
+        // Ranges that fit a leaf are split only to fill a wide node's spare
+        // lanes (Collapser): halving them is enough, and spares the binning.
+        const Split best = depth < kMedianDepth && r.count() > kMaxLeaf ? sah(r, binning) : Split{};
+        if (best.axis >= 0 && partition(r, binning[best.axis], best, left, right)) return best.axis;
         return median_split(r, left, right);
     }
 
@@ -350,7 +353,8 @@ double half_area(const BuildNode& n) {
 /// binary tree's left-to-right order.
 class Collapser {
   public:
-    Collapser(const BuildNode* binary, std::vector<Bvh::Node>& out) : m_binary(binary), m_out(out) {}
+    Collapser(const BuildNode* binary, std::vector<Bvh::Node>& out)
+        : m_binary(binary), m_out(out) {}
 
     /// Writes the wide node of inner binary node `b` (and its subtree); returns its index.
     std::uint32_t collapse(std::uint32_t b) {
@@ -551,9 +555,15 @@ class FloatBoxes {
     /// A float ≥ x and a float ≤ x, without branches (x ≤ FLT_MAX, resp.
     /// x ≥ −FLT_MAX, or ±∞): x is moved by more than half a float ulp plus
     /// half the subnormal spacing before rounding to nearest.
-    static double margin(double x) { return std::abs(x) * 0x1p-22 + 0x1p-140; }
-    static float above(double x) { return float(x + margin(x)); }
-    static float below(double x) { return float(x - margin(x)); }
+    static double margin(double x) {
+        return std::abs(x) * 0x1p-22 + 0x1p-140;
+    }
+    static float above(double x) {
+        return float(x + margin(x));
+    }
+    static float below(double x) {
+        return float(x - margin(x));
+    }
 
     /// A float in all four lanes.
     union alignas(16) Splat {
@@ -618,16 +628,15 @@ Bvh::Bvh(const World& world) {
         const auto& pos = ref.mesh->mesh.positions;
         for (int k = 0; k < 3; ++k) m_slots[slot].p[k] = pos[tri[std::size_t(k)]];
     });
-    m_stats.bytes = m_nodes.capacity() * sizeof(Node) +
-                    m_slots.capacity() * sizeof(Slot) +
+    m_stats.bytes = m_nodes.capacity() * sizeof(Node) + m_slots.capacity() * sizeof(Slot) +
                     m_spheres.capacity() * sizeof(SphereGeometry);
     m_stats.build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 template <int kz>
-bool Bvh::intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray,
-                         double t_min, double& t_max, SurfaceHit* hit) const {
+bool Bvh::intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray, double t_min,
+                         double& t_max, SurfaceHit* hit) const {
     const std::uint32_t id = slot.primitive;
     if (id >= m_first_sphere) {
         const auto t = m_spheres[id - m_first_sphere].intersect(ray, t_min, t_max);
@@ -803,6 +812,11 @@ bool Bvh::query(const Ray& ray, double t_min, double t_max, std::uint32_t skip,
     }
     DoubleBoxes boxes(ray, t_min, t_max);
     return dispatch<kAnyHit>(ray, boxes, t_min, t_max, skip, hit);
+}
+
+bool Bvh::float_boxes(const Ray& ray, double t_min) const {
+    return !m_nodes.empty() && m_float_boxes && ray.o.allFinite() && ray.d.allFinite() &&
+           FloatBoxes::usable(ray, t_min);
 }
 
 std::optional<SurfaceHit> Bvh::closest_hit(const Ray& ray, double t_min, double t_max) const {

@@ -46,10 +46,10 @@ struct BvhStats {
     std::size_t skipped = 0;     ///< primitives left out (non-finite geometry)
     std::size_t nodes = 0;       ///< of the binary tree built first: inner nodes + leaves
     std::size_t leaves = 0;
-    int max_depth = 0;            ///< of the binary tree: edges from the root to the deepest leaf
-    std::size_t wide_nodes = 0;   ///< 4-wide nodes the binary tree collapsed into (0: one leaf)
-    std::size_t bytes = 0;        ///< memory held by the Bvh (nodes, slots, vertex copies)
-    double build_seconds = 0;  ///< wall-clock time of the constructor
+    int max_depth = 0;           ///< of the binary tree: edges from the root to the deepest leaf
+    std::size_t wide_nodes = 0;  ///< 4-wide nodes the binary tree collapsed into (0: one leaf)
+    std::size_t bytes = 0;       ///< memory held by the Bvh (nodes, slots, vertex copies)
+    double build_seconds = 0;    ///< wall-clock time of the constructor
 };
 
 class Bvh {
@@ -74,6 +74,11 @@ class Bvh {
                  std::uint32_t skip = kNoPrimitive) const;
 
     BvhStats stats() const { return m_stats; }
+
+    /// Whether a query with this ray and t_min tests boxes in float (else in
+    /// double: rays or worlds beyond 2^60, direction components beyond
+    /// 2^±60, t_min < 0); a one-leaf tree tests no box. For tests.
+    bool float_boxes(const Ray& ray, double t_min) const;
 
     /// 128 bytes: the boxes of up to four children, bounds[2·axis + side][child]
     /// (side 0 the low bound, 1 the high one; floats rounded outward), then
@@ -106,15 +111,15 @@ class Bvh {
                SurfaceHit* hit) const;
     /// Intersects slot `slot` with (t_min, t_max); on a hit narrows t_max.
     template <int kz>
-    bool intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray,
-                        double t_min, double& t_max, SurfaceHit* hit) const;
+    bool intersect_slot(const Slot& slot, const Ray& ray, const TriangleRay& tri_ray, double t_min,
+                        double& t_max, SurfaceHit* hit) const;
 
-    std::vector<Node> m_nodes;  ///< root at 0; empty for an empty world or a one-leaf tree
+    std::vector<Node> m_nodes;       ///< root at 0; empty for an empty world or a one-leaf tree
     std::uint32_t m_root_count = 0;  ///< slots of a one-leaf tree (no nodes), from slot 0
     bool m_float_boxes = false;      ///< the world's bounds are within the float test's range
     std::vector<Slot> m_slots;
-    std::vector<SphereGeometry> m_spheres;    ///< by primitive − m_first_sphere
-    std::uint32_t m_first_sphere = 0;         ///< World::triangle_count()
+    std::vector<SphereGeometry> m_spheres;  ///< by primitive − m_first_sphere
+    std::uint32_t m_first_sphere = 0;       ///< World::triangle_count()
     BvhStats m_stats;
 };
 

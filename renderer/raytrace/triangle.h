@@ -69,8 +69,8 @@ namespace detail {
 /// (kz the dominant axis), so the permuted coordinates stay in registers.
 template <int kz>
 inline std::optional<TriangleHit> intersect_permuted(const Vec3& o, double sx, double sy, double sz,
-                                              const Vec3& p0, const Vec3& p1, const Vec3& p2,
-                                              double t_min, double t_max) {
+                                                     const Vec3& p0, const Vec3& p1, const Vec3& p2,
+                                                     double t_min, double t_max) {
     constexpr int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
     // Vertices relative to the origin, permuted so that the ray runs along +z,
     // then sheared so that it is the z axis itself.
