@@ -3,6 +3,7 @@
 // at 512×512, and time per ray against triangle count (the teapot tessellated
 // ever finer: same picture, more triangles) to show near-logarithmic growth.
 // Shadow rays: one any_hit per primary hit toward the light. Best of 3 runs.
+// nodes4: the BVH's 4-wide nodes; depth: of the binary tree they collapse.
 //
 // Then the same rays through Embree 3 (Debian's libembree-dev, a benchmark-
 // only dependency: nothing of shadecheck links it), side by side on the
@@ -141,13 +142,13 @@ void throughput_table(int threads) {
     fmt::print("Throughput at 512x512, {} threads (teapot + 2-triangle floor, one point light)\n",
                threads);
     fmt::print("{:<10} {:>10} {:>9} {:>9} {:>6} {:>10} {:>10} {:>8} {:>10} {:>10}\n", "teapot",
-               "triangles", "build s", "nodes", "depth", "primary", "Mrays/s", "hit %", "shadow",
+               "triangles", "build s", "nodes4", "depth", "primary", "Mrays/s", "hit %", "shadow",
                "Mrays/s");
     for (int sub : {40, 126}) {
         const Measure m = measure(sub, 512);
         fmt::print(
             "{:<10} {:>10} {:>9.3f} {:>9} {:>6} {:>10} {:>10.2f} {:>8.1f} {:>10} {:>10.2f}\n",
-            fmt::format("s={}", sub), m.triangles, m.bvh.build_seconds, m.bvh.nodes,
+            fmt::format("s={}", sub), m.triangles, m.bvh.build_seconds, m.bvh.wide_nodes,
             m.bvh.max_depth, m.primary_rays, m.primary_rays / m.primary.wall / 1e6,
             100.0 * m.shadow_rays / m.primary_rays, m.shadow_rays,
             m.shadow_rays / m.shadow.wall / 1e6);
@@ -159,7 +160,7 @@ void scaling_table() {
         "\nTime per ray against triangle count, 1 thread, 512x512 (same picture, finer "
         "tessellation); ns per ray, wall clock and CPU\n");
     fmt::print("{:<10} {:>10} {:>7} {:>8} {:>9} {:>6} {:>13} {:>13} {:>13} {:>13} {:>11}\n",
-               "teapot", "triangles", "log2 N", "build s", "nodes", "depth", "primary wall",
+               "teapot", "triangles", "log2 N", "build s", "nodes4", "depth", "primary wall",
                "primary cpu", "shadow wall", "shadow cpu", "cpu/log2 N");
     const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     for (int sub : {4, 13, 40, 126, 250}) {
@@ -169,7 +170,7 @@ void scaling_table() {
         fmt::print(
             "{:<10} {:>10} {:>7.1f} {:>8.3f} {:>9} {:>6} {:>13.1f} {:>13.1f} {:>13.1f} {:>13.1f} "
             "{:>11.2f}\n",
-            fmt::format("s={}", sub), m.triangles, lg, m.bvh.build_seconds, m.bvh.nodes,
+            fmt::format("s={}", sub), m.triangles, lg, m.bvh.build_seconds, m.bvh.wide_nodes,
             m.bvh.max_depth, 1e9 * m.primary.wall / rays, 1e9 * m.primary.cpu / rays,
             1e9 * m.shadow.wall / shadows, 1e9 * m.shadow.cpu / shadows,
             1e9 * m.primary.cpu / rays / lg);
