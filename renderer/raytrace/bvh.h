@@ -5,29 +5,32 @@
 /// triangle index, SphereInstance::primitive).
 ///
 /// Build: binned surface-area heuristic (16 bins per axis, on centroids),
-/// leaves of at most 4 primitives, subtrees built in parallel with TBB; the
-/// binary tree is then collapsed into 4-wide nodes (each node takes the
-/// children of its largest inner children until it has four).
+/// split down to leaves of at most 2 primitives, subtrees built in parallel
+/// with TBB; the binary tree is then collapsed into 4-wide nodes (each node
+/// takes the children of its largest inner children until it has four; a
+/// subtree of at most 4 primitives becomes one leaf, split again only into a
+/// node's spare lanes).
 /// Primitives with a non-finite vertex (or a sphere with non-finite bounds)
 /// are left out: no ray can hit them (the watertight triangle test rejects them too).
 /// Zero-area triangles stay in and are never hit.
 ///
 /// Layout: 128-byte nodes holding the boxes of their (up to) four children
 /// side by side, world-space floats rounded outward (so a box always
-/// contains its primitives). Leaves index a reordered primitive array that
-/// holds a copy of each triangle's world-space vertices, so the Bvh does not
-/// refer back to the World once built.
+/// contains its primitives). Leaves index a reordered slot array that holds
+/// a copy of each triangle's world-space vertices, so the Bvh does not refer
+/// back to the World once built.
 ///
 /// Traversal: iterative with a fixed-size stack (no allocation per ray);
 /// the four boxes of a node are tested at once in float (SSE), the ray's
 /// origin rounded outward and each interval widened by more than the
 /// rounding of the test, so that a box holding a hit is never culled; rays
 /// or worlds outside the range where that bound holds (coordinates beyond
-/// 2^60, direction components beyond 2^±60) take the same tree with the
-/// double-precision box test. The closest hit visits children nearest entry
-/// first; any-hit does not order them and stops at the first hit. Triangle
-/// hits come from the watertight test in double (raytrace/triangle.h), so
-/// t and the barycentric weights do not depend on the tree.
+/// 2^60, direction components beyond 2^±60, t_min < 0) take the same tree
+/// with the double-precision box test. The closest hit visits children
+/// nearest entry first; any-hit visits the far side of each node's split
+/// first, without sorting, and stops at the first hit. Triangle hits come
+/// from the watertight test in double (raytrace/triangle.h), so t and the
+/// barycentric weights do not depend on the tree.
 /// Queries are const and safe to call from many threads at once.
 #include <cstdint>
 #include <optional>
