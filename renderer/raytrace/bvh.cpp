@@ -29,7 +29,6 @@ constexpr int kBins = 16;
 /// and splits such leaves again into the lanes its node has left.
 constexpr std::uint32_t kBuildLeaf = 2;
 constexpr std::uint32_t kMaxLeaf = 4;
-constexpr bool kOrderedAnyHit = false;
 /// Below this many primitives a subtree is built on the calling thread.
 constexpr std::uint32_t kParallelBuild = 4096;
 /// From this depth on, splits halve the primitive count (object median), so
@@ -700,10 +699,13 @@ bool Bvh::traverse(const Ray& ray, const TriangleRay& tri_ray, Boxes& boxes, dou
         } else {
             const Node& n = m_nodes[current.index];
             unsigned mask = boxes.test(n, entry);
-            if constexpr (kAnyHit && !kOrderedAnyHit) {
-                // Leaves at once (a hit ends the query), nodes for later, not
-                // ordered by distance: the last lane first, so that the first
-                // (stored next to this node) is popped next.
+            if constexpr (kAnyHit) {
+                // Leaves at once (a hit ends the query), inner children for
+                // later, not sorted by distance but in the order of the node's
+                // first split along the ray: leaves from the near side, inner
+                // children from the far side (the farthest visited next, the
+                // others pushed). An occluder is rarely next to the point a
+                // shadow ray leaves.
                 const bool up = positive[n.axis];
                 int next = -1;  // the last inner child: visited next, without the stack
                 while (mask) {
@@ -767,7 +769,7 @@ bool Bvh::traverse(const Ray& ray, const TriangleRay& tri_ray, Boxes& boxes, dou
         for (;;) {
             if (top == 0) return found;
             current = stack[--top];
-            if constexpr (kAnyHit && !kOrderedAnyHit) break;
+            if constexpr (kAnyHit) break;
             if (double(current.t) < t_max) break;
         }
     }
