@@ -571,8 +571,14 @@ class FloatBoxes {
 #endif
         float f[4];
     };
+    /// One 16-byte store (four 4-byte ones would stall the 16-byte load that
+    /// reads them back).
     static void set(Splat& s, float x) {
+#if defined(__SSE2__)
+        s.v = _mm_set1_ps(x);
+#else
         for (float& f : s.f) f = x;
+#endif
     }
 
     Splat m_org_near[3], m_org_far[3], m_inv_near[3], m_inv_far[3], m_t0, m_t1;
