@@ -14,6 +14,7 @@ process tree, and the load average before and after. Wall times on a shared
 machine include waiting for a core: the load average says how much.
 
     python3 bench/validate_bench.py [--binary build/shadecheck] [--repeat 3]
+                                    [--runs cold,warm,no-reuse]
 """
 import argparse
 import json
@@ -36,8 +37,11 @@ def run(binary, out, cache_home, extra):
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     wall = time.monotonic() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if p.returncode not in (0, 2):
-        sys.exit(f"validate exited {p.returncode}:\n{p.stdout[-2000:]}")
+    # Only a passing run is timed: a renderer that failed (an ERROR, exit 2)
+    # would make a run look fast.
+    if p.returncode != 0:
+        sys.exit(f"validate exited {p.returncode} (expected 0: a timing of a failing run "
+                 f"means nothing):\n{p.stdout[-2000:]}")
     with open(os.path.join(out, "results.json")) as f:
         results = json.load(f)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -48,13 +52,18 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--binary", default="build/shadecheck")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--runs", default="cold,warm,no-reuse",
+                    help="which runs, comma-separated (a build before the item store "
+                         "has no --no-reuse: give cold,warm)")
     a = ap.parse_args()
     binary = os.path.abspath(a.binary)
     load0 = os.getloadavg()[0]
     rows = {}
     with tempfile.TemporaryDirectory(prefix="validate-bench-") as tmp:
         warm_cache = None
-        for kind in ("cold", "warm", "no-reuse"):
+        for kind in a.runs.split(","):
+            if kind not in GOALS:
+                sys.exit(f"--runs: expected cold, warm or no-reuse, got '{kind}'")
             walls, cpus, last = [], [], None
             for k in range(a.repeat):
                 out = os.path.join(tmp, f"{kind}-{k}")

@@ -40,7 +40,7 @@ struct PovrayOptions {
     bool keep_scratch = false;
     /// render_povray_each: POV-Ray processes side by side (their per-frame
     /// waits are idle time, so more than the cores is fine).
-    int batch_processes = 8;
+    int batch_processes = 4;
 };
 
 struct PovrayInstall {
