@@ -358,29 +358,29 @@ std::vector<BlenderBatchItem> render_blender_each(
             const DriverRun run = run_driver(install, sb, rest, options, {}, true, early);
             if (stats) ++stats->processes, stats->seconds += run.process.seconds;
             const std::string log = run.process.out + "\n" + run.process.err;
-            std::size_t done = 0;
-            while (done < rest.size() && fs::exists(run.outs[done] / "result.json")) ++done;
+            std::size_t whole = 0;  // the scenes with their result.json
+            while (whole < rest.size() && fs::exists(run.outs[whole] / "result.json")) ++whole;
             const auto failure = driver_failure(install, run.process, "", options);
-            for (std::size_t k = 0; k < done; ++k) {
+            for (std::size_t k = 0; k < whole; ++k) {
                 if (reported[first + k]) continue;
                 BlenderBatchItem& item = items[first + k];
                 try {
                     item.result = read_result(*rest[k], run.outs[k], install, log);
-                    item.result->seconds = run.process.seconds / double(done + (failure ? 1 : 0));
+                    item.result->seconds = run.process.seconds / double(whole + (failure ? 1 : 0));
                 } catch (const std::exception& e) {
                     item.error = e.what();
                 }
                 report(first + k);
             }
-            if (done == rest.size()) break;
-            const std::string culprit = "'" + rest[done]->name + "'";
-            items[first + done].error =
+            if (whole == rest.size()) break;
+            const std::string culprit = "'" + rest[whole]->name + "'";
+            items[first + whole].error =
                 failure ? *driver_failure(install, run.process, culprit, options)
                         : fmt::format(
                               "Blender ({}) rendering scene {}: the driver ended without "
                               "its result.json; last output: {}",
                               install.executable.string(), culprit, last_lines(log, 6));
-            first += done + 1;
+            first += whole + 1;
         } catch (const std::exception& e) {  // the process could not be started at all
             for (std::size_t k = first; k < exports.size(); ++k) items[k].error = e.what();
             break;

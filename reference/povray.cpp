@@ -662,7 +662,7 @@ std::vector<PovrayBatchItem> render_povray_each(
                     if (chunk.size() > 1) try {
                             render_chunk(install, all, chunk, options, items, stats, stats_mutex);
                         } catch (const std::exception&) {
-                            // the chunk's scenes are rendered on their own below
+                            // each of its scenes is rendered on its own, just below
                         }
                     // Each scene the chunk could not finish cleanly, on its own, in this lane.
                     for (std::size_t i : chunk) {

@@ -61,30 +61,47 @@ reference::LinearImage verified_image(const fs::path& dir, const std::string& na
     return img;
 }
 
-/// Throws Error with the reason the entry cannot be trusted.
-ReferenceRender verified(const fs::path& dir, const CacheKeyInputs& inputs,
-                         const std::string& runner) {
-    const fs::path prov_file = dir / "provenance.json";
-    Json prov;
+/// An entry's provenance.json as bytes (a regular file, bounded).
+std::string provenance_text(const fs::path& dir) {
+    return read_regular_file(dir / "provenance.json", "cache entry's provenance.json",
+                             kMaxProvenanceBytes, {}, Links::refuse);
+}
+
+/// The provenance parsed. Throws Error when it is unreadable.
+Json parsed_provenance(const fs::path& dir, std::string* text = nullptr) {
     try {
-        prov = Json::parse(read_regular_file(prov_file, "cache entry's provenance.json",
-                                             kMaxProvenanceBytes, {}, Links::refuse));
+        std::string bytes = provenance_text(dir);
+        Json prov = Json::parse(bytes);
+        if (text) *text = std::move(bytes);
+        return prov;
     } catch (const std::exception& e) {
         throw Error(fmt::format("provenance.json unreadable: {}", escape_control_bytes(e.what())));
     }
-    if (prov.value("format", "") != kFormat)
-        throw Error(fmt::format("provenance format is not {}", kFormat));
-    const std::string key = cache_key(inputs, runner);
-    if (prov.value("key", "") != key) throw Error("provenance key differs from the entry's key");
-    if (prov.value("inputs", Json()) != key_json(inputs, runner))
-        throw Error("provenance inputs differ from the requested ones");
+}
+
+/// The image size the provenance states, checked against the limits.
+reference::ImageExpectation stated_size(const Json& prov) {
     const int width = prov.at("width").get<int>(), height = prov.at("height").get<int>();
     const int side = reference::ImageExpectation::kMaxSide;
     if (width < 1 || height < 1 || width > side || height > side)
         throw Error(
             fmt::format("provenance.json states a {}x{} image; expected 1 to {} pixels a side",
                         width, height, side));
-    const reference::ImageExpectation size{width, height};
+    return {width, height};
+}
+
+/// Throws Error with the reason the entry cannot be trusted.
+ReferenceRender verified(const fs::path& dir, const CacheKeyInputs& inputs,
+                         const std::string& runner) {
+    const fs::path prov_file = dir / "provenance.json";
+    const Json prov = parsed_provenance(dir);
+    if (prov.value("format", "") != kFormat)
+        throw Error(fmt::format("provenance format is not {}", kFormat));
+    const std::string key = cache_key(inputs, runner);
+    if (prov.value("key", "") != key) throw Error("provenance key differs from the entry's key");
+    if (prov.value("inputs", Json()) != key_json(inputs, runner))
+        throw Error("provenance inputs differ from the requested ones");
+    const reference::ImageExpectation size = stated_size(prov);
     const Json& files = prov.at("files");
     for (const auto& [name, digest] : files.items()) {
         require_plain_name(name);
@@ -104,6 +121,24 @@ ReferenceRender verified(const fs::path& dir, const CacheKeyInputs& inputs,
 }
 
 }  // namespace
+
+std::string provenance_digest(const fs::path& entry) {
+    return compare::sha256_bytes(provenance_text(entry));
+}
+
+std::string verified_provenance_digest(const fs::path& entry) {
+    std::string text;
+    const Json prov = parsed_provenance(entry, &text);
+    const std::size_t limit = reference::max_image_file_bytes(stated_size(prov));
+    for (const auto& [name, digest] : prov.at("files").items()) {
+        require_plain_name(name);
+        const std::string bytes =
+            read_regular_file(entry / name, "cached image", limit, {}, Links::refuse);
+        if (compare::sha256_bytes(bytes) != digest.get<std::string>())
+            throw Error(name + " does not match its SHA-256 in provenance.json");
+    }
+    return compare::sha256_bytes(text);
+}
 
 std::string cache_key(const CacheKeyInputs& inputs, const std::string& runner) {
     return compare::sha256_bytes(key_json(inputs, runner).dump());

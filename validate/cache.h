@@ -49,6 +49,17 @@ struct CacheLookup {
     std::string state;                      ///< "hit", "miss", "corrupted: <why>", "off"
 };
 
+/// SHA-256 of entry folder `entry`'s provenance.json as it is (which lists
+/// the SHA-256 of each of its images). Throws Error when it cannot be read.
+std::string provenance_digest(const std::filesystem::path& entry);
+
+/// The same, after checking every file the provenance lists against its
+/// SHA-256 with find()'s limits (plain names, regular files, bounded size),
+/// without decoding the images: what the item store asks of an entry a
+/// stored record was made from. Throws Error with the reason it cannot be
+/// trusted.
+std::string verified_provenance_digest(const std::filesystem::path& entry);
+
 class ReferenceCache {
   public:
     /// `enabled` false: every lookup is "off" and nothing is stored. `runner`

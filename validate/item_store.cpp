@@ -19,6 +19,7 @@
 #include "scene/error.h"
 #include "util/atomic_write.h"
 #include "util/read_file.h"
+#include "validate/cache.h"
 #include "validate/files.h"
 #include "validate/run_context.h"
 
@@ -31,7 +32,6 @@ namespace {
 constexpr const char* kFormat = "shadecheck-item/1";
 constexpr std::uintmax_t kMaxEntryBytes = 64u << 20;  // entry.json: one item's record
 constexpr std::uintmax_t kMaxStoredFile = std::uintmax_t(1) << 30;
-constexpr std::uintmax_t kMaxProvenanceBytes = 4u << 20;
 
 /// Path, size and modification time of a file, "" when it cannot be read.
 std::string file_identity(const std::string& path) {
@@ -98,24 +98,6 @@ std::optional<Json> scene_inputs(const fs::path& file) {
     Json out = Json::object();
     for (const fs::path& f : files) out[f.string()] = compare::sha256_file(f);
     return out;
-}
-
-/// The hex digest of a provenance.json, after checking every file it lists
-/// against its SHA-256 (what ReferenceCache::find checks, less the decode).
-/// Throws Error with the reason the entry no longer matches.
-std::string verified_provenance(const fs::path& dir) {
-    const std::string text = read_regular_file(dir / "provenance.json", "cache provenance",
-                                               kMaxProvenanceBytes, {}, Links::refuse);
-    const Json prov = Json::parse(text);
-    for (const auto& [name, digest] : prov.at("files").items()) {
-        if (name.find('/') != std::string::npos || name == "..")
-            throw Error(fmt::format("provenance.json names the file '{}'", name));
-        const std::string bytes =
-            read_regular_file(dir / name, "cached image", kMaxStoredFile, {}, Links::refuse);
-        if (compare::sha256_bytes(bytes) != digest.get<std::string>())
-            throw Error(fmt::format("{} does not match its SHA-256", (dir / name).string()));
-    }
-    return compare::sha256_bytes(text);
 }
 
 /// A fresh folder name beside `target` for a temporary or a retired entry.
@@ -206,7 +188,7 @@ ItemLookup ItemStore::find(const ItemKey& key, const fs::path& out,
             const fs::path entry = reference_root / r.at(0).get<std::string>();
             std::string digest;
             try {
-                digest = verified_provenance(entry);
+                digest = verified_provenance_digest(entry);
             } catch (const std::exception&) {
                 digest.clear();
             }
@@ -291,11 +273,6 @@ void ItemStore::store(const ItemKey& key, const ItemRecord& record, const ItemTr
         fs::remove_all(tmp, ec);
         throw;
     }
-}
-
-std::string provenance_digest(const fs::path& entry) {
-    return compare::sha256_bytes(read_regular_file(entry / "provenance.json", "cache provenance",
-                                                   kMaxProvenanceBytes, {}, Links::refuse));
 }
 
 }  // namespace shadecheck::validate

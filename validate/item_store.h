@@ -86,10 +86,6 @@ class ItemStore {
     bool m_enabled;
 };
 
-/// SHA-256 of a reference cache entry's provenance.json (which lists the
-/// SHA-256 of each of its images). Throws Error when it cannot be read.
-std::string provenance_digest(const std::filesystem::path& entry);
-
 /// The folder under OUT that an item's files are in: "scenes/NAME",
 /// "atlas/NAME", or "" (a chart writes none of its own).
 std::string item_folder(const ItemRecord& record);

@@ -111,6 +111,24 @@ TEST_CASE("item store: a changed scene byte, option or reference entry runs the 
           std::map<std::string, bool>{{"lambert-sphere", false}, {"phong-m11", true}});
     for (const Json& x : after["scenes"][0]["renders"])
         if (x["id"] == "povray") CHECK(x["cache"] == "miss");
+    // One flipped byte in a reference image the record was made from: the
+    // item runs again, and the reference cache finds the entry corrupted.
+    std::size_t flipped = 0;
+    for (const auto& e : fs::directory_iterator(dir / "cache" / "povray")) {
+        const Json prov = test::read_json(e.path() / "provenance.json");
+        if (prov["inputs"]["scene"] != "phong-m11") continue;
+        std::string bytes = test::slurp(e.path() / "image.exr");
+        bytes[bytes.size() - 10] ^= 0x11;
+        std::ofstream(e.path() / "image.exr", std::ios::binary) << bytes;
+        ++flipped;
+    }
+    REQUIRE(flipped >= 1);
+    const Json flipped_run = run_into(o, dir / "out6");
+    CHECK(reused(flipped_run) ==
+          std::map<std::string, bool>{{"lambert-sphere", true}, {"phong-m11", false}});
+    for (const Json& x : flipped_run["scenes"][1]["renders"])
+        if (x["id"] == "povray")
+            CHECK_THAT(x["cache"].get<std::string>(), Catch::StartsWith("corrupted"));
 }
 
 TEST_CASE("item store: a corrupted stored file is reported, removed, and its item run again") {
