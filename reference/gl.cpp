@@ -5,11 +5,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include "reference/process.h"
 #include "reference/scratch_folder.h"
@@ -53,23 +56,41 @@ std::vector<std::string> worker_environment(const ScratchFolder& sb, const GlOpt
 
 ProcessResult run_worker(const fs::path& worker, const ScratchFolder& sb,
                          std::vector<std::string> args, const GlOptions& o,
-                         const std::string& what) {
+                         std::function<bool()> progressed = {}) {
     std::vector<std::string> argv = {worker.string()};
     argv.insert(argv.end(), args.begin(), args.end());
-    ProcessResult r =
-        run_process({argv, worker_environment(sb, o), sb.work(), sb.out() / "worker.out",
-                     sb.out() / "worker.err", o.timeout_seconds, o.memory_limit_bytes});
+    ProcessSpec spec{argv,
+                     worker_environment(sb, o),
+                     sb.work(),
+                     sb.out() / "worker.out",
+                     sb.out() / "worker.err",
+                     o.timeout_seconds,
+                     o.memory_limit_bytes};
+    spec.progressed = std::move(progressed);
+    return run_process(spec);
+}
+
+/// Why a worker process did not end well, or nothing when it exited 0.
+std::optional<std::string> worker_failure(const ProcessResult& r, const GlOptions& o,
+                                          const std::string& what) {
     const std::string log = r.out + "\n" + r.err;
     if (r.timed_out)
-        throw Error(ErrorKind::renderer,
-                    fmt::format("{}: timed out after {:g} s and was stopped; last output: {}", what,
-                                o.timeout_seconds, escape_control_bytes(last_lines(log, 4))));
+        return fmt::format("{}: timed out after {:g} s and was stopped; last output: {}", what,
+                           o.timeout_seconds, escape_control_bytes(last_lines(log, 4)));
     if (r.exit_code != 0)
-        throw Error(ErrorKind::renderer,
-                    fmt::format("{}: failed ({}); last output: {}; {}", what,
-                                r.signal ? fmt::format("signal {}", r.signal)
-                                         : fmt::format("exit code {}", r.exit_code),
-                                escape_control_bytes(last_lines(log, 4)), kMissing));
+        return fmt::format("{}: failed ({}); last output: {}; {}", what,
+                           r.signal ? fmt::format("signal {}", r.signal)
+                                    : fmt::format("exit code {}", r.exit_code),
+                           escape_control_bytes(last_lines(log, 4)), kMissing);
+    return std::nullopt;
+}
+
+/// The worker run that only asks (--version): its failure is an Error.
+ProcessResult run_worker_or_throw(const fs::path& worker, const ScratchFolder& sb,
+                                  std::vector<std::string> args, const GlOptions& o,
+                                  const std::string& what) {
+    ProcessResult r = run_worker(worker, sb, std::move(args), o);
+    if (const auto why = worker_failure(r, o, what)) throw Error(ErrorKind::renderer, *why);
     return r;
 }
 
@@ -207,7 +228,7 @@ GlInstall find_gl(const GlOptions& options) {
     }
     ScratchFolder sb("gl", options.scratch_parent);
     const std::string what = fmt::format("GL worker {} --version", install.worker.string());
-    const ProcessResult r = run_worker(install.worker, sb, {"--version"}, options, what);
+    const ProcessResult r = run_worker_or_throw(install.worker, sb, {"--version"}, options, what);
     const auto nl = r.out.find('\n');
     const std::string gl_version = r.out.substr(0, nl);
     install.version = mesa_version(gl_version);
@@ -224,30 +245,25 @@ GlInstall find_gl(const GlOptions& options) {
     return install;
 }
 
-GlResult render_gl(const Export& e, const GlOptions& options) {
-    const fs::path worker = locate_gl_worker(options);
-    ScratchFolder sb("gl", options.scratch_parent, options.keep_scratch);
-    const fs::path in = sb.in() / "scene.scgl", out = sb.out() / "passes.bin";
-    {
-        const std::string bytes = e.serialize();
-        std::ofstream f(in, std::ios::binary);
-        f.write(bytes.data(), std::streamsize(bytes.size()));
-        f.close();
-        if (!f) throw Error(ErrorKind::io, fmt::format("{}: cannot write", in.string()));
-    }
-    const std::string what = fmt::format("GL worker ({}) rendering scene '{}'", worker.string(),
-                                         escape_control_bytes(e.name));
-    std::vector<std::string> args;
-    if (options.default_clamping) args.push_back("--default-clamping");
-    args.insert(args.end(), {in.string(), out.string()});
-    const ProcessResult r = run_worker(worker, sb, args, options, what);
+namespace {
+
+/// The message prefix for a scene drawn by `worker`.
+std::string rendering(const fs::path& worker, const Export& e) {
+    return fmt::format("GL worker ({}) rendering scene '{}'", worker.string(),
+                       escape_control_bytes(e.name));
+}
+
+/// A scene's result from the worker's output file, checked as render_gl
+/// promises. Throws Error.
+GlResult result_from(const Export& e, const fs::path& out, const std::string& what,
+                     double seconds) {
     const Output o = read_output(out, e, what);
     require_llvmpipe(o.renderer, what);
     GlResult result;
     result.version = mesa_version(o.gl_version);
     result.renderer = o.renderer;
     result.fidelity = e.fidelity;
-    result.seconds = r.seconds;
+    result.seconds = seconds;
     result.render_seconds = o.draw_seconds;
     result.object_id = o.ids;
     result.fog = o.fog;
@@ -260,6 +276,111 @@ GlResult render_gl(const Export& e, const GlOptions& options) {
     check_pixels(result.image, -std::numeric_limits<float>::max(),
                  std::numeric_limits<float>::max(), what + ": the combined image");
     return result;
+}
+
+void write_input(const fs::path& in, const Export& e) {
+    const std::string bytes = e.serialize();
+    std::ofstream f(in, std::ios::binary);
+    f.write(bytes.data(), std::streamsize(bytes.size()));
+    f.close();
+    if (!f) throw Error(ErrorKind::io, fmt::format("{}: cannot write", in.string()));
+}
+
+}  // namespace
+
+std::vector<GlBatchItem> render_gl_each(
+    const std::vector<const Export*>& exports, const GlOptions& options, GlBatchStats* stats,
+    const std::function<void(std::size_t, const GlBatchItem&)>& done) {
+    std::vector<GlBatchItem> items(exports.size());
+    if (exports.empty()) return items;
+    fs::path worker;
+    try {
+        worker = locate_gl_worker(options);
+    } catch (const Error& e) {
+        for (GlBatchItem& item : items) item.error = e.what();
+        return items;
+    }
+    std::vector<bool> reported(exports.size());
+    auto report = [&](std::size_t i) {
+        reported[i] = true;
+        if (done) done(i, items[i]);
+    };
+    // The worker draws the pairs in order and renames each output into place
+    // once whole: when the process fails, the scenes before the first without
+    // an output are done, that one is the cause, and the rest go to a new
+    // process.
+    for (std::size_t first = 0; first < exports.size();) {
+        try {
+            ScratchFolder sb("gl", options.scratch_parent, options.keep_scratch);
+            const std::size_t count = exports.size() - first;
+            std::vector<fs::path> outs;
+            std::vector<std::string> args;
+            if (options.default_clamping) args.push_back("--default-clamping");
+            for (std::size_t k = 0; k < count; ++k) {
+                const fs::path in = sb.in() / fmt::format("scene{}.scgl", k);
+                write_input(in, *exports[first + k]);
+                outs.push_back(sb.out() / fmt::format("passes{}.bin", k));
+                args.insert(args.end(), {in.string(), outs.back().string()});
+            }
+            // Each scene is read and reported as soon as its output is in
+            // place, its time the wall time since the scene before it ended.
+            auto last = std::chrono::steady_clock::now();
+            std::size_t next = 0;
+            auto take = [&](std::size_t k, double seconds) {
+                GlBatchItem& item = items[first + k];
+                try {
+                    item.result = result_from(*exports[first + k], outs[k],
+                                              rendering(worker, *exports[first + k]), seconds);
+                } catch (const std::exception& e) {
+                    item.error = e.what();
+                }
+                report(first + k);
+            };
+            auto progressed = [&] {
+                const std::size_t before = next;
+                while (next < count && fs::exists(outs[next])) {
+                    const auto now = std::chrono::steady_clock::now();
+                    take(next++, std::chrono::duration<double>(now - last).count());
+                    last = now;
+                }
+                return next > before;
+            };
+            const ProcessResult r = run_worker(worker, sb, args, options, progressed);
+            if (stats) ++stats->processes, stats->seconds += r.seconds;
+            std::size_t whole = next;  // the scenes with their output
+            while (whole < count && fs::exists(outs[whole])) ++whole;
+            const std::string culprit =
+                rendering(worker, *exports[first + std::min(whole, count - 1)]);
+            const auto failure = worker_failure(r, options, culprit);
+            for (; next < whole; ++next) {
+                const auto now = std::chrono::steady_clock::now();
+                take(next, std::chrono::duration<double>(now - last).count());
+                last = now;
+            }
+            // A whole output is the scene's even when the worker failed after it.
+            if (whole == count) break;
+            if (failure) {
+                items[first + whole].error = *failure;
+                report(first + whole);
+            } else {  // exit 0 without the output: read_output says what is missing
+                take(whole, r.seconds);
+            }
+            first += whole + 1;
+        } catch (const std::exception& e) {  // the process could not be started at all
+            for (std::size_t k = first; k < exports.size(); ++k)
+                if (!reported[k]) items[k].error = e.what();
+            break;
+        }
+    }
+    for (std::size_t i = 0; i < items.size(); ++i)
+        if (!reported[i]) report(i);
+    return items;
+}
+
+GlResult render_gl(const Export& e, const GlOptions& options) {
+    GlBatchItem item = std::move(render_gl_each({&e}, options).front());
+    if (!item.result) throw Error(ErrorKind::renderer, item.error);
+    return std::move(*item.result);
 }
 
 void write_gl_result(const GlResult& r, const std::string& scene_name, const fs::path& exr) {

@@ -14,6 +14,8 @@
 /// inside Mesa ends the worker and becomes an Error here, never a crash of
 /// shadecheck, and a multi-threaded shadecheck never forks into Mesa.
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,30 @@ struct GlResult {
     double seconds = 0;         ///< the worker process, wall
     double render_seconds = 0;  ///< the worker's drawing and read-back (its own timing)
 };
+
+/// One scene of render_gl_each: its render, or the error it met.
+struct GlBatchItem {
+    std::optional<GlResult> result;
+    std::string error;  ///< when there is no result
+};
+
+/// What render_gl_each spent: worker processes and their wall time.
+struct GlBatchStats {
+    int processes = 0;
+    double seconds = 0;
+};
+
+/// Renders every export in one worker process (one Mesa start-up for all),
+/// each exactly as render_gl would: the same pixels (tests/gl pin it), and
+/// results, timeouts (each scene has the whole timeout) and errors per
+/// scene. `done` is called for each scene as soon as its output is read, in
+/// order, from this thread. When the worker fails at a scene, the scenes
+/// before it keep their results, that scene gets the error render_gl would
+/// throw, and the rest are drawn by a new process.
+std::vector<GlBatchItem> render_gl_each(
+    const std::vector<const exporters::gl::Export*>& exports, const GlOptions& options,
+    GlBatchStats* stats = nullptr,
+    const std::function<void(std::size_t, const GlBatchItem&)>& done = {});
 
 /// Renders the export in one worker process. Throws Error on a missing or
 /// failing worker (with its last lines), a timeout, or output that is not

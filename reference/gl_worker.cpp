@@ -1,4 +1,4 @@
-// shadecheck-gl-worker: draws one exported scene (exporters/gl/exporter.h)
+// shadecheck-gl-worker: draws exported scenes (exporters/gl/exporter.h)
 // with OpenGL fixed-function lighting through Mesa's llvmpipe, headless (EGL,
 // surfaceless platform, a float framebuffer object), and writes every pass as
 // 32-bit floats. It is its own process so that a crash or hang in Mesa ends
@@ -7,7 +7,13 @@
 // shadecheck library: it reads only its input file and writes only its output.
 //
 //   shadecheck-gl-worker --version
-//   shadecheck-gl-worker [--default-clamping] IN OUT
+//   shadecheck-gl-worker [--default-clamping] IN OUT [IN OUT ...]
+//
+// Several pairs are drawn in order in one context (one Mesa start-up and one
+// shader compile per state for the whole batch); each OUT is written as
+// OUT.part and renamed to OUT once whole, so a reader that sees OUT may read
+// it while the worker goes on. On an error the worker stops at that pair
+// (exit 1): the OUTs before it are whole, that one and the rest are absent.
 //
 // Output (docs/gl.md, "The worker"): kOutputMagic, width, height, passes,
 // fog (int32 each), the GL_VERSION and GL_RENDERER strings (256 bytes each,
@@ -21,6 +27,7 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -171,9 +178,22 @@ void check_gl(const char* what) {
     }
 }
 
-/// A W×H GL_RGBA32F colour buffer and a 32-bit float depth buffer.
-void make_framebuffer(int w, int h) {
+/// A W×H GL_RGBA32F colour buffer and a 32-bit float depth buffer, bound.
+struct Framebuffer {
     GLuint fb = 0, rb[2] = {0, 0};
+    Framebuffer() = default;
+    Framebuffer(const Framebuffer&) = delete;
+    Framebuffer& operator=(const Framebuffer&) = delete;
+    ~Framebuffer() {
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        if (rb[0] || rb[1]) glDeleteRenderbuffers(2, rb);
+        if (fb) glDeleteFramebuffers(1, &fb);
+    }
+};
+
+void make_framebuffer(int w, int h, Framebuffer& target) {
+    GLuint& fb = target.fb;
+    GLuint* rb = target.rb;
     glGenFramebuffers(1, &fb);
     glBindFramebuffer(GL_FRAMEBUFFER, fb);
     glGenRenderbuffers(2, rb);
@@ -313,34 +333,24 @@ void put_string(std::ofstream& f, const std::string& s) {
     f.write(buf, sizeof buf);
 }
 
-int run(int argc, char** argv) {
-    bool default_clamping = false;
-    std::vector<std::string> args;
-    for (int k = 1; k < argc; ++k) {
-        const std::string a = argv[k];
-        if (a == "--default-clamping")
-            default_clamping = true;
-        else
-            args.push_back(a);
-    }
-    if (args.size() == 1 && args[0] == "--version") {
-        make_context();
-        std::printf("%s\n%s\n", gl_string(GL_VERSION).c_str(), gl_string(GL_RENDERER).c_str());
-        return 0;
-    }
-    if (args.size() != 2) throw Fail("usage: shadecheck-gl-worker [--default-clamping] IN OUT");
-    const Input in = read_input(args[0]);
-    make_context();
-    make_framebuffer(in.width, in.height);
+/// Draws the scene in `in_path` and writes its passes to `out_path` (as
+/// OUT.part, renamed once whole). The state every draw depends on is set
+/// here for each scene, so a scene's output is the same whatever came before.
+void draw_scene(const std::string& in_path, const std::string& out_path, bool default_clamping,
+                const std::string& version, const std::string& renderer) {
+    const Input in = read_input(in_path);
+    Framebuffer framebuffer;
+    make_framebuffer(in.width, in.height, framebuffer);
     set_state(in, default_clamping);
     const int passes = std::max(1, int((in.lights.size() + kLightsPerPass - 1) / kLightsPerPass));
-    std::ofstream f(args[1], std::ios::binary | std::ios::trunc);
-    if (!f) throw Fail("cannot write " + args[1]);
+    const std::string part = out_path + ".part";
+    std::ofstream f(part, std::ios::binary | std::ios::trunc);
+    if (!f) throw Fail("cannot write " + part);
     f.write(kOutputMagic, 8);
     const std::int32_t header[4] = {in.width, in.height, passes, in.fog ? 1 : 0};
     f.write(reinterpret_cast<const char*>(header), sizeof header);
-    put_string(f, gl_string(GL_VERSION));
-    put_string(f, gl_string(GL_RENDERER));
+    put_string(f, version);
+    put_string(f, renderer);
     const auto write = [&](const std::vector<float>& v) {
         f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(4 * v.size()));
     };
@@ -356,7 +366,35 @@ int run(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     f.write(reinterpret_cast<const char*>(&seconds), sizeof seconds);
     f.close();
-    if (!f) throw Fail("cannot write " + args[1]);
+    if (!f) throw Fail("cannot write " + part);
+    if (std::rename(part.c_str(), out_path.c_str()) != 0)
+        throw Fail("cannot rename " + part + " to " + out_path + ": " + std::strerror(errno));
+}
+
+int run(int argc, char** argv) {
+    bool default_clamping = false;
+    std::vector<std::string> args;
+    for (int k = 1; k < argc; ++k) {
+        const std::string a = argv[k];
+        if (a == "--default-clamping")
+            default_clamping = true;
+        else
+            args.push_back(a);
+    }
+    if (args.size() == 1 && args[0] == "--version") {
+        make_context();
+        std::printf("%s\n%s\n", gl_string(GL_VERSION).c_str(), gl_string(GL_RENDERER).c_str());
+        return 0;
+    }
+    if (args.empty() || args.size() % 2 != 0)
+        throw Fail("usage: shadecheck-gl-worker [--default-clamping] IN OUT [IN OUT ...]");
+    make_context();
+    const std::string version = gl_string(GL_VERSION), renderer = gl_string(GL_RENDERER);
+    for (std::size_t k = 0; k < args.size(); k += 2) try {
+            draw_scene(args[k], args[k + 1], default_clamping, version, renderer);
+        } catch (const std::exception& e) {
+            throw Fail(args[k] + ": " + e.what());
+        }
     return 0;
 }
 

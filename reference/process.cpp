@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -218,6 +219,27 @@ std::string capture_tail(const std::filesystem::path& p) {
 
 enum class Waited { done, interrupted };
 
+/// Writes one byte to the watchdog's control pipe. The watchdog may have
+/// ended (its tree gone, its report on the way) since the last poll: then
+/// the write fails with EPIPE, and the SIGPIPE it raises for this thread is
+/// blocked and taken here, not left to end shadecheck.
+void tell_watchdog(int ctl, char byte) {
+    sigset_t pipe_only, before;
+    sigemptyset(&pipe_only);
+    sigaddset(&pipe_only, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipe_only, &before);
+    const bool pending_before = [&] {
+        sigset_t pending;
+        return sigpending(&pending) == 0 && sigismember(&pending, SIGPIPE);
+    }();
+    if (write(ctl, &byte, 1) < 0 && errno == EPIPE && !pending_before) {
+        const timespec now{0, 0};
+        while (sigtimedwait(&pipe_only, nullptr, &now) < 0 && errno == EINTR) {
+        }
+    }
+    pthread_sigmask(SIG_SETMASK, &before, nullptr);
+}
+
 /// shadecheck's side: waits for the watchdog's report, or for a signal
 /// (reference/interrupt.h), in which case it asks the watchdog to end the
 /// tree now and waits for that.
@@ -229,12 +251,12 @@ Waited wait_for_watchdog(pid_t watchdog, int ctl, int status_in, WatchReport& re
         const int n = poll(fds, fds[1].fd >= 0 ? 2 : 1, progressed ? 100 : -1);
         if (n < 0 && errno == EINTR) continue;
         if (n == 0) {
-            if (how == Waited::done && progressed()) (void)!write(ctl, "E", 1);
+            if (how == Waited::done && progressed()) tell_watchdog(ctl, 'E');
             continue;
         }
         if (n > 0 && fds[1].revents && how == Waited::done) {
             how = Waited::interrupted;
-            (void)!write(ctl, "K", 1);
+            tell_watchdog(ctl, 'K');
             continue;  // the report comes once the tree is gone
         }
         if (n > 0 && fds[0].revents) break;

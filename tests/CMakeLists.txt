@@ -260,6 +260,7 @@ add_executable(gl_tests
   gl/builtin_test.cpp
   gl/runner_test.cpp
   gl/validate_gl_test.cpp
+  gl/batch_test.cpp
 )
 target_link_libraries(gl_tests PRIVATE shadecheck::validate shadecheck::reference shadecheck::renderer
   fmt::fmt OpenImageIO::OpenImageIO shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers

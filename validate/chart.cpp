@@ -62,6 +62,13 @@ scene::Scene at_level(const scene::Scene& base, const std::string& name, int lev
     return s;
 }
 
+/// GL's scene at one level of the study: its Gouraud of that mesh.
+scene::Scene gl_scene(const scene::Scene& base, const std::string& name, int level) {
+    scene::Scene s = at_level(base, name, level);
+    s.objects[0].shading = scene::Shading::gouraud;
+    return s;
+}
+
 double rmse(std::span<const float> a, std::span<const float> b) {
     double sum = 0;
     for (std::size_t k = 0; k < a.size(); ++k) sum += double(a[k] - b[k]) * double(a[k] - b[k]);
@@ -95,8 +102,7 @@ void gl_points(Context& c, ReferenceState& gl, const scene::Scene& base, const s
     std::optional<renderer::Render> blinn_answer;
     for (int level : st.levels) {
         c.progress(fmt::format("chart {}: gl gouraud {}", name, level));
-        scene::Scene s = at_level(base, name, level);
-        s.objects[0].shading = scene::Shading::gouraud;
+        const scene::Scene s = gl_scene(base, name, level);
         const ReferenceOutcome o = reference_render(c, gl, s);
         if (!o.render || o.render->image.rgb.size() != answer.rgb.size()) {
             points.push_back({{"renderer", gl.ref->name()},
@@ -146,12 +152,30 @@ void mark_pareto(Json& points) {
     }
 }
 
+/// The study's base scene, as the chart and the run's batches load it.
+scene::Scene base_scene(const Context& c, const Study& st) {
+    scene::Scene base = scene::load_scene(c.options.scenes_dir / st.scene_file);
+    shrink(base, c.options.max_height);
+    return base;
+}
+
 }  // namespace
+
+std::vector<RendererScene> chart_reference_scenes(const Context& c, const std::string& name) {
+    const Study st = study(name);
+    std::vector<RendererScene> out;
+    try {
+        const scene::Scene base = base_scene(c, st);
+        for (int level : st.levels) out.push_back({"gl", gl_scene(base, name, level)});
+    } catch (const std::exception&) {
+        return {};  // run_chart meets and reports the same error
+    }
+    return out;
+}
 
 Json run_chart(Context& c, const std::string& name) {
     const Study st = study(name);
-    scene::Scene base = scene::load_scene(c.options.scenes_dir / st.scene_file);
-    shrink(base, c.options.max_height);
+    const scene::Scene base = base_scene(c, st);
     Json rec = {{"name", name},
                 {"answer", st.answer},
                 {"base_scene", base.name},

@@ -73,35 +73,39 @@ void run_batch(Context& c, Batch& b) {
 
 }  // namespace
 
-void start_reference_batches(Context& c, const std::vector<fs::path>& scene_files) {
+void start_reference_batches(Context& c, const std::vector<fs::path>& scene_files,
+                             const std::vector<RendererScene>& extra) {
     std::vector<std::shared_ptr<Batch>> batches;
     for (ReferenceState& r : c.references)
         if (r.available && !r.ref->subject())
             batches.push_back(std::make_shared<Batch>()), batches.back()->ref = &r;
+    const auto plan_into = [&c](Batch& b, const scene::Scene& s) {
+        ReferencePlan plan;
+        try {
+            plan = plan_reference(*b.ref, s);
+        } catch (const std::exception&) {
+            return;  // the job's own plan meets and reports the same error
+        }
+        if (!plan.prepared) return;
+        const std::string key = batch_key(plan.key);
+        // An entry that exists is verified by the job; one that fails is rendered there.
+        std::error_code ec;
+        if (c.batched.count(key) || (c.cache.enabled() && fs::exists(c.cache.entry(plan.key), ec)))
+            return;
+        auto slot = std::make_shared<BatchedRender>();
+        b.promises.emplace_back();
+        slot->item = b.promises.back().get_future().share();
+        c.batched[key] = slot;
+        b.prepared.push_back(std::move(*plan.prepared));
+    };
     for (const fs::path& file : scene_files) {
         const std::optional<scene::Scene> s = loaded(c, file);
         if (!s) continue;
-        for (const std::shared_ptr<Batch>& b : batches) {
-            ReferencePlan plan;
-            try {
-                plan = plan_reference(*b->ref, *s);
-            } catch (const std::exception&) {
-                continue;  // the job's own plan meets and reports the same error
-            }
-            if (!plan.prepared) continue;
-            const std::string key = batch_key(plan.key);
-            // An entry that exists is verified by the job; one that fails is rendered there.
-            std::error_code ec;
-            if (c.batched.count(key) ||
-                (c.cache.enabled() && fs::exists(c.cache.entry(plan.key), ec)))
-                continue;
-            auto slot = std::make_shared<BatchedRender>();
-            b->promises.emplace_back();
-            slot->item = b->promises.back().get_future().share();
-            c.batched[key] = slot;
-            b->prepared.push_back(std::move(*plan.prepared));
-        }
+        for (const std::shared_ptr<Batch>& b : batches) plan_into(*b, *s);
     }
+    for (const RendererScene& x : extra)
+        for (const std::shared_ptr<Batch>& b : batches)
+            if (b->ref->ref->name() == x.renderer) plan_into(*b, x.scene);
     for (const std::shared_ptr<Batch>& b : batches) {
         if (b->prepared.empty()) continue;
         c.progress(fmt::format("rendering {} scene(s) with {} in one batch", b->prepared.size(),

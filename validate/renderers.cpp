@@ -257,7 +257,26 @@ class Gl final : public Reference {
     }
     ReferenceRender render(const Prepared& p) const override {
         const auto& e = *static_cast<const exporters::gl::Export*>(p.handle.get());
-        const reference::GlResult r = reference::render_gl(e, options());
+        return converted(reference::render_gl(e, options()));
+    }
+    /// Every scene in one worker process: one Mesa start-up and one shader
+    /// compile per state for the batch, not for each scene.
+    std::vector<BatchItem> render_batch(const std::vector<const Prepared*>& prepared,
+                                        BatchStats& stats, const BatchDone& done) const override {
+        return batch_of<exporters::gl::Export, reference::GlBatchStats>(
+            prepared, stats, done,
+            [&](const auto& exports, auto* spent, const auto& early) {
+                std::vector<const exporters::gl::Export*> list;
+                for (const auto& e : exports) list.push_back(&e);
+                return reference::render_gl_each(
+                    list, options(), spent,
+                    [&](std::size_t k, const reference::GlBatchItem& item) { early(k, item); });
+            },
+            converted);
+    }
+
+  private:
+    static ReferenceRender converted(const reference::GlResult& r) {
         ReferenceRender out;
         out.image = r.image;
         out.fidelity = r.fidelity;
@@ -266,8 +285,6 @@ class Gl final : public Reference {
         out.render_seconds = r.render_seconds;
         return out;
     }
-
-  private:
     reference::GlOptions options() const {
         reference::GlOptions o;
         o.worker = m_config.executable;

@@ -470,10 +470,15 @@ Json run_validate(const ValidateOptions& o) {
     std::atomic<std::size_t> done{0};
     const ItemReuse reuse = reuse_items(c, cache_root, mine, records, jobs, done);
     std::vector<fs::path> scene_files;
-    for (std::size_t k = 0; k < mine.size(); ++k)
-        if (mine[k].second->kind == "scene" && !reuse.reused[k])
-            scene_files.push_back(mine[k].second->file);
-    start_reference_batches(c, scene_files);
+    std::vector<RendererScene> chart_scenes;  // after the scenes': the charts run last
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+        if (reuse.reused[k]) continue;
+        if (mine[k].second->kind == "scene") scene_files.push_back(mine[k].second->file);
+        if (mine[k].second->kind == "chart")
+            for (RendererScene& x : chart_reference_scenes(c, mine[k].second->name))
+                chart_scenes.push_back(std::move(x));
+    }
+    start_reference_batches(c, scene_files, chart_scenes);
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
         for (std::size_t k; (k = next++) < mine.size();) {

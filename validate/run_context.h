@@ -109,11 +109,24 @@ ReferencePlan plan_reference(const ReferenceState& r, const scene::Scene& s);
 /// The key of a render in Context::batched: the renderer and its content hash.
 std::string batch_key(const CacheKeyInputs& key);
 
+/// A scene that only one renderer is asked for (a chart's GL levels).
+struct RendererScene {
+    std::string renderer;  ///< Reference::name()
+    scene::Scene scene;
+};
+
 /// Loads this run's scenes, plans each available reference render and
 /// starts, on threads of their own, one batch per renderer
 /// (Reference::render_batch) of those the cache does not hold, so that the
-/// scene jobs find them in Context::batched.
-void start_reference_batches(Context& c, const std::vector<std::filesystem::path>& scene_files);
+/// scene jobs find them in Context::batched. `extra` scenes (after the
+/// files' scenes) go to their renderer's batch only.
+void start_reference_batches(Context& c, const std::vector<std::filesystem::path>& scene_files,
+                             const std::vector<RendererScene>& extra = {});
+
+/// The scenes chart study `name` will ask a renderer for beyond the suite's
+/// own files (GL's Gouraud at each tessellation level), as run_chart makes
+/// them; none when the base scene does not load (run_chart reports that).
+std::vector<RendererScene> chart_reference_scenes(const Context& c, const std::string& name);
 /// Waits for every batch to end (their times are then in Context::renderer_time).
 void join_reference_batches(Context& c);
 
