@@ -412,6 +412,11 @@ void rasterize_streamed(const World& world, const BlockDone& done, RasterStats* 
     rasterize_bands(world, world.camera(), stats, false, done, true);
 }
 
+void rasterize_streamed(const World& world, const CameraModel& camera, const BlockDone& done,
+                        RasterStats* stats, bool depth_only) {
+    rasterize_bands(world, camera, stats, depth_only, done, false);
+}
+
 VisibilityBuffer rasterize(const World& world, const CameraModel& camera, RasterStats* stats,
                            bool depth_only) {
     return rasterize_bands(world, camera, stats, depth_only, {}, false);

@@ -77,6 +77,11 @@ VisibilityBuffer rasterize(const World& world, RasterStats* stats = nullptr);
 /// held, so a render touches a band's worth of memory per thread).
 void rasterize_streamed(const World& world, const BlockDone& done, RasterStats* stats = nullptr);
 
+/// The same for another camera (a light's shadow-map face), streamed band by
+/// band as above; with `depth_only` each band's `hits` stay empty.
+void rasterize_streamed(const World& world, const CameraModel& camera, const BlockDone& done,
+                        RasterStats* stats = nullptr, bool depth_only = false);
+
 /// Rasterizes the world as another camera sees it (for example a light's
 /// shadow-map face); the image size is the camera's. With `depth_only` the
 /// buffer's `hits` stay empty and only `depth` is kept (8 bytes per pixel

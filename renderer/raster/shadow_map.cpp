@@ -15,7 +15,7 @@ namespace {
 
 constexpr int kMaxResolution = 8192;  // the loader's largest image side
 constexpr int kMaxPcf = 15;
-// Bytes of rasterizer buffers (hits and depths) alive at once while maps are built.
+// Bytes of face maps (floats) built at once.
 constexpr std::size_t kBufferBudget = std::size_t(1) << 30;
 
 /// The unit axis of cube face f: +X, −X, +Y, −Y, +Z, −Z for f = 0..5.
@@ -142,19 +142,29 @@ void ShadowMaps::render_faces(const World& world, int resolution, std::vector<Li
     std::vector<Face*> faces;
     for (LightMaps& maps : lights)
         for (Face& face : maps.faces) faces.push_back(&face);
-    // A depth-only rasterize() holds a double per texel until it returns;
-    // build as many faces at once as fit the budget (each is parallel inside).
+    // Each face is rasterized depth-only band by band (the depth test in
+    // double, in a band buffer each thread reuses) and each band's depths
+    // are stored as floats as it ends: a face holds only its float map, not
+    // a double per texel as well (the rounding is monotonic, so the float of
+    // the nearest depth is the nearest of the floats: the same map).
     const std::size_t texels = std::size_t(resolution) * std::size_t(resolution);
-    const std::size_t per_face = texels * (sizeof(double) + sizeof(float));
+    const std::size_t per_face = texels * sizeof(float);
     const std::size_t batch = std::max<std::size_t>(1, kBufferBudget / per_face);
     for (std::size_t begin = 0; begin < faces.size(); begin += batch) {
         const std::size_t end = std::min(faces.size(), begin + batch);
         tbb::parallel_for(begin, end, [&](std::size_t k) {
             Face& face = *faces[k];
-            const VisibilityBuffer vb = rasterize(world, face.camera, nullptr, /*depth_only=*/true);
-            face.depth.resize(vb.depth.size());
-            std::transform(vb.depth.begin(), vb.depth.end(), face.depth.begin(),
-                           [](double z) { return float(z); });  // +∞ stays +∞
+            const std::size_t W = std::size_t(face.camera.width());
+            face.depth.resize(W * std::size_t(face.camera.height()));
+            rasterize_streamed(
+                world, face.camera,
+                [&](const VisibilityBuffer& vb, int x0, int x1, int y0, int y1) {
+                    for (int j = y0; j < y1; ++j)
+                        for (int i = x0; i < x1; ++i)  // +∞ stays +∞
+                            face.depth[std::size_t(j) * W + std::size_t(i)] =
+                                float(vb.depth[vb.index(i, j)]);
+                },
+                nullptr, /*depth_only=*/true);
         });
     }
 }
