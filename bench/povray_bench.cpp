@@ -17,7 +17,7 @@
 // POV-Ray writes exposure-scaled 16-bit PNG with the exposure given (1.05 ×
 // the closed form's maximum), so each pass is one process and its output
 // error is ≤ k/131070. Native links the allocator the shadecheck command
-// ships with (tbbmalloc).
+// ships with (util/allocator.cpp).
 //
 // Accuracy: each image against the scene's closed form (bench/closed_form.h),
 // the max absolute error over pixels whose 3×3 neighbourhood holds no edge,

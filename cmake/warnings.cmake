@@ -11,12 +11,12 @@ if(SHADECHECK_SANITIZE)
 endif()
 add_library(shadecheck::sanitizers ALIAS shadecheck_sanitizers)
 
-# TBB's scalable allocator for the executables: renders allocate large
-# buffers, and glibc returns them to the system each time, so every render
-# paid its page faults again (3x the raster time on the teapot bench). Not
-# with the sanitizers, which need their own allocator.
+# The executables' allocator settings (util/allocator.cpp: large buffers
+# from a heap that is kept, so that a render's page faults are paid once per
+# run). Compiled into each executable that links it, before main. Not with
+# the sanitizers, which bring their own allocator.
 add_library(shadecheck_allocator INTERFACE)
 if(NOT SHADECHECK_SANITIZE)
-  target_link_libraries(shadecheck_allocator INTERFACE TBB::tbbmalloc_proxy)
+  target_sources(shadecheck_allocator INTERFACE ${PROJECT_SOURCE_DIR}/util/allocator.cpp)
 endif()
 add_library(shadecheck::allocator ALIAS shadecheck_allocator)

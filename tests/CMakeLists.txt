@@ -9,6 +9,15 @@ target_link_libraries(util_tests PRIVATE shadecheck::util shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(util_tests)
 
+# The executables' allocator settings (util/allocator.cpp), linked as every
+# executable links them; not with the sanitizers, which have their own.
+if(NOT SHADECHECK_SANITIZE)
+  add_executable(allocator_tests util/allocator_test.cpp)
+  target_link_libraries(allocator_tests PRIVATE shadecheck_catch_main shadecheck::warnings
+    shadecheck::allocator)
+  catch_discover_tests(allocator_tests PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Image files (util/image_file): held against OpenImageIO itself, which only
 # this test links directly.
 add_executable(image_file_tests util/image_file_test.cpp)
