@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <sys/stat.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -43,6 +44,10 @@ std::string file_identity(const std::string& path) {
 /// Every shared object mapped executable into this process, by path, size
 /// and modification time (the executable itself is hashed by its bytes).
 Json mapped_objects() {
+    // TBB loads libtbbmalloc and libirml on its first parallel algorithm: run
+    // one first, so that the list is the same whether or not this process has
+    // already rendered (a library that runs validate twice, as the tests do).
+    tbb::parallel_for(0, 2, [](int) {});
     std::ifstream maps("/proc/self/maps");
     std::vector<std::string> seen;
     for (std::string line; std::getline(maps, line);) {

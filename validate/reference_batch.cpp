@@ -4,6 +4,7 @@
 // on a thread of its own, while the jobs do their native work. A job takes
 // its scene's render (or that scene's error) from Context::batched.
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include "scene/error.h"
 #include "scene/loader.h"
@@ -79,33 +80,47 @@ void start_reference_batches(Context& c, const std::vector<fs::path>& scene_file
     for (ReferenceState& r : c.references)
         if (r.available && !r.ref->subject())
             batches.push_back(std::make_shared<Batch>()), batches.back()->ref = &r;
-    const auto plan_into = [&c](Batch& b, const scene::Scene& s) {
-        ReferencePlan plan;
+    // Every (renderer, scene) pair is loaded and exported in parallel (each
+    // is independent: the jobs plan the same way side by side); the batches
+    // are then filled in the suite's order, the files' scenes first.
+    std::vector<std::optional<scene::Scene>> scenes(scene_files.size());
+    tbb::parallel_for(std::size_t(0), scene_files.size(),
+                      [&](std::size_t k) { scenes[k] = loaded(c, scene_files[k]); });
+    struct Pair {
+        Batch* batch;
+        const scene::Scene* scene;
+    };
+    std::vector<Pair> pairs;
+    for (const std::optional<scene::Scene>& s : scenes)
+        if (s)
+            for (const std::shared_ptr<Batch>& b : batches) pairs.push_back({b.get(), &*s});
+    for (const RendererScene& x : extra)
+        for (const std::shared_ptr<Batch>& b : batches)
+            if (b->ref->ref->name() == x.renderer) pairs.push_back({b.get(), &x.scene});
+    std::vector<std::optional<ReferencePlan>> plans(pairs.size());
+    tbb::parallel_for(std::size_t(0), pairs.size(), [&](std::size_t k) {
         try {
-            plan = plan_reference(*b.ref, s);
+            ReferencePlan plan = plan_reference(*pairs[k].batch->ref, *pairs[k].scene);
+            if (plan.prepared) plans[k] = std::move(plan);
         } catch (const std::exception&) {
-            return;  // the job's own plan meets and reports the same error
+            // the job's own plan meets and reports the same error
         }
-        if (!plan.prepared) return;
-        const std::string key = batch_key(plan.key);
+    });
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        if (!plans[k]) continue;
+        Batch& b = *pairs[k].batch;
+        const std::string key = batch_key(plans[k]->key);
         // An entry that exists is verified by the job; one that fails is rendered there.
         std::error_code ec;
-        if (c.batched.count(key) || (c.cache.enabled() && fs::exists(c.cache.entry(plan.key), ec)))
-            return;
+        if (c.batched.count(key) ||
+            (c.cache.enabled() && fs::exists(c.cache.entry(plans[k]->key), ec)))
+            continue;
         auto slot = std::make_shared<BatchedRender>();
         b.promises.emplace_back();
         slot->item = b.promises.back().get_future().share();
         c.batched[key] = slot;
-        b.prepared.push_back(std::move(*plan.prepared));
-    };
-    for (const fs::path& file : scene_files) {
-        const std::optional<scene::Scene> s = loaded(c, file);
-        if (!s) continue;
-        for (const std::shared_ptr<Batch>& b : batches) plan_into(*b, *s);
+        b.prepared.push_back(std::move(*plans[k]->prepared));
     }
-    for (const RendererScene& x : extra)
-        for (const std::shared_ptr<Batch>& b : batches)
-            if (b->ref->ref->name() == x.renderer) plan_into(*b, x.scene);
     for (const std::shared_ptr<Batch>& b : batches) {
         if (b->prepared.empty()) continue;
         c.progress(fmt::format("rendering {} scene(s) with {} in one batch", b->prepared.size(),
