@@ -1,12 +1,49 @@
 #include "compare/colour.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 
 namespace shadecheck::compare {
 
 float srgb_to_linear(float v) {
     return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+namespace {
+
+std::uint8_t srgb8_formula(float v) {
+    return std::uint8_t(std::lround(255.0f * linear_to_srgb(v)));
+}
+
+/// steps[q] (q = 1..255): the least float in [0, 1] whose code is q or more.
+struct Srgb8Steps {
+    std::array<float, 256> steps{};
+    Srgb8Steps() {
+        std::uint32_t lo = 0;  // the bits of 0.0f: every code below is below lo's
+        for (int q = 1; q < 256; ++q) {
+            std::uint32_t hi = 0x3f800000u;  // 1.0f, whose code is 255
+            while (lo < hi) {                // positive floats order as their bits do
+                const std::uint32_t mid = lo + (hi - lo) / 2;
+                float v;
+                std::memcpy(&v, &mid, sizeof v);
+                if (srgb8_formula(v) >= q)
+                    hi = mid;
+                else
+                    lo = mid + 1;
+            }
+            std::memcpy(&steps[std::size_t(q)], &lo, sizeof(float));
+        }
+    }
+};
+
+}  // namespace
+
+std::uint8_t srgb8(float v) {
+    static const Srgb8Steps table;
+    const auto& s = table.steps;
+    return std::uint8_t(std::upper_bound(s.begin() + 1, s.end(), v) - (s.begin() + 1));
 }
 
 float rec709_to_linear(float v) {

@@ -18,6 +18,15 @@ inline float linear_to_srgb(float v) {
     v = std::clamp(v, 0.0f, 1.0f);
     return v <= 0.0031308f ? 12.92f * v : 1.055f * pow_fast(v, 1.0f / 2.4f) - 0.055f;
 }
+/// The 8-bit sRGB code of linear `v`, lround(255·linear_to_srgb(v)), for a
+/// finite v. The code is a non-decreasing step function of v, so it is the
+/// number of its 255 steps at or below v: a table of those steps (each the
+/// least float with that code, found by bisection on the formula) and a
+/// binary search give the formula's code without a power per channel.
+/// tests/compare/colour_test.cpp holds it equal to the formula for every
+/// float in [0, 1] and around both ends.
+std::uint8_t srgb8(float v);
+
 /// ITU-R BT.709 OETF inverse: encoded -> linear.
 float rec709_to_linear(float v);
 

@@ -89,8 +89,7 @@ Rgb8Image preview(const Image& image) {
             finite &= std::isfinite(image.pixels[p * nc + std::size_t(ch[k])]);
         for (int k = 0; k < 3; ++k) {
             const float v = image.pixels[p * nc + std::size_t(ch[k])];
-            img.rgb[p * 3 + std::size_t(k)] =
-                finite ? std::uint8_t(std::lround(255.0f * linear_to_srgb(v))) : (k == 1 ? 255 : 0);
+            img.rgb[p * 3 + std::size_t(k)] = finite ? srgb8(v) : (k == 1 ? 255 : 0);
         }
     }
     return img;

@@ -98,6 +98,7 @@ add_executable(compare_tests
   compare/compare_cli_test.cpp
   compare/silent_pass_test.cpp
   compare/compare_modes_test.cpp
+  compare/colour_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE shadecheck::compare OpenImageIO::OpenImageIO
   nlohmann_json::nlohmann_json fmt::fmt shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)
