@@ -1,6 +1,5 @@
 # References: running other renderers safely and reading their images back.
 add_library(shadecheck_reference STATIC
-  fork_safe.cpp
   interrupt.cpp
   process.cpp
   scratch_folder.cpp
@@ -28,3 +27,20 @@ target_compile_definitions(shadecheck_reference PRIVATE
   SHADECHECK_GL_WORKER="$<TARGET_FILE:shadecheck-gl-worker>")
 # Installed beside the command, where locate_gl_worker looks first (reference/gl.cpp).
 install(TARGETS shadecheck-gl-worker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The watchdog: the small process between shadecheck and each renderer, and
+# the one that removes a scratch folder should shadecheck die
+# (reference/watchdog_main.cpp, reference/watchdog_protocol.h). Its own
+# executable, started with posix_spawn, so that shadecheck never forks a copy
+# of its address space (whose copy-on-write faults cost shadecheck's CPU).
+# libc and fork_safe.cpp only, linked statically: nothing to load at each start.
+add_executable(shadecheck-watchdog watchdog_main.cpp fork_safe.cpp)
+target_include_directories(shadecheck-watchdog PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(shadecheck-watchdog PRIVATE shadecheck::warnings)
+target_link_options(shadecheck-watchdog PRIVATE -static)
+set_target_properties(shadecheck-watchdog PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(shadecheck_reference shadecheck-watchdog)
+target_compile_definitions(shadecheck_reference PRIVATE
+  SHADECHECK_WATCHDOG="$<TARGET_FILE:shadecheck-watchdog>")
+# Installed beside the command, where locate_watchdog looks first (reference/process.cpp).
+install(TARGETS shadecheck-watchdog RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,7 +1,7 @@
 #pragma once
-/// Helpers for a process forked from a (possibly multi-threaded) shadecheck
-/// that does not exec: system calls and stack buffers only, no allocation
-/// (another thread may have held the allocator's lock at the fork).
+/// Helpers for the watchdog (reference/watchdog_main.cpp): system calls and
+/// stack buffers only, no allocation, so that they are also safe between
+/// fork and exec, and in a process forked from a multi-threaded one.
 #include <sys/types.h>
 
 namespace shadecheck::reference::fork_safe {

@@ -3,9 +3,8 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
+#include <spawn.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,11 +14,12 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
-#include "reference/fork_safe.h"
 #include "reference/interrupt.h"
+#include "reference/watchdog_protocol.h"
 #include "scene/error.h"
 #include "util/escape.h"
 #include "util/read_file.h"
@@ -29,162 +29,120 @@ namespace shadecheck::reference {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using watchdog::WatchReport;
+namespace fs = std::filesystem;
 
-/// What the watchdog tells shadecheck about the renderer when its tree is gone.
-struct WatchReport {
-    int status = 0;      ///< waitpid status of the renderer
-    int timed_out = 0;   ///< 1 when the timeout ended it
-    int exec_errno = 0;  ///< non-zero when execve failed
-    int killed = 0;      ///< 1 when shadecheck asked for (or died before) the end
-};
+bool executable_file(const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec) && access(p.c_str(), X_OK) == 0;
+}
 
-std::vector<char*> c_strings(const std::vector<std::string>& v) {
-    std::vector<char*> out;
-    for (const std::string& s : v) out.push_back(const_cast<char*>(s.c_str()));
-    out.push_back(nullptr);
+/// The spec for the watchdog (reference/watchdog_protocol.h).
+std::string encode_spec(const ProcessSpec& spec) {
+    watchdog::SpecHeader h;
+    h.timeout_seconds = spec.timeout_seconds;
+    h.memory_limit_bytes = spec.memory_limit_bytes;
+    h.argc = std::uint32_t(spec.argv.size());
+    h.envc = std::uint32_t(spec.env.size());
+    std::string out(reinterpret_cast<const char*>(&h), sizeof h);
+    const auto add = [&](const std::string& text, const char* what, std::size_t k) {
+        if (text.find('\0') != std::string::npos)
+            throw Error(fmt::format("{}: {} {} holds a NUL byte, which no program can receive",
+                                    spec.argv[0], what, k));
+        const auto n = std::uint32_t(text.size());
+        out.append(reinterpret_cast<const char*>(&n), sizeof n);
+        out += text;
+    };
+    add(spec.cwd.string(), "the working folder", 0);
+    for (std::size_t k = 0; k < spec.argv.size(); ++k) add(spec.argv[k], "argument", k);
+    for (std::size_t k = 0; k < spec.env.size(); ++k) add(spec.env[k], "environment entry", k);
     return out;
 }
 
-/// In the renderer, between fork and exec: only async-signal-safe calls.
-[[noreturn]] void exec_child(const ProcessSpec& spec, char* const* argv, char* const* envp,
-                             int out_fd, int err_fd, int report_fd, pid_t watchdog) {
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGKILL);  // should the watchdog itself be killed
-    if (getppid() != watchdog) _exit(127);
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) signal(sig, SIG_DFL);
-    if (dup2(out_fd, 1) < 0 || dup2(err_fd, 2) < 0 || chdir(spec.cwd.c_str()) != 0) {
-        const int e = errno;
-        (void)!write(report_fd, &e, sizeof e);
-        _exit(127);
+/// A descriptor that owns `fd`. RAII.
+struct Fd {
+    int fd = -1;
+    Fd() = default;
+    explicit Fd(int f) : fd(f) {}
+    Fd(const Fd&) = delete;
+    Fd& operator=(const Fd&) = delete;
+    ~Fd() { reset(); }
+    void reset(int f = -1) {
+        if (fd >= 0) close(fd);
+        fd = f;
     }
-    const int devnull = open("/dev/null", O_RDONLY | O_CLOEXEC);
-    if (devnull >= 0) dup2(devnull, 0);
-    rlimit core{0, 0};
-    setrlimit(RLIMIT_CORE, &core);
-    if (spec.memory_limit_bytes > 0) {
-        rlimit as{spec.memory_limit_bytes, spec.memory_limit_bytes};
-        setrlimit(RLIMIT_AS, &as);
-    }
-    execve(argv[0], argv, envp);
-    const int e = errno;
-    (void)!write(report_fd, &e, sizeof e);
-    _exit(127);
+};
+
+/// Moves `fd` to a number of at least `low` (close-on-exec), so that the
+/// spawned watchdog's dup2 onto 3, 4, ... cannot overwrite another source.
+void raise_fd(Fd& fd, int low) {
+    if (fd.fd >= low) return;
+    const int moved = fcntl(fd.fd, F_DUPFD_CLOEXEC, low);
+    if (moved < 0) throw Error(fmt::format("fcntl(F_DUPFD_CLOEXEC): {}", std::strerror(errno)));
+    fd.reset(moved);
 }
 
-/// Ends the renderer `leader` and every descendant: its group first, then,
-/// round by round, every child this subreaper has (orphans are re-parented
-/// here, whatever session they made), until none is left. Returns the
-/// leader's status.
-int kill_tree(pid_t leader, bool leader_reaped, int leader_status) {
-    if (!leader_reaped) kill(-leader, SIGKILL);  // its group id cannot be reused before reaping
-    int status = leader_status;
-    for (;;) {
-        fork_safe::signal_children(SIGKILL);
-        int st = 0;
-        const pid_t r = waitpid(-1, &st, 0);
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) break;  // ECHILD: nothing left
-        if (r == leader) status = st;
-    }
-    return status;
+}  // namespace
+
+fs::path locate_watchdog(const fs::path& self_exe, const fs::path& built) {
+    if (!self_exe.empty() && executable_file(self_exe.parent_path() / watchdog::kName))
+        return self_exe.parent_path() / watchdog::kName;
+    if (!built.empty() && executable_file(built)) return built;
+    throw Error(ErrorKind::renderer,
+                fmt::format("{}: not found beside {} nor at '{}' (build the target {}: `cmake "
+                            "--build build --target {}`, or install it beside shadecheck)",
+                            watchdog::kName, self_exe.string(), built.string(), watchdog::kName,
+                            watchdog::kName));
 }
 
-/// Waits for `pid` to exit without reaping it, until `deadline` or until
-/// `ctl` is readable or closed. Returns 1 on exit, 2 on ctl, 0 on deadline.
-int wait_event(pid_t pid, int pidfd, int ctl, Clock::time_point deadline) {
-    for (;;) {
-        siginfo_t info{};
-        const int r = waitid(P_PID, id_t(pid), &info, WEXITED | WNOHANG | WNOWAIT);
-        if ((r == 0 && info.si_pid == pid) || (r < 0 && errno == ECHILD)) return 1;
-        const auto now = Clock::now();
-        if (now >= deadline) return 0;
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
-        // Without a pidfd, wake every 20 ms to look at the renderer.
-        const int wait_ms = int(std::min<long long>(left.count() + 1, pidfd >= 0 ? 60'000 : 20));
-        pollfd fds[2] = {{ctl, POLLIN, 0}, {pidfd, POLLIN, 0}};
-        const int n = poll(fds, pidfd >= 0 ? 2 : 1, wait_ms);
-        if (n > 0 && fds[0].revents) return 2;
-    }
+fs::path locate_watchdog() {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    return locate_watchdog(ec ? fs::path() : self, SHADECHECK_WATCHDOG);
 }
 
-/// Moves `fds` to 3, 4, ... and closes every other descriptor, so that this
-/// process holds no other watchdog's pipe (which would keep it from seeing EOF).
-void keep_only(int* fds, int count) {
-    for (int k = 0; k < count; ++k) fds[k] = fcntl(fds[k], F_DUPFD, 16 + count);
-    for (int k = 0; k < count; ++k) {
-        dup2(fds[k], 3 + k);
-        fcntl(3 + k, F_SETFD, FD_CLOEXEC);  // the renderer inherits none of them
-        fds[k] = 3 + k;
+pid_t spawn_watchdog(const fs::path& program, const std::vector<std::string>& args,
+                     const std::vector<int>& fds) {
+    posix_spawn_file_actions_t actions;
+    posix_spawnattr_t attr;
+    if (int e = posix_spawn_file_actions_init(&actions); e != 0) return -e;
+    if (int e = posix_spawnattr_init(&attr); e != 0) {
+        posix_spawn_file_actions_destroy(&actions);
+        return -e;
     }
-    close_range(unsigned(3 + count), ~0U, 0);
-}
-
-/// The watchdog: a child subreaper between shadecheck and the renderer. It
-/// starts the renderer, enforces the timeout, and ends the whole tree when
-/// the renderer exits, when shadecheck writes to `ctl`, or when shadecheck
-/// dies (EOF on `ctl`). Only system calls; never returns.
-[[noreturn]] void watchdog(const ProcessSpec& spec, char* const* argv, char* const* envp,
-                           int out_fd, int err_fd, int ctl_fd, int status_fd) {
-    setpgid(0, 0);  // a kill of shadecheck's process group does not reach it
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) signal(sig, SIG_IGN);
-    sigset_t none;
+    int e = 0;
+    const int first_free = 3 + int(fds.size());
+    // fds[k] becomes 3 + k; 0, 1 and 2 are /dev/null; nothing else is open.
+    for (std::size_t k = 0; k < fds.size() && e == 0; ++k)
+        e = fds[k] < first_free ? EINVAL
+                                : posix_spawn_file_actions_adddup2(&actions, fds[k], 3 + int(k));
+    if (e == 0) e = posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDWR, 0);
+    if (e == 0) e = posix_spawn_file_actions_adddup2(&actions, 0, 1);
+    if (e == 0) e = posix_spawn_file_actions_adddup2(&actions, 0, 2);
+    if (e == 0) e = posix_spawn_file_actions_addclosefrom_np(&actions, first_free);
+    sigset_t none, all;
     sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    prctl(PR_SET_CHILD_SUBREAPER, 1);
-    int fds[4] = {out_fd, err_fd, ctl_fd, status_fd};
-    keep_only(fds, 4);
-    const int out = fds[0], err = fds[1], ctl = fds[2], status_out = fds[3];
-    WatchReport rep;
-    int report[2];
-    if (pipe2(report, O_CLOEXEC) != 0) {
-        rep.exec_errno = errno;
-        (void)!write(status_out, &rep, sizeof rep);
-        _exit(0);
-    }
-    const pid_t self = getpid();
-    const pid_t pid = fork();
-    if (pid == 0) exec_child(spec, argv, envp, out, err, report[1], self);
-    close(out);
-    close(err);
-    close(report[1]);
-    if (pid < 0) {
-        rep.exec_errno = errno;
-        (void)!write(status_out, &rep, sizeof rep);
-        _exit(0);
-    }
-    setpgid(pid, pid);  // also here, so the group exists before we might signal it
-    if (read(report[0], &rep.exec_errno, sizeof rep.exec_errno) != sizeof rep.exec_errno)
-        rep.exec_errno = 0;
-    close(report[0]);
-    const int pidfd = int(syscall(SYS_pidfd_open, pid, 0));
-    // A timeout beyond ten years is no timeout (and cannot overflow the clock).
-    const double seconds = spec.timeout_seconds > 0 ? std::min(spec.timeout_seconds, 3.2e8) : 0.0;
-    const auto deadline_after = [seconds] {
-        return Clock::now() +
-               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-    };
-    auto deadline = deadline_after();
-    int event;
-    // shadecheck writes 'E' when the batch made progress (the timeout starts
-    // again), anything else or EOF to end the tree.
-    while ((event = wait_event(pid, pidfd, ctl, deadline)) == 2) {
-        char byte = 0;
-        const ssize_t n = read(ctl, &byte, 1);
-        if (n < 0 && errno == EINTR) continue;
-        if (n != 1 || byte != 'E') break;
-        deadline = deadline_after();
-    }
-    if (event == 0) {
-        rep.timed_out = 1;
-        kill(-pid, SIGTERM);
-        fork_safe::signal_children(SIGTERM);
-        event = wait_event(pid, pidfd, ctl, Clock::now() + std::chrono::seconds(1));
-    }
-    if (event == 2) rep.killed = 1;
-    rep.status = kill_tree(pid, false, 0);
-    (void)!write(status_out, &rep, sizeof rep);
-    _exit(0);
+    sigfillset(&all);
+    if (e == 0)
+        e = posix_spawnattr_setflags(
+            &attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    if (e == 0) e = posix_spawnattr_setpgroup(&attr, 0);
+    if (e == 0) e = posix_spawnattr_setsigmask(&attr, &none);
+    if (e == 0) e = posix_spawnattr_setsigdefault(&attr, &all);
+    std::vector<std::string> words = {program.string()};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    char* no_env[] = {nullptr};
+    pid_t pid = -1;
+    if (e == 0) e = posix_spawn(&pid, program.c_str(), &actions, &attr, argv.data(), no_env);
+    posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attr);
+    return e == 0 ? pid : -e;
 }
+
+namespace {
 
 /// Reads exactly `size` bytes unless EOF comes first; returns the count.
 std::size_t read_full(int fd, void* buf, std::size_t size) {
@@ -221,7 +179,7 @@ enum class Waited { done, interrupted };
 /// shadecheck's side: waits for the watchdog's report, or for a signal
 /// (reference/interrupt.h), in which case it asks the watchdog to end the
 /// tree now and waits for that.
-Waited wait_for_watchdog(pid_t watchdog, int ctl, int status_in, WatchReport& rep, bool& reported,
+Waited wait_for_watchdog(pid_t watcher, int ctl, int status_in, WatchReport& rep, bool& reported,
                          const std::function<bool()>& progressed) {
     Waited how = Waited::done;
     for (;;) {
@@ -241,7 +199,7 @@ Waited wait_for_watchdog(pid_t watchdog, int ctl, int status_in, WatchReport& re
     }
     reported = read_full(status_in, &rep, sizeof rep) == sizeof rep;
     int st = 0;
-    while (waitpid(watchdog, &st, 0) < 0 && errno == EINTR) {
+    while (waitpid(watcher, &st, 0) < 0 && errno == EINTR) {
     }
     return how;
 }
@@ -250,6 +208,8 @@ Waited wait_for_watchdog(pid_t watchdog, int ctl, int status_in, WatchReport& re
 
 ProcessResult run_process(const ProcessSpec& spec) {
     if (spec.argv.empty()) throw Error("run_process: expected a program to run, got none");
+    const std::string encoded = encode_spec(spec);
+    const fs::path watchdog_exe = locate_watchdog();
     WatchReport rep;
     bool reported = false;
     Waited how = Waited::done;
@@ -258,32 +218,34 @@ ProcessResult run_process(const ProcessSpec& spec) {
         const ActiveRun active;
         if (interrupted_signal()) how = Waited::interrupted;
         if (how == Waited::done) {
-            const std::vector<char*> argv = c_strings(spec.argv), envp = c_strings(spec.env);
-            const int out_fd = open_output(spec.stdout_file),
-                      err_fd = open_output(spec.stderr_file);
-            int ctl[2], status[2];
-            if (pipe2(ctl, O_CLOEXEC) != 0 || pipe2(status, O_CLOEXEC) != 0) {
-                close(out_fd);
-                close(err_fd);
+            Fd spec_fd(memfd_create("shadecheck-watchdog-spec", MFD_CLOEXEC));
+            if (spec_fd.fd < 0) throw Error(fmt::format("memfd_create: {}", std::strerror(errno)));
+            for (std::size_t done = 0; done < encoded.size();) {
+                const ssize_t n = write(spec_fd.fd, encoded.data() + done, encoded.size() - done);
+                if (n < 0 && errno == EINTR) continue;
+                if (n <= 0)
+                    throw Error(fmt::format("{}: cannot write the watchdog's spec: {}",
+                                            spec.argv[0], std::strerror(errno)));
+                done += std::size_t(n);
+            }
+            Fd out_fd(open_output(spec.stdout_file)), err_fd(open_output(spec.stderr_file));
+            int ctl_pipe[2], status_pipe[2];
+            if (pipe2(ctl_pipe, O_CLOEXEC) != 0)
                 throw Error(fmt::format("pipe: {}", std::strerror(errno)));
-            }
-            const pid_t watcher = fork();
-            if (watcher == 0)
-                watchdog(spec, argv.data(), envp.data(), out_fd, err_fd, ctl[0], status[1]);
-            const int fork_errno = errno;
-            close(out_fd);
-            close(err_fd);
-            close(ctl[0]);
-            close(status[1]);
-            if (watcher < 0) {
-                close(ctl[1]);
-                close(status[0]);
-                throw Error(fmt::format("{}: cannot start: fork failed: {}", spec.argv[0],
-                                        std::strerror(fork_errno)));
-            }
-            how = wait_for_watchdog(watcher, ctl[1], status[0], rep, reported, spec.progressed);
-            close(ctl[1]);
-            close(status[0]);
+            Fd ctl_in(ctl_pipe[0]), ctl(ctl_pipe[1]);
+            if (pipe2(status_pipe, O_CLOEXEC) != 0)
+                throw Error(fmt::format("pipe: {}", std::strerror(errno)));
+            Fd status_in(status_pipe[0]), status_out(status_pipe[1]);
+            for (Fd* fd : {&spec_fd, &out_fd, &err_fd, &ctl_in, &status_out})
+                raise_fd(*fd, watchdog::kProcessFds);
+            const pid_t watcher =
+                spawn_watchdog(watchdog_exe, {"process"},
+                               {spec_fd.fd, out_fd.fd, err_fd.fd, ctl_in.fd, status_out.fd});
+            for (Fd* fd : {&spec_fd, &out_fd, &err_fd, &ctl_in, &status_out}) fd->reset();
+            if (watcher < 0)
+                throw Error(fmt::format("{}: cannot start: cannot start {}: {}", spec.argv[0],
+                                        watchdog_exe.string(), std::strerror(-watcher)));
+            how = wait_for_watchdog(watcher, ctl.fd, status_in.fd, rep, reported, spec.progressed);
         }
     }
     if (how == Waited::interrupted) finish_interrupt();
@@ -291,6 +253,11 @@ ProcessResult run_process(const ProcessSpec& spec) {
     r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     if (!reported)
         throw Error(fmt::format("{}: the watchdog process ended without a report", spec.argv[0]));
+    if (rep.bad_spec != 0)
+        throw Error(ErrorKind::renderer,
+                    fmt::format("{}: {} could not read the run it was given (one from another "
+                                "build? build the target {} again)",
+                                spec.argv[0], watchdog_exe.string(), watchdog::kName));
     if (rep.exec_errno != 0)
         throw Error(fmt::format("{}: cannot run: {}", spec.argv[0], std::strerror(rep.exec_errno)));
     r.timed_out = rep.timed_out != 0;

@@ -1,7 +1,11 @@
 #pragma once
 /// Running an external renderer: its own process group, a chosen working
 /// folder and environment, output captured to files, and a timeout that
-/// ends the whole group.
+/// ends the whole group. Each renderer runs under a watchdog process, the
+/// small executable shadecheck-watchdog (reference/watchdog_main.cpp),
+/// started with posix_spawn: shadecheck itself never forks.
+#include <sys/types.h>
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -36,8 +40,26 @@ struct ProcessResult {
 /// Runs the process to completion or until the timeout, then SIGTERM and,
 /// one second later, SIGKILL to its whole process group (the timeout starts
 /// again whenever `progressed` says so). Throws Error when
-/// it cannot be started (naming argv[0] and the reason).
+/// it cannot be started (naming argv[0] and the reason), when an argument,
+/// the environment or the working folder holds a NUL byte, or when the
+/// watchdog executable is not found (locate_watchdog).
 ProcessResult run_process(const ProcessSpec& spec);
+
+/// The watchdog executable: shadecheck-watchdog beside /proc/self/exe, else
+/// the one this build made (its path compiled in). Throws Error naming both
+/// places and the target to build when neither is an executable file.
+std::filesystem::path locate_watchdog();
+/// The same with both places given (`self_exe`: the running executable).
+std::filesystem::path locate_watchdog(const std::filesystem::path& self_exe,
+                                      const std::filesystem::path& built);
+
+/// Starts `program args...` with posix_spawn (no copy of this process's
+/// address space) in a process group of its own, with an empty signal mask,
+/// every signal at its default action, an empty environment, /dev/null as
+/// 0, 1 and 2, and `fds[k]` as descriptor 3 + k, nothing else open. Every
+/// `fds[k]` must be at least 3 + fds.size(). Returns the pid, or −errno.
+pid_t spawn_watchdog(const std::filesystem::path& program, const std::vector<std::string>& args,
+                     const std::vector<int>& fds);
 
 /// The last `n` non-empty lines of `text`, trimmed, joined with " | ".
 std::string last_lines(const std::string& text, std::size_t n);

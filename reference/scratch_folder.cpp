@@ -1,10 +1,8 @@
 #include "reference/scratch_folder.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -13,8 +11,9 @@
 #include <cstring>
 #include <fstream>
 
-#include "reference/fork_safe.h"
 #include "reference/interrupt.h"
+#include "reference/process.h"
+#include "reference/watchdog_protocol.h"
 #include "scene/error.h"
 
 namespace shadecheck::reference {
@@ -39,36 +38,23 @@ void write_file(const fs::path& p, const std::string& text) {
     if (!f) throw Error(fmt::format("{}: cannot write the scratch folder's file", p.string()));
 }
 
-/// The folder's watchdog: a child that holds the read end of a pipe whose
-/// write end only shadecheck holds, and removes the folder when it reads EOF:
-/// when the ScratchFolder is destroyed (the folder is gone already) or when
-/// shadecheck dies in any way, kill -9 included. Returns the write end and
-/// the child's pid, or −1 when it cannot start (the folder is then only
-/// removed by the destructor or an interrupt).
-int start_folder_watchdog(const fs::path& folder, pid_t& pid) {
+/// The folder's watchdog: `shadecheck-watchdog folder ROOT`
+/// (reference/watchdog_main.cpp), started with posix_spawn, holding the read
+/// end of a pipe whose write end only shadecheck holds; it removes the
+/// folder when it reads EOF: when the ScratchFolder is destroyed (the folder
+/// is gone already) or when shadecheck dies in any way, kill -9 included.
+/// Returns the write end and the child's pid, or −1 when it cannot start
+/// (the folder is then only removed by the destructor or an interrupt).
+int start_folder_watchdog(const fs::path& program, const fs::path& folder, pid_t& pid) {
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) return -1;
-    const std::string text = folder.string();  // the child allocates nothing
-    const char* path = text.c_str();
-    pid = fork();
-    if (pid == 0) {
-        setpgid(0, 0);  // a kill of shadecheck's process group does not reach it
-        for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) signal(sig, SIG_IGN);
-        // Hold nothing but the read end, so that no other watchdog waits on us.
-        dup2(fds[0], 3);
-        close_range(4, ~0U, 0);
-        char byte;
-        for (;;) {
-            const ssize_t n = read(3, &byte, 1);
-            if (n == 0 || (n < 0 && errno != EINTR)) break;
-        }
-        // The renderer may still be writing while its watchdog ends it: retry.
-        const timespec nap{0, 100'000'000};
-        for (int attempt = 0; attempt < 50 && !fork_safe::remove_tree(path); ++attempt)
-            nanosleep(&nap, nullptr);
-        _exit(0);
+    int read_end = fds[0];
+    if (read_end < watchdog::kProcessFds) {
+        read_end = fcntl(fds[0], F_DUPFD_CLOEXEC, watchdog::kProcessFds);
+        close(fds[0]);
     }
-    close(fds[0]);
+    pid = read_end < 0 ? -1 : spawn_watchdog(program, {"folder", folder.string()}, {read_end});
+    if (read_end >= 0) close(read_end);
     if (pid < 0) {
         close(fds[1]);
         return -1;
@@ -80,6 +66,7 @@ int start_folder_watchdog(const fs::path& folder, pid_t& pid) {
 
 ScratchFolder::ScratchFolder(const std::string& tag, const fs::path& parent, bool keep)
     : m_keep(keep) {
+    const fs::path watchdog_exe = keep ? fs::path() : locate_watchdog();
     std::error_code ec;
     const fs::path base = parent.empty() ? fs::temp_directory_path(ec) : fs::absolute(parent, ec);
     if (ec)
@@ -102,7 +89,7 @@ ScratchFolder::ScratchFolder(const std::string& tag, const fs::path& parent, boo
     }
     if (!m_keep) {
         register_scratch(m_root);
-        m_watchdog_fd = start_folder_watchdog(m_root, m_watchdog_pid);
+        m_watchdog_fd = start_folder_watchdog(watchdog_exe, m_root, m_watchdog_pid);
     }
     try {
         for (const fs::path& d : {in(), out(), work(), home() / ".povray" / "3.7"})

@@ -13,7 +13,8 @@
 ///   ROOT/work/ the (empty) working folder
 ///
 /// Removed on destruction unless kept; also, unless kept, when shadecheck is
-/// interrupted (reference/interrupt.h) and, by a watchdog process, when
+/// interrupted (reference/interrupt.h) and, by a watchdog process
+/// (`shadecheck-watchdog folder ROOT`, reference/process.h), when
 /// shadecheck dies in any other way (kill -9 included).
 #include <filesystem>
 #include <string>
@@ -24,8 +25,9 @@ namespace shadecheck::reference {
 class ScratchFolder {
   public:
     /// Creates a fresh folder under `parent` (the system temporary folder
-    /// when empty). Throws Error if it cannot, or if its path holds
-    /// characters POV-Ray's option parser would split on.
+    /// when empty). Throws Error if it cannot, if its path holds
+    /// characters POV-Ray's option parser would split on, or (unless kept)
+    /// when the watchdog executable is not found (locate_watchdog).
     explicit ScratchFolder(const std::string& tag, const std::filesystem::path& parent = {},
                            bool keep = false);
     ~ScratchFolder();
