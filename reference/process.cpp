@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -176,6 +177,12 @@ std::string capture_tail(const std::filesystem::path& p) {
 
 enum class Waited { done, interrupted };
 
+/// Sends `byte` to the watchdog; a watchdog already gone is no error.
+void tell(int ctl, char byte) {
+    while (send(ctl, &byte, 1, MSG_NOSIGNAL) < 0 && errno == EINTR) {
+    }
+}
+
 /// shadecheck's side: waits for the watchdog's report, or for a signal
 /// (reference/interrupt.h), in which case it asks the watchdog to end the
 /// tree now and waits for that.
@@ -187,12 +194,12 @@ Waited wait_for_watchdog(pid_t watcher, int ctl, int status_in, WatchReport& rep
         const int n = poll(fds, fds[1].fd >= 0 ? 2 : 1, progressed ? 100 : -1);
         if (n < 0 && errno == EINTR) continue;
         if (n == 0) {
-            if (how == Waited::done && progressed()) (void)!write(ctl, "E", 1);
+            if (how == Waited::done && progressed()) tell(ctl, 'E');
             continue;
         }
         if (n > 0 && fds[1].revents && how == Waited::done) {
             how = Waited::interrupted;
-            (void)!write(ctl, "K", 1);
+            tell(ctl, 'K');
             continue;  // the report comes once the tree is gone
         }
         if (n > 0 && fds[0].revents) break;
@@ -229,9 +236,12 @@ ProcessResult run_process(const ProcessSpec& spec) {
                 done += std::size_t(n);
             }
             Fd out_fd(open_output(spec.stdout_file)), err_fd(open_output(spec.stderr_file));
+            // ctl is a socket pair, not a pipe: a write after the watchdog has
+            // exited (a batch's last progress as it ends) must fail with
+            // EPIPE, not end shadecheck by SIGPIPE (MSG_NOSIGNAL).
             int ctl_pipe[2], status_pipe[2];
-            if (pipe2(ctl_pipe, O_CLOEXEC) != 0)
-                throw Error(fmt::format("pipe: {}", std::strerror(errno)));
+            if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, ctl_pipe) != 0)
+                throw Error(fmt::format("socketpair: {}", std::strerror(errno)));
             Fd ctl_in(ctl_pipe[0]), ctl(ctl_pipe[1]);
             if (pipe2(status_pipe, O_CLOEXEC) != 0)
                 throw Error(fmt::format("pipe: {}", std::strerror(errno)));

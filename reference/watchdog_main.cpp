@@ -111,7 +111,18 @@ bool read_spec(int fd, Spec& spec) {
     setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // should the watchdog itself be killed
     if (getppid() != watchdog) _exit(127);
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) signal(sig, SIG_DFL);
+    // Every signal at its default action. Raw system calls, because glibc's
+    // own sigaction refuses its internal signals (32 and 33), which its
+    // posix_spawn leaves ignored in this watchdog (SIG_IGN survives exec).
+    struct KernelSigaction {
+        void (*handler)(int);
+        unsigned long flags;
+        void (*restorer)();
+        unsigned long mask;
+    } dfl{SIG_DFL, 0, nullptr, 0};
+    for (int sig = 1; sig <= 64; ++sig)
+        if (sig != SIGKILL && sig != SIGSTOP)
+            syscall(SYS_rt_sigaction, sig, &dfl, nullptr, sizeof dfl.mask);
     if (dup2(watchdog::kOutFd, 1) < 0 || dup2(watchdog::kErrFd, 2) < 0 || chdir(spec.cwd) != 0) {
         const int e = errno;
         (void)!write(report_fd, &e, sizeof e);

@@ -7,8 +7,9 @@
 ///   shadecheck-watchdog process     the renderer watchdog (reference/process.h)
 ///     3  the run's spec (a memfd, read from offset 0; format below)
 ///     4  the renderer's stdout file   5  its stderr file
-///     6  ctl: read end of a pipe; 'E' restarts the timeout, any other byte
-///        or EOF (shadecheck died) ends the renderer's tree
+///     6  ctl: one end of a socket pair (shadecheck writes with MSG_NOSIGNAL);
+///        'E' restarts the timeout, any other byte or EOF (shadecheck died)
+///        ends the renderer's tree
 ///     7  status: write end of a pipe; one WatchReport once the tree is gone
 ///
 ///   shadecheck-watchdog folder PATH  the scratch folder watchdog

@@ -143,6 +143,7 @@ add_executable(reference_tests
   reference/hostile_test.cpp
   reference/runner_test.cpp
   reference/process_tree_test.cpp
+  reference/watchdog_test.cpp
   reference/cli_povray_test.cpp
   reference/batch_test.cpp
 )
