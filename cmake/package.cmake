@@ -1,7 +1,7 @@
 # The built-in suite in the build tree, and `cmake --install`: the layout the
 # shadecheck command finds its parts in (docs/ci.md, "Installing").
 #
-#   PREFIX/bin/shadecheck, PREFIX/bin/shadecheck-gl-worker
+#   PREFIX/bin/shadecheck, PREFIX/bin/shadecheck-gl-worker, PREFIX/bin/shadecheck-watchdog
 #   PREFIX/LIBDIR/shadecheck/libshadecheck_oiio.so
 #   PREFIX/share/shadecheck/scenes/          the built-in suite
 #   PREFIX/share/doc/shadecheck/             README.md and docs/

@@ -71,6 +71,7 @@ def installed_parts(prefix):
     parts = {
         "command": os.path.join(prefix, "bin", "shadecheck"),
         "GL worker": os.path.join(prefix, "bin", "shadecheck-gl-worker"),
+        "watchdog": os.path.join(prefix, "bin", "shadecheck-watchdog"),
         "plugin": one(os.path.join(prefix, "lib*", "shadecheck", "libshadecheck_oiio.so")),
         "a built-in scene": os.path.join(prefix, "share", "shadecheck", "scenes", "phong-m1.json"),
         "an atlas scene": os.path.join(prefix, "share", "shadecheck", "scenes", "atlas",
@@ -345,7 +346,7 @@ def main():
         if not check(r.returncode == 0,
                      f"cmake --install {build} --prefix {prefix}: exit {r.returncode} (build "
                      f"every installed target first: shadecheck, shadecheck-gl-worker, "
-                     f"shadecheck_oiio): {tail(r.stdout + r.stderr)}"):
+                     f"shadecheck-watchdog, shadecheck_oiio): {tail(r.stdout + r.stderr)}"):
             return 1
         installed_parts(prefix)
         if not PROBLEMS:
