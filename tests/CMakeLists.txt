@@ -275,7 +275,7 @@ catch_discover_tests(gl_tests PROPERTIES SKIP_RETURN_CODE 77)
 # shadecheck installed (cmake --install to a temporary prefix) and used from a
 # scratch project through find_package(shadecheck) and
 # shadecheck_add_validation (tests/package/package_test.py; docs/ci.md). It
-# installs what `all` builds: the command, the GL worker and the plugin.
+# installs what `all` builds: the command, the GL worker, the watchdog and the plugin.
 add_test(NAME package.install_find_package_and_validate
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.py
           --build ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR}
