@@ -9,6 +9,15 @@ target_link_libraries(util_tests PRIVATE shadecheck::util shadecheck_catch_main
   shadecheck::warnings shadecheck::sanitizers)
 catch_discover_tests(util_tests)
 
+# The executables' allocator settings (util/allocator.cpp), linked as every
+# executable links them; not with the sanitizers, which have their own.
+if(NOT SHADECHECK_SANITIZE)
+  add_executable(allocator_tests util/allocator_test.cpp)
+  target_link_libraries(allocator_tests PRIVATE shadecheck_catch_main shadecheck::warnings
+    shadecheck::allocator)
+  catch_discover_tests(allocator_tests PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Image files (util/image_file): held against OpenImageIO itself, which only
 # this test links directly.
 add_executable(image_file_tests util/image_file_test.cpp)
@@ -144,6 +153,7 @@ add_executable(reference_tests
   reference/runner_test.cpp
   reference/process_tree_test.cpp
   reference/watchdog_test.cpp
+  reference/watchdog_pipe_test.cpp
   reference/cli_povray_test.cpp
   reference/batch_test.cpp
 )
@@ -261,6 +271,7 @@ add_executable(gl_tests
   gl/builtin_test.cpp
   gl/runner_test.cpp
   gl/validate_gl_test.cpp
+  gl/batch_test.cpp
 )
 target_link_libraries(gl_tests PRIVATE shadecheck::validate shadecheck::reference shadecheck::renderer
   fmt::fmt OpenImageIO::OpenImageIO shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers
