@@ -17,6 +17,7 @@
 
 #include "compare/sha256.h"
 #include "reference/gl.h"
+#include "reference/process.h"
 #include "scene/error.h"
 #include "util/atomic_write.h"
 #include "util/read_file.h"
@@ -125,6 +126,13 @@ Json run_fingerprint(const ValidateOptions& o, const std::vector<ReferenceState>
     j["format"] = kFormat;
     j["executable"] = compare::sha256_file("/proc/self/exe");
     j["mapped"] = mapped_objects();
+    // The watchdog starts every renderer and decides its timeout, limits and
+    // exit status.
+    try {
+        j["watchdog"] = compare::sha256_file(reference::locate_watchdog());
+    } catch (const std::exception&) {
+        j["watchdog"] = "none";  // every renderer run reports it
+    }
     if (std::find(o.renderers.begin(), o.renderers.end(), "gl") != o.renderers.end()) try {
             j["gl_worker"] = compare::sha256_file(reference::locate_gl_worker({}));
         } catch (const std::exception&) {
@@ -166,7 +174,8 @@ std::optional<ItemKey> item_key(const Json& fingerprint, const Item& item,
         return std::nullopt;  // an unreadable input: the item reports it when it runs
     }
     Json slot = fingerprint;
-    for (const char* k : {"executable", "mapped", "gl_worker", "references"}) slot.erase(k);
+    for (const char* k : {"executable", "mapped", "watchdog", "gl_worker", "references"})
+        slot.erase(k);
     slot["item"] = j["item"];
     return ItemKey{compare::sha256_bytes(j.dump()),
                    compare::sha256_bytes(slot.dump()).substr(0, 32)};
