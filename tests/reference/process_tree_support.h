@@ -2,11 +2,13 @@
 // Killing shadecheck mid-render and looking, through /proc, for anything it
 // leaves behind: a stand-in renderer that spawns a grandchild which calls
 // setsid (escaping any process-group kill), then sleeps.
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -18,18 +20,38 @@
 
 namespace shadecheck::test {
 
+/// A /proc file's text, or "" when it cannot be read. A process may end
+/// between the open and the read, which then fails with ESRCH (through an
+/// ifstream, an exception from basic_filebuf::underflow): that is "gone".
+inline std::string read_proc(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return "";
+    std::string text;
+    char buf[4096];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            text.clear();
+            break;
+        }
+        if (n == 0) break;
+        text.append(buf, std::size_t(n));
+    }
+    ::close(fd);
+    return text;
+}
+
 /// The state letter of /proc/PID/stat ('R', 'S', 'Z', ...), or 0 when gone.
 inline char process_state(pid_t pid) {
-    std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string text = read_proc("/proc/" + std::to_string(pid) + "/stat");
     const auto paren = text.rfind(')');
     return paren == std::string::npos || paren + 2 >= text.size() ? 0 : text[paren + 2];
 }
 
 /// The session id field of /proc/PID/stat, or −1.
 inline long session_of(pid_t pid) {
-    std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string text = read_proc("/proc/" + std::to_string(pid) + "/stat");
     const auto paren = text.rfind(')');
     if (paren == std::string::npos) return -1;
     std::istringstream rest(text.substr(paren + 2));
@@ -51,8 +73,7 @@ inline std::vector<pid_t> processes_with(const std::string& marker) {
     for (const auto& d : std::filesystem::directory_iterator("/proc")) {
         const std::string name = d.path().filename().string();
         if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-        std::ifstream f(d.path() / "cmdline");
-        std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        const std::string cmd = read_proc((d.path() / "cmdline").string());
         const pid_t pid = pid_t(std::stol(name));
         if (cmd.find(marker) != std::string::npos && pid != getpid() && alive(pid))
             found.push_back(pid);
