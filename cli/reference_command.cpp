@@ -9,6 +9,7 @@
 //   [--timeout S] [--keep-scratch] [-q]
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -44,7 +45,7 @@ struct ReferenceArgs {
         shadows, precision = "png16";
     double timeout = 600;
     int threads = 0;
-    double exposure = 0;
+    std::string exposure;  ///< "", a number, or "bound"
     bool keep = false, quiet = false;
 };
 
@@ -54,7 +55,7 @@ reference::PovrayOptions povray_options(const ReferenceArgs& a) {
     o.timeout_seconds = a.timeout;
     o.threads = a.threads;
     o.precision = a.precision == "half" ? reference::Precision::half : reference::Precision::png16;
-    if (a.exposure > 0) o.exposure = a.exposure;
+    if (!a.exposure.empty() && a.exposure != "bound") o.exposure = std::stod(a.exposure);
     o.keep_scratch = a.keep;
     return o;
 }
@@ -63,7 +64,21 @@ int run_reference_povray(const ReferenceArgs& a) {
     const scene::Scene s = scene::load_scene(a.scene, a.limits);
     print_warnings(s.warnings);
     const auto e = exporters::povray::export_scene(s, export_options(a.shading, a.shadows));
-    const reference::PovrayResult r = reference::render_povray(e, povray_options(a));
+    reference::PovrayOptions o = povray_options(a);
+    if (a.exposure == "bound") {
+        if (const auto k = reference::exposure_from_bound(s)) {
+            o.exposure = *k;
+            if (!a.quiet)
+                std::cout << fmt::format("{}: exposure {:.6g} from the closed-form bound\n", s.name,
+                                         *k);
+        } else {
+            std::cerr << fmt::format(
+                "{}: no finite closed-form bound (an inverse-square light inside an object's "
+                "bounds, or a value beyond float range): the exposure probe renders instead\n",
+                s.name);
+        }
+    }
+    const reference::PovrayResult r = reference::render_povray(e, o);
     reference::write_povray_result(r, s.name, a.output);
     if (!a.quiet)
         std::cout << fmt::format(
@@ -182,8 +197,18 @@ Run add_reference_command(CLI::App& app) {
                     "png16: exposure-scaled 16-bit PNG (default); half: half-float OpenEXR")
         ->check(CLI::IsMember({"png16", "half"}));
     pov->add_option("--exposure", args->exposure,
-                    "png16: a known upper bound of the image (skips the exposure probe)")
-        ->check(CLI::PositiveNumber);
+                    "png16: K, a known upper bound of the image, or 'bound', the scene's "
+                    "closed-form bound (either skips the exposure probe)")
+        ->check([](const std::string& v) -> std::string {
+            if (v == "bound") return "";
+            try {
+                std::size_t used = 0;
+                const double k = std::stod(v, &used);
+                if (used == v.size() && k > 0 && std::isfinite(k)) return "";
+            } catch (const std::exception&) {
+            }
+            return "expected a positive number or 'bound', got '" + v + "'";
+        });
     add_shading_option(pov, args->shading);
     add_shadows_option(pov, args->shadows, "Shadows (none: no object casts any)");
     pov->add_flag("--keep-scratch", args->keep, "Keep POV-Ray's scratch folder (for debugging)");

@@ -17,6 +17,7 @@
 #include <regex>
 #include <thread>
 
+#include "exporters/povray/bounds.h"
 #include "exporters/povray/vocabulary.h"
 #include "reference/process.h"
 #include "reference/scratch_folder.h"
@@ -708,6 +709,12 @@ void write_povray_result(const PovrayResult& result, const std::string& scene_na
     const std::string text = exporters::to_json(result.fidelity, scene_name);
     write_text_atomically(json, text);
     write_linear_exr(result.image, exr, meta);
+}
+
+std::optional<double> exposure_from_bound(const scene::Scene& scene) {
+    const std::optional<double> bound = exporters::povray::radiance_bound(scene);
+    if (!bound) return std::nullopt;
+    return std::max(*bound, 1e-30) * (1.0 + std::ldexp(1.0, -9));
 }
 
 }  // namespace shadecheck::reference

@@ -121,4 +121,12 @@ std::vector<PovrayBatchItem> render_povray_each(
 void write_povray_result(const PovrayResult& result, const std::string& scene_name,
                          const std::filesystem::path& exr);
 
+/// The exposure for `reference povray --exposure bound`: the scene's
+/// closed-form radiance bound (exporters/povray/bounds.h, radiance_bound)
+/// times the probe's margin, 1 + 2^-9, so that a render needs no probe
+/// process; none when the bound is not finite (render with the probe). A
+/// bound that POV-Ray's image exceeds after all is caught as any given
+/// exposure is: the image clips and is rendered again at twice the exposure.
+std::optional<double> exposure_from_bound(const scene::Scene& scene);
+
 }  // namespace shadecheck::reference

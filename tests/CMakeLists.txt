@@ -157,6 +157,7 @@ add_executable(reference_tests
   reference/watchdog_pipe_test.cpp
   reference/cli_povray_test.cpp
   reference/batch_test.cpp
+  reference/exposure_bound_test.cpp
 )
 target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::renderer fmt::fmt
   shadecheck_catch_main shadecheck::warnings shadecheck::sanitizers)

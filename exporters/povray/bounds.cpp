@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "renderer/illumination.h"
+
 namespace shadecheck::exporters::povray {
 
 namespace {
@@ -48,6 +50,32 @@ DistanceRange distance_range(const std::vector<Box3>& boxes, const Vec3& p) {
     }
     if (r.max == 0) r.min = 0;
     return r;
+}
+
+std::optional<double> radiance_bound(const scene::Scene& scene) {
+    const std::vector<Box3> boxes = object_bounds(scene);
+    // Each light's largest Ip·f_att over the surfaces it can reach.
+    std::vector<Color> reach;
+    for (const scene::Light& l : scene.lights) {
+        double f = 1;  // directional, none, and quadratic (clamped at 1)
+        if (l.type == scene::LightType::point) {
+            const double d = distance_range(boxes, l.position).min;
+            f = std::min(1.0, renderer::attenuation_factor(l.attenuation, d));
+            if (l.attenuation.model == scene::AttenuationModel::inverse_square)
+                f = d > 0 ? 1.0 / (d * d) : std::numeric_limits<double>::infinity();
+        }
+        reach.push_back(f * l.intensity);
+    }
+    Color lit = Color::Zero();  // the brightest surface, per channel
+    for (const scene::Material& m : scene.materials) {
+        Color I = scene.ambient.cwiseProduct(m.ka * m.Od);
+        for (const Color& r : reach) I += r.cwiseProduct(m.kd * m.Od + m.ks * m.Os);
+        lit = lit.cwiseMax(I);
+    }
+    if (scene.depth_cue) lit = lit.cwiseMax(scene.depth_cue->color);
+    const double bound = lit.cwiseMax(scene.background).maxCoeff();
+    if (!(bound < double(std::numeric_limits<float>::max()))) return std::nullopt;
+    return bound;
 }
 
 }  // namespace shadecheck::exporters::povray
