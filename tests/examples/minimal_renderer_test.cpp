@@ -19,6 +19,7 @@
 #include "scene/loader.h"
 #include "tests/support/command.h"
 #include "tests/support/interior.h"
+#include "tests/support/scenes.h"
 #include "util/image_file.h"
 
 namespace shadecheck::test {
@@ -184,11 +185,7 @@ std::string excluded(const fs::path& file) {
 }
 
 std::vector<fs::path> builtin_scenes() {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(SHADECHECK_SCENES))
-        if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    return files;
+    return shadecheck::test::scene_files_in(SHADECHECK_SCENES);
 }
 
 TEST_CASE("examples: minimal-renderer equals native raytrace on every built-in scene it supports") {

@@ -14,6 +14,7 @@
 #include "exporters/povray/bounds.h"
 #include "scene/loader.h"
 #include "tests/reference/povray_support.h"
+#include "tests/support/scenes.h"
 
 namespace fs = std::filesystem;
 using namespace shadecheck;
@@ -21,11 +22,7 @@ using namespace shadecheck;
 namespace {
 
 std::vector<fs::path> builtin_scenes() {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(SHADECHECK_SCENES))
-        if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    return files;
+    return shadecheck::test::scene_files_in(SHADECHECK_SCENES);
 }
 
 float max_value(std::span<const float> rgb) {

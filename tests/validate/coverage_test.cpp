@@ -16,6 +16,7 @@
 #include "exporters/blender/exporter.h"
 #include "exporters/povray/exporter.h"
 #include "scene/loader.h"
+#include "tests/support/scenes.h"
 
 namespace fs = std::filesystem;
 using shadecheck::validate::Json;
@@ -60,11 +61,7 @@ std::string quadratic(double c1, double c2, double c3) {
 }
 
 std::vector<fs::path> builtin_scenes() {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(SHADECHECK_SCENES))
-        if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    return files;
+    return shadecheck::test::scene_files_in(SHADECHECK_SCENES);
 }
 
 }  // namespace
