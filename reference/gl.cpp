@@ -297,7 +297,7 @@ std::vector<GlBatchItem> render_gl_each(
     try {
         worker = locate_gl_worker(options);
     } catch (const Error& e) {
-        for (GlBatchItem& item : items) item.error = e.what();
+        for (GlBatchItem& item : items) item.error = e.what(), item.error_kind = e.kind();
         return items;
     }
     std::vector<bool> reported(exports.size());
@@ -331,6 +331,8 @@ std::vector<GlBatchItem> render_gl_each(
                 try {
                     item.result = result_from(*exports[first + k], outs[k],
                                               rendering(worker, *exports[first + k]), seconds);
+                } catch (const Error& e) {
+                    item.error = e.what(), item.error_kind = e.kind();
                 } catch (const std::exception& e) {
                     item.error = e.what();
                 }
@@ -367,8 +369,12 @@ std::vector<GlBatchItem> render_gl_each(
             }
             first += whole + 1;
         } catch (const std::exception& e) {  // the process could not be started at all
+            const auto* error = dynamic_cast<const Error*>(&e);
             for (std::size_t k = first; k < exports.size(); ++k)
-                if (!reported[k]) items[k].error = e.what();
+                if (!reported[k]) {
+                    items[k].error = e.what();
+                    if (error) items[k].error_kind = error->kind();
+                }
             break;
         }
     }
@@ -379,7 +385,7 @@ std::vector<GlBatchItem> render_gl_each(
 
 GlResult render_gl(const Export& e, const GlOptions& options) {
     GlBatchItem item = std::move(render_gl_each({&e}, options).front());
-    if (!item.result) throw Error(ErrorKind::renderer, item.error);
+    if (!item.result) throw Error(item.error_kind, item.error);
     return std::move(*item.result);
 }
 

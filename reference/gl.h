@@ -22,6 +22,7 @@
 #include "exporters/fidelity.h"
 #include "exporters/gl/exporter.h"
 #include "reference/linear_image.h"
+#include "util/error.h"
 
 namespace shadecheck::reference {
 
@@ -66,7 +67,8 @@ struct GlResult {
 /// One scene of render_gl_each: its render, or the error it met.
 struct GlBatchItem {
     std::optional<GlResult> result;
-    std::string error;  ///< when there is no result
+    std::string error;                           ///< when there is no result
+    ErrorKind error_kind = ErrorKind::renderer;  ///< the kind render_gl throws it as
 };
 
 /// What render_gl_each spent: worker processes and their wall time.
