@@ -122,7 +122,10 @@ def git(root, *args):
 def sync_tree(source, dest):
     """Copies the files git tracks in `source` (their working-tree contents)
     into `dest`; unchanged files keep their time stamps, so a kept build stays
-    incremental. Files in `dest` that are not tracked are removed, apart from
+    incremental, and a changed one gets the time of the copy (not the
+    source's: a file an interrupted run left mutated would otherwise come
+    back with a time older than the mutant's objects, and the build would
+    keep them). Files in `dest` that are not tracked are removed, apart from
     build*/ and .git/."""
     tracked = [p for p in git(source, "ls-files", "-z").split("\0") if p]
     os.makedirs(dest, exist_ok=True)
@@ -136,7 +139,7 @@ def sync_tree(source, dest):
         if os.path.isfile(dst) and filecmp.cmp(src, dst, shallow=False):
             continue
         os.makedirs(os.path.dirname(dst), exist_ok=True)
-        shutil.copy2(src, dst)
+        shutil.copy(src, dst)
     for top, dirs, files in os.walk(dest):
         rel_top = os.path.relpath(top, dest)
         if rel_top == ".":

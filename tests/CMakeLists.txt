@@ -298,6 +298,9 @@ set_tests_properties(package.install_find_package_and_validate
 
 # The mutation bench's snippets still occur exactly once each (bench/mutation_score.py --check).
 add_test(NAME bench.mutants_apply COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/mutation_score.py --check --source ${PROJECT_SOURCE_DIR})
+# Its scratch copy restores a file an interrupted run left mutated with a new time stamp.
+add_test(NAME bench.mutation_copy_rebuilds_restored_files
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/sync_tree_test.py)
 
 # A test name with ';' becomes two ctest entries that run no test case (CMake
 # splits lists at ';'): refuse such names.
