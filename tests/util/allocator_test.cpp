@@ -64,6 +64,8 @@ TEST_CASE("allocator: a 16 MiB buffer freed is the next one's memory, without fa
     }
     const long per_buffer = (minor_faults() - before) / 8;
     INFO("faults per 16 MiB buffer: " << per_buffer << " (4096 pages)");
+    // Reused heap memory takes none (measured 0); a fresh mapping takes one a
+    // page, 4096. 64 leaves room for the heap's own bookkeeping pages.
     CHECK(per_buffer < 64);
 }
 
@@ -78,5 +80,7 @@ TEST_CASE("allocator: a 64 MiB buffer is backed by transparent huge pages") {
     std::vector<float> v(n, 1.f);
     const long huge = huge_kb_at(v.data() + n / 2);
     INFO("AnonHugePages of the buffer's mapping: " << huge << " kB");
+    // The 2 MiB-aligned interior is at least 62 MiB (measured 63488 kB); half
+    // the buffer leaves room for a kernel that cannot find every huge page.
     CHECK(huge >= 32 * 1024);
 }
