@@ -14,7 +14,8 @@ With --povray, also `reference povray` with its exposure probe and with
                                  [--repeat 2] [--povray]
 
 Triangles are counted from the scene file (a teapot of s subdivisions is
-32 patches x s^2 x 2 triangles; plane and box are 2 and 12). Exit status 1
+64 s^2 - 8 s triangles; plane and box are 2 and 12; any other shape is an
+error). Exit status 1
 when a render fails or a peak exceeds the estimate, else 0.
 """
 import argparse
@@ -33,15 +34,19 @@ SHAPE_TRIANGLES = {"plane": 2, "box": 12}
 
 
 def triangles(scene):
+    """The scene's triangle count; a shape it cannot count is an error."""
     n = 0
     for o in scene["objects"]:
         if o["shape"] == "teapot":
-            n += 32 * o.get("subdivisions", 6) ** 2 * 2
-        elif o["shape"] == "tessellated_sphere":
-            seg, rings = o.get("segments", 32), o.get("rings", 16)
-            n += 2 * seg * (rings - 1)
+            # 32 patches of s x s quads, two triangles each, less one triangle
+            # per quad along each of the 8 collapsed patch edges (scene/teapot.cpp):
+            # 102 080 at s = 40 and 1 015 056 at s = 126, as raytrace_bench prints.
+            s = o.get("subdivisions", 6)
+            n += 64 * s * s - 8 * s
+        elif o["shape"] in SHAPE_TRIANGLES:
+            n += SHAPE_TRIANGLES[o["shape"]]
         else:
-            n += SHAPE_TRIANGLES.get(o["shape"], 0)
+            sys.exit(f"scale bench: cannot count the triangles of a '{o['shape']}'")
     return n
 
 

@@ -57,12 +57,15 @@ std::optional<double> radiance_bound(const scene::Scene& scene) {
     // Each light's largest Ip·f_att over the surfaces it can reach.
     std::vector<Color> reach;
     for (const scene::Light& l : scene.lights) {
-        double f = 1;  // directional, none, and quadratic (clamped at 1)
+        // f_att falls with d for every model, so its value at the nearest
+        // reach bounds it: 1 for directional and none, at most 1 for
+        // quadratic (clamped), 1/d² for inverse square (unbounded at d = 0).
+        double f = 1;
         if (l.type == scene::LightType::point) {
             const double d = distance_range(boxes, l.position).min;
-            f = std::min(1.0, renderer::attenuation_factor(l.attenuation, d));
-            if (l.attenuation.model == scene::AttenuationModel::inverse_square)
-                f = d > 0 ? 1.0 / (d * d) : std::numeric_limits<double>::infinity();
+            f = l.attenuation.model == scene::AttenuationModel::inverse_square && !(d > 0)
+                    ? std::numeric_limits<double>::infinity()
+                    : renderer::attenuation_factor(l.attenuation, d);
         }
         reach.push_back(f * l.intensity);
     }
